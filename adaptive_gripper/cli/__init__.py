@@ -1,0 +1,1 @@
+"""The ``adaptive-gripper`` command line: one module per subcommand."""

@@ -1,0 +1,1 @@
+"""Hardware abstraction layer: the interface a driver talks to, and its backends."""
