@@ -1,4 +1,5 @@
-"""Entry point of ``adaptive-gripper``: registers every subcommand of the contract.
+"""
+Entry point of ``adaptive-gripper``: registers every subcommand of the contract.
 
 Each subcommand lives in its own module ``adaptive_gripper.cli.<name>`` that defines
 ``HELP`` (one line), ``add_arguments(parser)`` and ``run(args) -> int``. A subcommand whose

@@ -1,4 +1,5 @@
-"""The hardware interface of the gripper, independent of any backend (no rclpy, no pybullet).
+"""
+The hardware interface of the gripper, independent of any backend (no rclpy, no pybullet).
 
 A driver commands a motor voltage (the backend enforces the current limit as a motor driver's
 limiter would), locks or frees joint B where the mechanism allows it, and opens the jaws. It reads
@@ -28,7 +29,8 @@ class UnsupportedCommand(HardwareError):
 
 @dataclass(frozen=True)
 class Contact:
-    """A contact between the part and a gripper surface, in the gripper frame.
+    """
+    A contact between the part and a gripper surface, in the gripper frame.
 
     :param body: gripper surface name: 'guide', 'wall', 'stop', 'contact_link', 'active_link', ...
     :param position: contact point [x, y, z] in m, shape (3,)
@@ -44,7 +46,7 @@ class Contact:
 
 @dataclass(frozen=True)
 class MotorReading:
-    """Motor driver state: voltage applied (V), current (A), output velocity (rad/s) and position (rad)."""
+    """Motor driver state: voltage (V), current (A), output velocity (rad/s), position (rad)."""
 
     voltage: float
     current: float
@@ -56,7 +58,8 @@ class MotorReading:
 
 @dataclass(frozen=True)
 class HardwareState:
-    """A timestamped reading of the whole gripper.
+    """
+    A timestamped reading of the whole gripper.
 
     :param stamp: backend time in s (simulation time for the simulation backend)
     :param motor: the motor driver's reading
@@ -93,7 +96,7 @@ class GripperHardware(ABC):
 
     @abstractmethod
     def set_voltage(self, voltage: float) -> None:
-        """Command the motor voltage in V (clipped to the supply; the current limit still applies)."""
+        """Command the motor voltage in V (clipped to the supply; the current limit applies)."""
 
     @abstractmethod
     def set_current_limit(self, current: float) -> None:
@@ -104,7 +107,7 @@ class GripperHardware(ABC):
         """Lock or free joint B; raises :class:`UnsupportedCommand` where there is none."""
 
     @abstractmethod
-    def open(self) -> None:
+    def open(self) -> None:  # noqa: A003 (the gripper's own verb, not the builtin)
         """Start opening the jaws (drive the motor back to its open position)."""
 
     @abstractmethod

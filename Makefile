@@ -1,0 +1,72 @@
+# adaptive_gripper: one-command set-up, demo and test. See README.md.
+#
+#   make demo    set up (if needed) and run the demo
+#   make test    set up (if needed), run the whole test suite, lint, and the colcon and pip builds
+#
+# `make setup` is idempotent: each step runs again only when its inputs changed.
+
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+PIP := $(PY) -m pip --disable-pip-version-check
+# The venv's bin first: CMake finds the ROS wheels' CMake packages through it.
+export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
+
+STAMP_DEPS := $(VENV)/.stamp-deps
+STAMP_IFACES := $(VENV)/.stamp-interfaces
+STAMP_PKG := $(VENV)/.stamp-package
+IFACE_SRC := $(shell find adaptive_gripper_interfaces -type f \( -name '*.msg' -o -name '*.srv' \
+	-o -name '*.action' -o -name '*.txt' -o -name '*.xml' -o -name '*.toml' -o -name '*.cmake' \))
+
+PYTEST_ARGS ?=
+
+.PHONY: setup demo test lint colcon-check pip-build-check bench constraints clean
+
+setup: $(STAMP_PKG)
+
+$(PY):
+	$(PYTHON) -m venv $(VENV)
+
+$(STAMP_DEPS): constraints.txt requirements-dev.txt | $(PY)
+	$(PIP) install -q pip==26.3
+	$(PIP) install -q -c constraints.txt -r requirements-dev.txt
+	touch $@
+
+$(STAMP_IFACES): $(STAMP_DEPS) $(IFACE_SRC)
+	$(PIP) install -q --no-build-isolation --no-deps --force-reinstall ./adaptive_gripper_interfaces
+	$(PY) -c 'import adaptive_gripper_interfaces.action, adaptive_gripper_interfaces.msg, adaptive_gripper_interfaces.srv'
+	touch $@
+
+$(STAMP_PKG): $(STAMP_IFACES) setup.py setup.cfg package.xml
+	$(PIP) install -q --no-build-isolation --no-deps -e .
+	touch $@
+
+demo: setup
+	$(VENV)/bin/adaptive-gripper demo
+
+test: setup
+	$(PY) -m pytest $(PYTEST_ARGS)
+	$(MAKE) --no-print-directory colcon-check pip-build-check
+
+lint: setup
+	$(PY) -m pytest test/test_lint.py
+
+# Both packages built with colcon from a clean copy of the tree (git's tracked files).
+colcon-check: setup
+	scripts/colcon_check.sh
+
+# The interfaces built the way a pip-only user builds them: isolated, in a clean environment.
+pip-build-check: setup
+	scripts/pip_build_check.sh
+
+bench: setup
+	for b in bench/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
+
+# Re-pin every package after changing requirements-dev.txt.
+constraints: $(PY)
+	$(PIP) install -q -r requirements-dev.txt
+	(echo '# Exact versions for make setup (pip freeze of a working .venv). Regenerate: make constraints'; \
+	 $(PIP) freeze --exclude-editable | grep -viE '^adaptive[-_]gripper') > constraints.txt
+
+clean:
+	rm -rf $(VENV) build install log .pytest_cache

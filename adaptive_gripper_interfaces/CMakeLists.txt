@@ -1,0 +1,23 @@
+cmake_minimum_required(VERSION 3.16)
+project(adaptive_gripper_interfaces)
+
+find_package(ament_cmake REQUIRED)
+find_package(rosidl_default_generators REQUIRED)
+find_package(std_msgs REQUIRED)
+find_package(geometry_msgs REQUIRED)
+find_package(action_msgs REQUIRED)
+
+rosidl_generate_interfaces(${PROJECT_NAME}
+  "msg/Part.msg"
+  "msg/LocatingState.msg"
+  "msg/MotorState.msg"
+  "msg/SupportContact.msg"
+  "msg/ContactArray.msg"
+  "srv/Locate.srv"
+  "srv/SpawnPart.srv"
+  "action/Grasp.action"
+  DEPENDENCIES std_msgs geometry_msgs action_msgs
+)
+
+ament_export_dependencies(rosidl_default_runtime)
+ament_package()

@@ -1,0 +1,24 @@
+# The stage of the locating process, from the support matrix of the part's supports.
+
+uint8 STAGE_IDLE=0
+uint8 STAGE_APPROACH=1      # closing, no contact with the part
+uint8 STAGE_ADAPTING=2      # paper's Stage 1: the contact link conforms, the part is at rest
+uint8 STAGE_LOCATING=3      # paper's Stage 2: the part moves along the rigid jaw toward stop S
+uint8 STAGE_LOCATED=4       # support matrix of full rank: the part rests on the stop
+uint8 STAGE_CLAMPED=5       # located, and every support reaction positive under the clamping wrench
+uint8 STAGE_RELEASING=6
+uint8 STAGE_FAILED=7
+
+std_msgs/Header header              # stamp of the contacts the state was computed from; gripper frame
+uint8 stage                         # one of STAGE_*
+string stage_name                   # e.g. "LOCATING"
+uint8 rank                          # rank of the support matrix R_d, 0..6
+uint8 dof                           # free degrees of freedom of the part, 6 - rank
+float64 determinant                 # det R_d when there are six supports, else 0 (m^3 units mixed)
+float64 condition_number            # of R_d (inf when rank deficient), dimensionless
+geometry_msgs/Twist[] free_motions  # basis of the motions the supports allow (null space of R_d): m/s, rad/s per unit
+float64[] reactions                 # support reactions p_i under the clamping wrench, N
+bool reactions_positive             # every reaction > 0: the part is held
+float64 distance_to_stop            # a: distance of the part from the basing stop S, m
+uint32 contact_count                # contacts of the part with the gripper in this sample
+string source                       # "contacts" (from sensed contacts) or "model" (sensorless)
