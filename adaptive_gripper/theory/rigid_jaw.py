@@ -280,7 +280,7 @@ def d_min_for_length(l: ArrayLike, params: RigidJawParams) -> NDArray[np.float64
     """
     Return the smallest cross dimension allowed by (10) at length l (0 when (10) always holds).
 
-    Example: the paper's design at l = 40 mm gives 8.0 mm (R_min = 4.0 mm); at 35 mm, 20.96 mm.
+    Example: the paper's design at l = 40 mm gives 8.0 mm (R_min = 4.0 mm); at 35 mm, 20.95 mm.
 
     :param l: part length(s) in m
     :param params: the design (uses b and the wall friction f3)

@@ -178,7 +178,10 @@ def _canonical_signs(rows: NDArray[np.float64]) -> NDArray[np.float64]:
     if rows.shape[0] == 0:
         return rows
     pivots = rows[np.arange(rows.shape[0]), np.argmax(np.abs(rows), axis=1)]
-    return rows * np.where(pivots < 0.0, -1.0, 1.0)[:, None]
+    rows = rows * np.where(pivots < 0.0, -1.0, 1.0)[:, None]
+    # Components at rounding level of a unit vector are noise: report them as exact zeros.
+    rows[np.abs(rows) < 1e-12] = 0.0
+    return rows
 
 
 def analyze_matrix(matrix: ArrayLike, wrench: Optional[ArrayLike] = None,

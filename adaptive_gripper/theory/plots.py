@@ -1,0 +1,182 @@
+"""
+Figures 5 and 6 of the paper, redrawn from a rigid-jaw design (matplotlib, Agg backend).
+
+Fig. 5: the (d, l) configuration space of a cylinder, between the lines l_min and l_max of (9)
+and outside the circle of (10). Fig. 6: the adaptivity areas in the (R, a) plane for l_min and
+l_max with their corners labelled as in the paper (triangle ABC, quadrangle CDEF). Axes in mm.
+"""
+
+import math
+from pathlib import Path
+
+from adaptive_gripper.theory.rigid_jaw import (a_line, adaptivity_polygon, alpha_bounds,
+                                               d_min_for_length, radius_at_stop, RigidJawParams)
+import matplotlib
+import numpy as np
+
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402, I100, I202  (after choosing the backend)
+
+MM = 1000.0
+FIG5_FILE = 'fig5_configuration_space.png'
+FIG6_FILE = 'fig6_adaptivity_area.png'
+
+
+def corner_labels(polygons: list) -> list:
+    """
+    Name the corners of the adaptivity polygons as the paper does (Fig. 6).
+
+    The first polygon (l_min) is rotated to end at the shared corner (R_max, 0) and named A, B,
+    C, ...; the second (l_max) starts at that corner with the same letter and goes on (C, D, E,
+    F): for the paper's design, triangle ABC and quadrangle CDEF.
+
+    :param polygons: two vertex arrays (K, 2) counter-clockwise, as from
+        :func:`adaptive_gripper.theory.rigid_jaw.adaptivity_polygon`
+    :return: for each polygon, a list of ``(letter, (R, a))`` in that polygon's order
+    """
+    named = []
+    letter = ord('A')
+    for index, polygon in enumerate(polygons):
+        if len(polygon) == 0:
+            named.append([])
+            continue
+        shared = int(np.argmax(polygon[:, 0] - polygon[:, 1]))  # (R_max, 0): right, on a = 0
+        first = (shared + 1) % len(polygon) if index == 0 else shared
+        ordered = np.roll(polygon, -first, axis=0)
+        if index > 0 and named and named[0]:
+            letter -= 1  # the shared corner keeps its letter
+        labels = []
+        for vertex in ordered:
+            labels.append((chr(letter), (float(vertex[0]), float(vertex[1]))))
+            letter += 1
+        named.append(labels)
+    return named
+
+
+def plot_configuration_space(params: RigidJawParams, path: Path) -> Path:
+    """
+    Draw Fig. 5: the (d, l) region of conditions (9) and (10), cross-hatched, in mm.
+
+    :param params: the design
+    :param path: the PNG file to write
+    :return: ``path``
+    """
+    radius = 2.0 * params.b * math.sqrt(1.0 + params.f3 ** 2)
+    d_top = max(1.25 * 2.0 * radius_at_stop(alpha_bounds(params)[0], params), 1.2 * radius)
+    fig, ax = plt.subplots(figsize=(7.0, 5.5), dpi=120)
+    lengths = np.linspace(params.l_min, params.l_max, 200)
+    d_left = d_min_for_length(lengths, params)
+    ax.fill_betweenx(lengths * MM, d_left * MM, d_top * MM, facecolor='tab:blue', alpha=0.15,
+                     hatch='xx', edgecolor='tab:blue', linewidth=0.0,
+                     label='adaptivity area: (9) and (10) hold')
+    theta = np.linspace(0.0, math.pi / 2.0, 400)
+    ax.plot(radius * np.cos(theta) * MM, radius * np.sin(theta) * MM, color='tab:red',
+            label=f'circle (10): $d^2 + l^2 = 4b^2(1+f^2)$, radius {radius * MM:.2f} mm')
+    for length, name in ((params.l_min, 'l_{min}'), (params.l_max, 'l_{max}')):
+        ax.axhline(length * MM, color='k', linewidth=1.0)
+        ax.annotate(f'${name}$ = {length * MM:.1f} mm', (d_top * MM, length * MM),
+                    xytext=(-4, 3), textcoords='offset points', ha='right', fontsize=9)
+    for length in (params.l_min, params.l_max):
+        d_min = float(d_min_for_length(length, params))
+        ax.plot([d_min * MM], [length * MM], 'o', color='tab:red')
+        ax.annotate(f'd = {d_min * MM:.2f} mm', (d_min * MM, length * MM), xytext=(6, -12),
+                    textcoords='offset points', fontsize=9)
+    ax.set_xlim(0.0, d_top * MM)
+    margin = 0.6 * (params.l_max - params.l_min) + 0.002
+    ax.set_ylim((params.l_min - margin) * MM, (params.l_max + margin) * MM)
+    ax.set_xlabel('cross dimension of the part d = 2R (mm)')
+    ax.set_ylabel('length of the part l (mm)')
+    return _finish(fig, ax, path, f'Fig. 5: configuration space (l, d) of a cylinder\n'
+                   f'walls 2b = {2 * params.b * MM:.1f} mm, link width e = {params.e * MM:.1f} '
+                   f'mm, wall friction f = {params.f3:g}')
+
+
+def plot_adaptivity_area(params: RigidJawParams, path: Path) -> Path:
+    """
+    Draw Fig. 6: the (R, a) adaptivity areas for l_min and l_max, corners labelled, in mm.
+
+    :param params: the design
+    :param path: the PNG file to write
+    :return: ``path``
+    """
+    alpha_min = alpha_bounds(params)[0]
+    intercept, slope = a_line(alpha_min, params)
+    polygons = [adaptivity_polygon(length, params) for length in (params.l_min, params.l_max)]
+    labels = corner_labels(polygons)
+    r_max = radius_at_stop(alpha_min, params)
+    r_right = 1.25 * r_max
+    fig, ax = plt.subplots(figsize=(7.5, 5.8), dpi=120)
+    styles = (('tab:orange', '//'), ('tab:blue', '\\\\'))
+    for length, polygon, named, (color, hatch) in zip((params.l_min, params.l_max), polygons,
+                                                      labels, styles):
+        if len(polygon) == 0:
+            continue
+        shape = {3: 'triangle', 4: 'quadrangle'}.get(len(polygon), 'polygon')
+        letters = ''.join(letter for letter, _ in named)
+        ax.fill(polygon[:, 0] * MM, polygon[:, 1] * MM, facecolor=color, alpha=0.25, hatch=hatch,
+                edgecolor=color, linewidth=1.5,
+                label=f'l = {length * MM:.1f} mm: {shape} {letters}')
+        for letter, (radius, gap) in named:
+            ax.plot([radius * MM], [gap * MM], 'o', color=color)
+            offset, align = _label_place(radius, gap, r_max, params)
+            ax.annotate(f'{letter} ({radius * MM:.2f}, {gap * MM:.1f})', (radius * MM, gap * MM),
+                        xytext=offset, textcoords='offset points', ha=align, fontsize=9,
+                        fontweight='bold')
+    radii = np.array([0.0, r_right])
+    ax.plot(radii * MM, (intercept + slope * radii) * MM, '--', color='tab:green',
+            label=f'(16) at alpha_min = {math.degrees(alpha_min):.2f} deg: '
+                  f'a = {intercept * MM:.2f} - {-slope:.4f} R')
+    edges = sorted(polygon[:, 0].min() for polygon in polygons if len(polygon))
+    for index, left in enumerate(edges):
+        ax.axvline(left * MM, color='gray', linestyle=':', linewidth=1.0,
+                   label='left edges: R_min(l) from (10) with d = 2R' if index == 0 else None)
+    ax.axhline(0.0, color='k', linewidth=1.0)
+    ax.axhline(params.a_max * MM, color='k', linewidth=1.0)
+    ax.annotate(f'$a_{{max}}$ = {params.a_max * MM:.0f} mm', (r_right * MM, params.a_max * MM),
+                xytext=(-4, 4), textcoords='offset points', ha='right', fontsize=9)
+    ax.set_xlim(0.0, r_right * MM)
+    ax.set_ylim(-0.12 * params.a_max * MM, 1.35 * params.a_max * MM)
+    ax.set_xlabel('radius of the cylinder R (mm)')
+    ax.set_ylabel('initial distance from the stop S, a (mm)')
+    top = ax.secondary_xaxis('top', functions=(lambda r: 2.0 * r, lambda d: d / 2.0))
+    top.set_xlabel('diameter 2R (mm)')
+    return _finish(fig, ax, path, 'Fig. 6: adaptivity areas of the rigid jaw in the (R, a) plane')
+
+
+def _finish(fig: plt.Figure, ax: plt.Axes, path: Path, title: str) -> Path:
+    """Add title, legend and grid, write the PNG and free the figure."""
+    ax.set_title(title, fontsize=10)
+    ax.legend(loc='upper right', fontsize=8)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def _label_place(radius: float, gap: float, r_max: float, params: RigidJawParams) -> tuple:
+    """Return (offset in points, alignment) putting a corner label clear of lines and areas."""
+    if gap <= 1e-9:
+        return ((8, 4), 'left') if radius >= r_max - 1e-9 else ((4, -14), 'left')
+    if gap >= params.a_max - 1e-9:
+        return (-10, 7), 'left'
+    return (-6, -4), 'right'  # on the line (16): left of it is inside the area
+
+
+def plot_figures(params: RigidJawParams, folder: Path) -> list[Path]:
+    """
+    Write both figures into ``folder`` (created if needed).
+
+    :param params: the design
+    :param folder: output directory
+    :return: the written PNG paths, Fig. 5 then Fig. 6
+    :raises ValueError: when ``folder`` cannot be created or written
+    """
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f'cannot create the plot folder {folder}: '
+                         f'{exc.strerror or exc}') from None
+    return [plot_configuration_space(params, folder / FIG5_FILE),
+            plot_adaptivity_area(params, folder / FIG6_FILE)]
