@@ -1,0 +1,205 @@
+"""
+From the contacts on the part to its locating state (pure: no rclpy, no pybullet).
+
+The part's contacts with the rigid jaw's surfaces (the guide, the wall and the basing stop S) are
+its supports (Section 2.2). Contacts that a physics engine or a sensor reports as near-duplicates
+(points a fraction of a millimetre apart with the same normal) are merged into one support, so
+the support matrix counts each physical support once. The contacts of the contact link (and of
+the rigid design's active link 7) are not supports: their forces add up to the clamping wrench
+that the supports' reactions must balance.
+"""
+
+from dataclasses import dataclass, field
+from typing import Iterable, Optional, Sequence
+
+from adaptive_gripper.hardware.interface import Contact
+from adaptive_gripper.theory.supports import analyze_supports, DEFAULT_RTOL
+import numpy as np
+from numpy.typing import NDArray
+
+#: Gripper surfaces that support the part (rigid jaw 1).
+SUPPORT_BODIES = ('guide', 'wall', 'stop')
+#: Gripper surfaces that clamp and drive the part.
+CLAMP_BODIES = ('contact_link', 'active_link')
+
+
+@dataclass(frozen=True)
+class ObserverConfig:
+    """
+    Tuning of the contact observer.
+
+    :param cluster_distance: contacts on one surface closer than this (m) merge into one support
+    :param cluster_angle: ... and only when their normals differ by less than this (rad)
+    :param rtol: rank tolerance of the support matrix (relative to its largest singular value)
+    :param min_force: contacts with a smaller normal force (N) than this are ignored, except
+        those that touch (see ``touch_distance``) which still count as supports without load
+    :param support_bodies: surface names that are supports
+    :param clamp_bodies: surface names whose forces make up the clamping wrench
+    """
+
+    cluster_distance: float = 0.003
+    cluster_angle: float = 0.35
+    rtol: float = DEFAULT_RTOL
+    min_force: float = 0.0
+    support_bodies: tuple[str, ...] = SUPPORT_BODIES
+    clamp_bodies: tuple[str, ...] = CLAMP_BODIES
+
+    def __post_init__(self) -> None:
+        """Validate: positive distances and angle, rtol in (0, 1), non-negative force."""
+        if not self.cluster_distance > 0:
+            raise ValueError(f'cluster_distance must be positive, got {self.cluster_distance}')
+        if not 0 < self.cluster_angle < np.pi:
+            raise ValueError(f'cluster_angle must be in (0, pi) rad, got {self.cluster_angle}')
+        if not 0 < self.rtol < 1:
+            raise ValueError(f'rtol must be in (0, 1), got {self.rtol}')
+        if not self.min_force >= 0:
+            raise ValueError(f'min_force must be >= 0 N, got {self.min_force}')
+
+
+@dataclass(frozen=True)
+class Observation:
+    """
+    What the contacts say about the part at one instant (all in the gripper frame, SI).
+
+    :param stamp: time of the contacts in s
+    :param rank: rank of the support matrix R_d
+    :param dof: 6 - rank
+    :param determinant: det R_d when there are exactly six supports, else 0.0
+    :param condition_number: sigma_1 / sigma_6 of R_d (inf below six independent supports)
+    :param free_motions: basis of the motions the supports allow, shape (dof, 6), rows
+        [vx, vy, vz, wx, wy, wz]
+    :param reactions: support reactions in N under the clamping wrench, shape (N,), or None
+        when nothing clamps the part
+    :param reactions_positive: every reaction positive (and the supports balance the wrench)
+    :param distance_to_stop: a, the gap between the part and the stop S in m (see
+        :meth:`ContactObserver.observe`), nan when unknown
+    :param contact_count: number of merged contacts on the part (supports and clamping)
+    :param support_bodies: the surface of each support, length N
+    :param support_points: support points in m, shape (N, 3)
+    :param support_directions: unit directions of the supports' action on the part, (N, 3)
+    :param clamp_wrench: the clamping wrench [Fx, Fy, Fz, Mx, My, Mz] (N, N m about S)
+    :param touching: the clamping surfaces that touch the part
+    :param on_stop: whether the part touches the stop S
+    """
+
+    stamp: float
+    rank: int
+    dof: int
+    determinant: float
+    condition_number: float
+    free_motions: NDArray[np.float64]
+    reactions: Optional[NDArray[np.float64]]
+    reactions_positive: bool
+    distance_to_stop: float
+    contact_count: int
+    support_bodies: tuple[str, ...]
+    support_points: NDArray[np.float64]
+    support_directions: NDArray[np.float64]
+    clamp_wrench: NDArray[np.float64]
+    touching: tuple[str, ...] = field(default=())
+    on_stop: bool = False
+
+    @property
+    def clamp_touching(self) -> bool:
+        """Whether a clamping surface (the contact link) touches the part."""
+        return bool(self.touching)
+
+    @property
+    def located(self) -> bool:
+        """Whether the supports leave no free motion (rank 6, eq. 8)."""
+        return self.rank == 6
+
+
+def merge_contacts(contacts: Iterable[Contact], distance: float = 0.003,
+                   angle: float = 0.35) -> list[Contact]:
+    """
+    Merge near-duplicate contacts: same surface, points within ``distance``, normals alike.
+
+    Greedy clustering in input order; a cluster's point is the force-weighted mean of its points
+    (the plain mean when all forces are zero), its normal the normalised force-weighted sum of
+    its unit normals, its force the sum of its forces.
+
+    :param contacts: contacts in the gripper frame
+    :param distance: merge radius in m
+    :param angle: largest angle between merged normals in rad
+    :return: the merged contacts, one per cluster
+    """
+    cos_limit = float(np.cos(angle))
+    clusters: list[list[Contact]] = []
+    for contact in contacts:
+        for cluster in clusters:
+            first = cluster[0]
+            if (first.body == contact.body
+                    and np.linalg.norm(first.position - contact.position) < distance
+                    and float(np.dot(first.normal, contact.normal)) > cos_limit):
+                cluster.append(contact)
+                break
+        else:
+            clusters.append([contact])
+    return [_merge(cluster) for cluster in clusters]
+
+
+def _merge(cluster: list[Contact]) -> Contact:
+    if len(cluster) == 1:
+        return cluster[0]
+    forces = np.array([c.normal_force for c in cluster])
+    weights = forces if forces.sum() > 0 else np.ones(len(cluster))
+    points = np.array([c.position for c in cluster])
+    normals = np.array([c.normal for c in cluster])
+    normal = (weights[:, None] * normals).sum(axis=0)
+    return Contact(cluster[0].body, (weights[:, None] * points).sum(axis=0) / weights.sum(),
+                   normal / np.linalg.norm(normal), float(forces.sum()))
+
+
+class ContactObserver:
+    """Turns the contacts of one instant into an :class:`Observation`."""
+
+    def __init__(self, config: 'ObserverConfig | None' = None) -> None:
+        """Create an observer with ``config`` (None: the defaults)."""
+        self.config = config or ObserverConfig()
+
+    def observe(self, stamp: float, contacts: Sequence[Contact],
+                distance_to_stop: 'float | None' = None,
+                external_wrench: 'NDArray[np.float64] | None' = None) -> Observation:
+        """
+        Analyse the supports of the part.
+
+        :param stamp: time of the contacts in s
+        :param contacts: the part's contacts in the gripper frame
+        :param distance_to_stop: the gap a in m when known otherwise (the simulation knows the
+            part's pose; a drive model can estimate it); None: estimated from the contacts as 0
+            on the stop, else the smallest x of the supports (an upper bound of the gap)
+        :param external_wrench: a known load on the part besides the contacts (its weight),
+            [Fx, Fy, Fz, Mx, My, Mz] in N, N m about S, added to the clamping wrench; None: 0
+        :return: the observation
+        """
+        config = self.config
+        merged = merge_contacts(
+            (c for c in contacts if c.normal_force >= config.min_force),
+            config.cluster_distance, config.cluster_angle)
+        supports = [c for c in merged if c.body in config.support_bodies]
+        clamps = [c for c in merged if c.body in config.clamp_bodies]
+        wrench = np.zeros(6)
+        for contact in clamps:
+            force = contact.normal_force * contact.normal
+            wrench += np.concatenate([force, np.cross(contact.position, force)])
+        if external_wrench is not None:
+            wrench = wrench + np.asarray(external_wrench, dtype=float)
+        points = np.array([c.position for c in supports]).reshape(-1, 3)
+        directions = np.array([c.normal for c in supports]).reshape(-1, 3)
+        loaded = bool(clamps) and float(np.linalg.norm(wrench)) > 0.0
+        analysis = analyze_supports(points, directions, wrench if loaded else None, config.rtol)
+        on_stop = any(c.body == 'stop' for c in supports)
+        if distance_to_stop is None:
+            distance_to_stop = (0.0 if on_stop else
+                                float(points[:, 0].min()) if len(points) else float('nan'))
+        touching = tuple(sorted({c.body for c in clamps}))
+        return Observation(
+            stamp=float(stamp), rank=analysis.rank, dof=analysis.dof,
+            determinant=analysis.determinant, condition_number=analysis.condition_number,
+            free_motions=analysis.free_motions, reactions=analysis.reactions,
+            reactions_positive=analysis.reactions_positive,
+            distance_to_stop=float(distance_to_stop), contact_count=len(merged),
+            support_bodies=tuple(c.body for c in supports), support_points=points,
+            support_directions=directions, clamp_wrench=wrench, touching=touching,
+            on_stop=on_stop)
