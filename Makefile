@@ -66,7 +66,7 @@ bench: setup
 constraints: $(PY)
 	$(PIP) install -q -r requirements-dev.txt
 	(echo '# Exact versions for make setup (pip freeze of a working .venv). Regenerate: make constraints'; \
-	 $(PIP) freeze --exclude-editable | grep -viE '^adaptive[-_]gripper') > constraints.txt
+	 $(PIP) freeze --all --exclude-editable | grep -viE '^adaptive[-_]gripper') > constraints.txt
 
 clean:
 	rm -rf $(VENV) build install log .pytest_cache
