@@ -1,0 +1,182 @@
+"""The ``analyze`` and ``supports`` commands: the contract's JSON keys, plots and bad input."""
+
+import json
+import os
+from pathlib import Path
+import subprocess
+import sys
+
+from adaptive_gripper.cli.main import main
+from adaptive_gripper.theory.rigid_jaw import load_params
+import pytest
+import yaml
+
+TOP = Path(__file__).resolve().parents[1]
+CONFIG = TOP / 'config'
+COMMAND = Path(sys.executable).parent / 'adaptive-gripper'
+ANALYZE_KEYS = {'alpha_min_deg', 'alpha_max_deg', 'a_line_intercept', 'a_line_slope', 'R_min',
+                'R_max', 'K_int_R', 'K_ex_a', 'K_int_l', 'K_ext_psi', 'adaptivity_area'}
+SUPPORTS_KEYS = {'rank', 'dof', 'determinant', 'condition_number', 'free_motions'}
+
+
+def run_json(capsys: pytest.CaptureFixture, argv: list) -> dict:
+    """Run the command line in-process and return its JSON output."""
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert captured.err == ''
+    return json.loads(captured.out)
+
+
+def run_bad(capsys: pytest.CaptureFixture, argv: list) -> str:
+    """Run the command line expecting bad input: status 2, one stderr line, no stdout."""
+    with pytest.raises(SystemExit) as exited:
+        status = main(argv)
+        raise SystemExit(status)
+    assert exited.value.code == 2
+    captured = capsys.readouterr()
+    assert captured.out == ''
+    lines = captured.err.splitlines()
+    assert len(lines) == 1, captured.err
+    assert 'Traceback' not in captured.err
+    return lines[0]
+
+
+def test_analyze_json_paper_example(capsys: pytest.CaptureFixture) -> None:
+    data = run_json(capsys, ['analyze', '--json'])
+    assert ANALYZE_KEYS <= set(data)
+    assert data['alpha_min_deg'] == pytest.approx(14.574, abs=5e-4)
+    assert data['alpha_max_deg'] == pytest.approx(75.426, abs=5e-4)
+    assert data['a_line_intercept'] == pytest.approx(0.16823, abs=5e-6)
+    assert data['a_line_slope'] == pytest.approx(-8.8202, abs=5e-5)
+    assert data['R_min'] == pytest.approx(0.0040, abs=1e-9)
+    assert data['R_max'] == pytest.approx(0.01907, abs=5e-6)
+    assert round(data['K_int_R'], 2) == 1.51
+    assert data['K_ex_a'] == pytest.approx(8.0)
+    assert data['K_int_l'] == pytest.approx(0.125)
+    assert data['K_ext_psi'] == pytest.approx(2 * (0.02 - 0.2 * 0.04) / (0.02 + 0.2 * 0.02 ** 2
+                                                                         / 0.04))
+    areas = data['adaptivity_area']
+    assert [area['l'] for area in areas] == [0.035, 0.04]
+    assert [len(area['polygon']) for area in areas] == [3, 4]
+    assert areas[1]['polygon'][2] == pytest.approx([0.0100027, 0.08], abs=1e-6)
+
+
+def test_analyze_report_beside_the_paper(capsys: pytest.CaptureFixture) -> None:
+    assert main(['analyze']) == 0
+    out = capsys.readouterr().out
+    assert 'paper' in out and '168.27' in out and '19.1' in out
+    assert 'triangle (10.48, 0.00), (19.07, 0.00), (10.48, 75.82)' in out
+    assert 'quadrangle (4.00, 0.00), (19.07, 0.00), (10.00, 80.00), (4.00, 80.00)' in out
+
+
+def test_analyze_own_design(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    design = load_params().as_dict()
+    design.update(H=0.045, b1=0.03, k_f=1.5)
+    path = tmp_path / 'design.yaml'
+    path.write_text(yaml.safe_dump(design))
+    data = run_json(capsys, ['analyze', '--params', str(path), '--json'])
+    assert data['alpha_min_deg'] == pytest.approx(16.699, abs=1e-3)  # atan(1.5 * 0.2)
+    assert data['R_max'] > 0.01907  # a higher hinge clamps larger cylinders
+    assert main(['analyze', '--params', str(path)]) == 0
+    assert '168.27' not in capsys.readouterr().out  # no paper column for another design
+
+
+def test_analyze_plot_writes_both_figures(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    folder = tmp_path / 'figures'
+    data = run_json(capsys, ['analyze', '--json', '--plot', str(folder)])
+    names = sorted(Path(path).name for path in data['plots'])
+    assert names == ['fig5_configuration_space.png', 'fig6_adaptivity_area.png']
+    for name in names:
+        content = (folder / name).read_bytes()
+        assert content[:8] == b'\x89PNG\r\n\x1a\n' and len(content) > 20000
+
+
+@pytest.mark.parametrize('changes, message', [
+    ({'H': None}, 'missing parameter(s) H'),
+    ({'b': 'twenty'}, 'parameter b must be a number'),
+    ({'f1': 2.0}, 'friction factor f1 must lie in [0, 1]'),
+    ({'R_nom': -0.01}, 'parameter R_nom must be a positive length'),
+    ({'e': float('nan')}, 'parameter e must be finite'),
+])
+def test_analyze_bad_params(tmp_path: Path, capsys: pytest.CaptureFixture, changes: dict,
+                            message: str) -> None:
+    design = load_params().as_dict()
+    for key, value in changes.items():
+        if value is None:
+            design.pop(key)
+        else:
+            design[key] = value
+    path = tmp_path / 'bad.yaml'
+    path.write_text(yaml.safe_dump(design))
+    line = run_bad(capsys, ['analyze', '--params', str(path), '--json'])
+    assert line.startswith('adaptive-gripper analyze: error:') and message in line
+
+
+def test_analyze_missing_file(capsys: pytest.CaptureFixture) -> None:
+    assert 'cannot read' in run_bad(capsys, ['analyze', '--params', '/nonexistent/design.yaml'])
+
+
+def test_supports_located_example(capsys: pytest.CaptureFixture) -> None:
+    data = run_json(capsys, ['supports', str(CONFIG / 'supports_321_located.yaml'), '--json'])
+    assert SUPPORTS_KEYS | {'reactions', 'reactions_positive', 'equilibrium'} <= set(data)
+    assert data['rank'] == 6 and data['dof'] == 0 and data['free_motions'] == []
+    assert data['determinant'] == pytest.approx(-2 * 0.02 * 0.03 ** 2)
+    assert data['reactions_positive'] is True and data['equilibrium'] is True
+    assert len(data['reactions']) == 6 and min(data['reactions']) > 0
+
+
+def test_supports_stage1_example(capsys: pytest.CaptureFixture) -> None:
+    data = run_json(capsys, ['supports', str(CONFIG / 'supports_321_stage1.yaml'), '--json'])
+    assert data['rank'] == 5 and data['dof'] == 1
+    assert data['free_motions'] == [[0.0, 1.0, 0.0, 0.0, 0.0, 0.0]]
+    assert data['determinant'] == 0.0 and data['condition_number'] is None  # inf: strict JSON
+    assert data['equilibrium'] is False and data['reactions_positive'] is False
+
+
+def test_supports_json_file_without_wrench(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    path = tmp_path / 'parallel.json'
+    supports = [{'point': [0.01 * i, 0.02 * (i % 2), 0.0], 'direction': [0, 0, 2]}
+                for i in range(4)]
+    path.write_text(json.dumps({'supports': supports}))
+    data = run_json(capsys, ['supports', str(path), '--json'])
+    assert data['rank'] == 3 and data['dof'] == 3 and len(data['free_motions']) == 3
+    assert 'reactions' not in data
+    assert main(['supports', str(path)]) == 0
+    assert 'rank 3, dof 3' in capsys.readouterr().out
+
+
+@pytest.mark.parametrize('content, message', [
+    ('supports:\n  - {point: [0, 0, 0], direction: [0, 0, 0]}\n', 'directions[0] is zero'),
+    ('supports:\n  - {point: [0, 0], direction: [0, 0, 1]}\n', 'supports[0].point must be'),
+    ('supports:\n  - {point: [0, 0, .nan], direction: [0, 0, 1]}\n',
+     'supports[0].point[2] must be a finite number'),
+    ('supports:\n  - {point: [0, 0, 0]}\n', 'supports[0]: missing key "direction"'),
+    ('supports:\n  - {point: [0, 0, 0], direction: [0, 0, 1]}\nwrench: [1, 2]\n',
+     'wrench must be a list of 6 numbers'),
+    ('support: []\n', 'unknown key(s) support'),
+    ('supports: {point: [0, 0, 0]}\n', 'supports must be a list'),
+    ('supports: [\n', 'not valid'),
+])
+def test_supports_bad_input(tmp_path: Path, capsys: pytest.CaptureFixture, content: str,
+                            message: str) -> None:
+    path = tmp_path / 'bad.yaml'
+    path.write_text(content)
+    line = run_bad(capsys, ['supports', str(path), '--json'])
+    assert line.startswith('adaptive-gripper supports: error:') and message in line
+
+
+def test_supports_bad_rtol(capsys: pytest.CaptureFixture) -> None:
+    line = run_bad(capsys, ['supports', str(CONFIG / 'supports_321_stage1.yaml'), '--rtol', '0'])
+    assert '--rtol' in line
+
+
+def test_installed_command(tmp_path: Path) -> None:
+    env = dict(os.environ, PYTHONPATH=str(TOP))
+    good = subprocess.run([str(COMMAND), 'analyze', '--json'], capture_output=True, text=True,
+                          env=env, timeout=120)
+    assert good.returncode == 0, good.stderr
+    assert ANALYZE_KEYS <= set(json.loads(good.stdout))
+    bad = subprocess.run([str(COMMAND), 'supports', str(tmp_path / 'absent.yaml')],
+                         capture_output=True, text=True, env=env, timeout=120)
+    assert bad.returncode == 2 and bad.stdout == ''
+    assert len(bad.stderr.splitlines()) == 1 and 'cannot read' in bad.stderr
