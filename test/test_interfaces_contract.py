@@ -1,4 +1,4 @@
-"""Every message, service and action of the contract imports with its listed fields and constants."""
+"""Every message, service and action of the contract, with its fields and constants."""
 
 from adaptive_gripper_interfaces.action import Grasp
 from adaptive_gripper_interfaces.msg import (ContactArray, LocatingState, MotorState, Part,
