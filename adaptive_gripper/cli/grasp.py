@@ -1,0 +1,122 @@
+"""
+``adaptive-gripper grasp``: one grasp through the ROS action, with a live one-line progress.
+
+The exit status is 0 only when the part is located (and clamped); 1 when the grasp fails, with
+the driver's error code and message; 2 for bad input; 130 after Ctrl-C (the goal is canceled).
+"""
+
+import argparse
+import math
+import sys
+from typing import Any, TextIO
+
+from adaptive_gripper.cli.common import CliError
+from adaptive_gripper.parts import PRESETS
+from adaptive_gripper.ros.client import (client_session, ERROR_NAMES, GripperClient, make_goal,
+                                         preset_part, SCHEMES)
+
+HELP = 'grasp a part through the ROS action, with live progress'
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``grasp``."""
+    parser.add_argument('--part', required=True, choices=sorted(PRESETS),
+                        help="one of the paper's test parts")
+    parser.add_argument('--scheme', choices=tuple(SCHEMES), default='basic',
+                        help='basic (joint B free) or joint_b_fixed')
+    parser.add_argument('--offset', type=float, default=None, metavar='A',
+                        help='simulation: first place the part A m from the stop S')
+    parser.add_argument('--yaw', type=float, default=0.0, metavar='PSI',
+                        help='with --offset: the part yawed PSI rad about Z')
+    parser.add_argument('--radius', type=float, default=0.0, metavar='R',
+                        help='cylinder preset: another radius, m')
+    parser.add_argument('--max-current', type=float, default=0.0, metavar='AMPS',
+                        help='motor current limit, A (0: the driver default)')
+    parser.add_argument('--timeout', type=float, default=0.0, metavar='S',
+                        help='grasp timeout, s of driver time (0: the driver default)')
+    parser.add_argument('--namespace', default='/gripper', help='the driver namespace')
+    parser.add_argument('--wait', type=float, default=10.0, metavar='S',
+                        help='how long to wait for the driver to appear, s')
+
+
+def progress_line(feedback: Any) -> str:
+    """Return the one-line progress of a Grasp feedback: stage, rank, a, current, time."""
+    state = feedback.state
+    return (f'{state.stage_name or "-":<9} rank {state.rank}  '
+            f'a {state.distance_to_stop * 1e3:6.1f} mm  current {feedback.motor.current:5.2f} A  '
+            f't {feedback.elapsed:6.2f} s')
+
+
+class Progress:
+    """Prints progress in place on a terminal; elsewhere one line per stage change."""
+
+    def __init__(self, stream: TextIO) -> None:
+        """Write to ``stream``."""
+        self.stream = stream
+        self.live = stream.isatty()
+        self.last_stage = None
+
+    def update(self, feedback: Any) -> None:
+        """Show one feedback message."""
+        line = progress_line(feedback)
+        if self.live:
+            self.stream.write('\r' + line + '\033[K')
+            self.stream.flush()
+        elif feedback.state.stage != self.last_stage:
+            self.stream.write(line + '\n')
+        self.last_stage = feedback.state.stage
+
+    def end(self) -> None:
+        """Finish the progress line."""
+        if self.live:
+            self.stream.write('\n')
+
+
+def check_arguments(args: argparse.Namespace) -> None:
+    """Refuse bad numbers before anything is sent (ValueError naming the option)."""
+    for name in ('radius', 'max_current', 'timeout', 'wait', 'yaw'):
+        value = getattr(args, name)
+        if not math.isfinite(value) or (name != 'yaw' and value < 0.0):
+            raise CliError(f'--{name.replace("_", "-")} must be finite and >= 0, got {value}')
+    if args.offset is not None and not (math.isfinite(args.offset) and args.offset >= 0.0):
+        raise CliError(f'--offset must be finite and >= 0 m, got {args.offset}')
+    if args.radius and PRESETS[args.part].shape != 'cylinder':
+        raise CliError(f'--radius applies to the cylinder preset C, not {args.part}')
+
+
+def grasp(client: GripperClient, args: argparse.Namespace) -> int:
+    """Spawn (if asked), grasp with live progress and print the result; return the exit status."""
+    if not client.wait_for_driver(args.wait):
+        raise CliError(f'no gripper_driver under {args.namespace} within {args.wait:g} s: '
+                       'start one with `adaptive-gripper bringup`')
+    part = preset_part(args.part)
+    part.radius = args.radius
+    if args.offset is not None:
+        spawned = client.spawn(part, args.offset, args.yaw)
+        if not spawned.success:
+            raise CliError(f'cannot place the part: {spawned.message}')
+    goal = make_goal(part, args.scheme, args.max_current, args.timeout)
+    progress = Progress(sys.stdout)
+    handle = client.send_grasp(goal, progress.update)
+    try:
+        result = client.grasp_result(handle, timeout=float('inf'))
+    except KeyboardInterrupt:
+        progress.end()
+        client.cancel(handle)
+        result = client.grasp_result(handle, timeout=10.0)
+        print(f'canceled: {result.message}')
+        return 130
+    progress.end()
+    if result.success:
+        print(f'located {args.part} ({args.scheme}): location time {result.location_time:.3f} s, '
+              f'total {result.total_time:.3f} s, final stage {result.final_state.stage_name}')
+        return 0
+    print(f'failed: {ERROR_NAMES.get(result.error_code, result.error_code)}: {result.message}')
+    return 1
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``grasp``."""
+    check_arguments(args)
+    with client_session('adaptive_gripper_grasp', args.namespace) as client:
+        return grasp(client, args)

@@ -1,0 +1,56 @@
+"""``adaptive-gripper monitor``: each locating stage change with its time, rank, free motions."""
+
+import argparse
+import math
+import time
+
+from adaptive_gripper.ros.client import client_session
+from adaptive_gripper.ros.conversions import seconds, twist_values
+from adaptive_gripper_interfaces.msg import LocatingState
+
+
+HELP = 'print each locating stage change published on ROS'
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``monitor``."""
+    parser.add_argument('--namespace', default='/gripper', help='the driver namespace')
+    parser.add_argument('--duration', type=float, default=math.inf, metavar='S',
+                        help='stop after S s of wall time (default: until Ctrl-C)')
+    parser.add_argument('--changes', type=int, default=0, metavar='N',
+                        help='stop after N stage changes (default 0: never)')
+
+
+def describe(state: LocatingState) -> str:
+    """Return the line printed for a stage change."""
+    motions = ' '.join('[' + ', '.join(f'{value:+.3f}' for value in twist_values(motion)) + ']'
+                       for motion in state.free_motions)
+    return (f'{seconds(state.header.stamp):10.3f} s  {state.stage_name:<9} rank {state.rank} '
+            f'dof {state.dof}  a {state.distance_to_stop * 1e3:6.1f} mm  '
+            f'contacts {state.contact_count}  free motions: {motions or "none"}')
+
+
+def run(args: argparse.Namespace) -> int:
+    """Print stage changes until the duration or change count is reached, or Ctrl-C."""
+    if not (args.duration > 0.0) or args.changes < 0:
+        raise ValueError('--duration must be > 0 and --changes >= 0')
+    with client_session('adaptive_gripper_monitor', args.namespace) as client:
+        last: list = [None]
+        changes = [0]
+
+        def on_state(state: LocatingState) -> None:
+            if state.stage != last[0]:
+                print(describe(state), flush=True)
+                last[0] = state.stage
+                changes[0] += 1
+
+        topic = f'{args.namespace.rstrip("/")}/locating_state'
+        client.node.create_subscription(LocatingState, topic, on_state, 100)
+        print(f'watching {topic} (Ctrl-C to stop)', flush=True)
+        deadline = time.monotonic() + args.duration
+        try:
+            client.spin_until(lambda: bool(args.changes) and changes[0] >= args.changes,
+                              max(0.0, deadline - time.monotonic()))
+        except KeyboardInterrupt:
+            pass
+    return 0

@@ -1,0 +1,144 @@
+"""
+The ``locating_estimator`` node: ``contacts`` in, ``locating_state`` out, one for each sample.
+
+The work is the pure :class:`adaptive_gripper.locating.locator.ContactLocator`: the part's
+contacts with the rigid jaw's surfaces are its supports, clustered; the contact link's contacts
+make the clamping wrench; the theory library gives rank, free motions and reactions; the stage
+machine (with hysteresis) gives the stage. The driver marks the grasp's phases through the
+Trigger services ``locating/start`` (answered before the grasp moves, so that no sample of the
+new grasp meets the old stages), ``locating/fail``, ``locating/release`` and ``locating/idle``.
+"""
+
+import threading
+from typing import Any
+
+from adaptive_gripper.locating.locator import ContactLocator
+from adaptive_gripper.locating.observer import ObserverConfig
+from adaptive_gripper.locating.stages import StageConfig
+from adaptive_gripper.ros import conversions
+from adaptive_gripper.ros.parameters import declare_all, ParameterSpec, values
+from adaptive_gripper_interfaces.msg import ContactArray, LocatingState
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from std_srvs.srv import Trigger
+
+
+NAMESPACE = '/gripper'
+
+OBSERVER_PARAMETERS = {'cluster_distance': 'cluster_distance', 'cluster_angle': 'cluster_angle',
+                       'rank_tolerance': 'rtol', 'min_force': 'min_force'}
+STAGE_PARAMETERS = ('confirm_time', 'drop_time', 'moving_speed', 'speed_window')
+
+PARAMETERS = [
+    ParameterSpec('cluster_distance', 0.003, 'contacts on one surface closer than this are one '
+                  'support, m', minimum=1e-6, maximum=0.1),
+    ParameterSpec('cluster_angle', 0.35, '... when their normals differ by less than this, rad',
+                  minimum=1e-3, maximum=3.1),
+    ParameterSpec('rank_tolerance', 1e-3, 'rank of the support matrix: singular values below '
+                  'this times the largest count as 0', minimum=1e-12, maximum=0.5),
+    ParameterSpec('min_force', 0.0, 'contacts lighter than this are ignored, N', minimum=0.0,
+                  maximum=1000.0),
+    ParameterSpec('confirm_time', 0.02, "a stage's condition must hold this long before it is "
+                  'entered, s', minimum=0.0, maximum=10.0),
+    ParameterSpec('drop_time', 0.1, 'full rank must be lost this long before LOCATED falls '
+                  'back, s', minimum=0.0, maximum=10.0),
+    ParameterSpec('moving_speed', 0.003, 'the part moves toward the stop above this speed, m/s',
+                  minimum=0.0, maximum=10.0),
+    ParameterSpec('speed_window', 0.04, 'that speed is measured over this window, s',
+                  minimum=1e-3, maximum=10.0),
+]
+
+
+def observer_config(settings: dict) -> ObserverConfig:
+    """Return the observer configuration of the node's parameter values."""
+    return ObserverConfig(**{field: settings[name]
+                             for name, field in OBSERVER_PARAMETERS.items()})
+
+
+def stage_config(settings: dict) -> StageConfig:
+    """Return the stage machine configuration of the node's parameter values."""
+    return StageConfig(**{name: settings[name] for name in STAGE_PARAMETERS})
+
+
+def _check_configs(settings: dict) -> 'str | None':
+    try:
+        observer_config(settings)
+        stage_config(settings)
+    except ValueError as error:
+        return str(error)
+    return None
+
+
+class LocatingEstimator(Node):
+    """Publishes ``locating_state`` for every ``contacts`` message (source 'contacts')."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        """Declare parameters, create the locator, the subscription and the phase services."""
+        kwargs.setdefault('namespace', NAMESPACE)
+        super().__init__('locating_estimator', **kwargs)
+        declare_all(self, PARAMETERS, _check_configs)
+        self._lock = threading.Lock()
+        self._locator = self._new_locator()
+        self._phases: list[str] = []
+        self.add_post_set_parameters_callback(self._on_parameters_set)
+        self.state_pub = self.create_publisher(LocatingState, 'locating_state', 50)
+        self.create_subscription(ContactArray, 'contacts', self._on_contacts, 50)
+        for phase in ('start', 'fail', 'release', 'idle'):
+            self.create_service(Trigger, f'locating/{phase}', self._phase_callback(phase))
+
+    def _new_locator(self) -> ContactLocator:
+        settings = values(self, PARAMETERS)
+        return ContactLocator(observer_config(settings), stage_config(settings))
+
+    def _on_parameters_set(self, parameters: list) -> None:
+        with self._lock:
+            # The observer follows at once; the stage thresholds apply from the next start.
+            self._locator.observer.config = observer_config(values(self, PARAMETERS))
+
+    def _phase_callback(self, phase: str) -> Any:
+        def callback(request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+            with self._lock:
+                # Applied at the next contacts sample, with that sample's stamp.
+                self._phases.append(phase)
+            response.success, response.message = True, f'locating phase: {phase}'
+            return response
+        return callback
+
+    def _on_contacts(self, message: ContactArray) -> None:
+        stamp = conversions.seconds(message.header.stamp)
+        contacts = conversions.contacts_from_msg(message)
+        with self._lock:
+            phases, self._phases = self._phases, []
+            for phase in phases:
+                self._apply(phase, stamp)
+            snapshot = self._locator.update(stamp, contacts)
+        self.state_pub.publish(conversions.locating_to_msg(snapshot, message.header))
+
+    def _apply(self, phase: str, stamp: float) -> None:
+        if phase == 'start':
+            self._locator = self._new_locator()
+            self._locator.start(stamp)
+        elif phase == 'fail':
+            self._locator.machine.fail(stamp, 'the grasp ended without locating the part')
+        elif phase == 'release':
+            self._locator.machine.release(stamp)
+        else:
+            self._locator.machine.reset()
+
+
+def main(args: 'list[str] | None' = None) -> None:
+    """Run the estimator alone (``ros2 run adaptive_gripper locating_estimator``)."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = LocatingEstimator()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()

@@ -1,0 +1,205 @@
+"""
+Blocking client helpers for scripts, the command line and tests (never for node callbacks).
+
+:class:`GripperClient` talks to a running ``gripper_driver`` through its public names only (the
+contract): the ``grasp`` action, the ``locate``, ``stop``, ``release``, ``reset`` and
+``sim/spawn_part`` services. Every wait is a bounded loop of ``spin_once`` on the caller's own
+executor, in the caller's thread; the action client is :class:`SafeActionClient`, so replies cannot
+be lost even if someone else spins the same executor from another thread.
+"""
+
+import contextlib
+import time
+from typing import Any, Callable, Iterator
+
+from adaptive_gripper.ros.action_client import SafeActionClient
+from adaptive_gripper_interfaces.action import Grasp
+from adaptive_gripper_interfaces.msg import Part
+from adaptive_gripper_interfaces.srv import Locate, SpawnPart
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import Executor, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+from rclpy.task import Future
+from std_srvs.srv import Trigger
+
+
+SCHEMES = {'basic': Grasp.Goal.SCHEME_BASIC, 'joint_b_fixed': Grasp.Goal.SCHEME_JOINT_B_FIXED}
+SCHEME_NAMES = {value: name for name, value in SCHEMES.items()}
+
+# Grasp result error codes by value, for messages: {1: 'ERROR_INVALID_GOAL', ...}
+ERROR_NAMES = {getattr(Grasp.Result, name): name for name in dir(Grasp.Result)
+               if name.startswith('ERROR_')}
+
+
+def make_goal(part: Part, scheme: str = 'basic', max_current: float = 0.0,
+              timeout: float = 0.0) -> Grasp.Goal:
+    """
+    Build a Grasp goal.
+
+    :param part: the part message (a preset or a custom part)
+    :param scheme: 'basic' or 'joint_b_fixed'
+    :param max_current: current limit in A (0: the driver's default)
+    :param timeout: grasp timeout in s (0: the driver's default)
+    :return: the goal message
+    :raises ValueError: unknown scheme
+    """
+    if scheme not in SCHEMES:
+        raise ValueError(f"unknown scheme '{scheme}': use one of {', '.join(SCHEMES)}")
+    return Grasp.Goal(part=part, scheme=SCHEMES[scheme], max_current=float(max_current),
+                      timeout=float(timeout))
+
+
+def preset_part(name: str) -> Part:
+    """Return the Part message naming one of the paper's presets ('T1', 'T2', 'C', 'P')."""
+    return Part(preset=name)
+
+
+class GripperClient:
+    """
+    Synchronous access to one gripper driver, for scripts and tests.
+
+    :param node: the caller's node (the clients are created on it)
+    :param executor: the executor that spins ``node``, spun here in the caller's thread
+    :param namespace: the driver's namespace, '/gripper' by default
+    """
+
+    def __init__(self, node: Node, executor: Executor, namespace: str = '/gripper') -> None:
+        """Create the action and service clients under ``namespace``."""
+        prefix = namespace.rstrip('/')
+        self.node = node
+        self.executor = executor
+        self.grasp_client = SafeActionClient(node, Grasp, f'{prefix}/grasp')
+        self.locate_client = node.create_client(Locate, f'{prefix}/locate')
+        self.stop_client = node.create_client(Trigger, f'{prefix}/stop')
+        self.release_client = node.create_client(Trigger, f'{prefix}/release')
+        self.reset_client = node.create_client(Trigger, f'{prefix}/reset')
+        self.spawn_client = node.create_client(SpawnPart, f'{prefix}/sim/spawn_part')
+
+    def spin_until(self, done: Callable[[], bool], timeout: float) -> bool:
+        """
+        Spin in bounded steps until ``done()`` is true or ``timeout`` s (wall) have passed.
+
+        :return: whether ``done()`` became true
+        """
+        deadline = time.monotonic() + timeout
+        while not done():
+            remaining = deadline - time.monotonic()
+            if remaining <= 0.0:
+                return False
+            self.executor.spin_once(timeout_sec=min(0.05, remaining))
+        return True
+
+    def wait_for_driver(self, timeout: float = 10.0) -> bool:
+        """Wait until the grasp action server and the services are discovered."""
+        clients = (self.locate_client, self.stop_client, self.release_client, self.reset_client)
+        return self.spin_until(
+            lambda: self.grasp_client.server_is_ready()
+            and all(client.service_is_ready() for client in clients), timeout)
+
+    def wait_future(self, future: Future, timeout: float, what: str) -> Any:
+        """
+        Spin until ``future`` completes; return its result.
+
+        :raises TimeoutError: not complete within ``timeout`` s, naming ``what``
+        """
+        if not self.spin_until(future.done, timeout):
+            raise TimeoutError(f'no reply to {what} within {timeout:g} s')
+        return future.result()
+
+    def call(self, client: Any, request: Any, timeout: float = 10.0) -> Any:
+        """Call a service and wait for its response (TimeoutError past ``timeout`` s)."""
+        if not self.spin_until(client.service_is_ready, timeout):
+            raise TimeoutError(f'service {client.srv_name} not available within {timeout:g} s')
+        return self.wait_future(client.call_async(request), timeout, client.srv_name)
+
+    def trigger(self, name: str, timeout: float = 10.0) -> Trigger.Response:
+        """Call one of the Trigger services: 'stop', 'release' or 'reset'."""
+        clients = {'stop': self.stop_client, 'release': self.release_client,
+                   'reset': self.reset_client}
+        return self.call(clients[name], Trigger.Request(), timeout)
+
+    def spawn(self, part: Part, offset: float, yaw: float = 0.0,
+              timeout: float = 10.0) -> SpawnPart.Response:
+        """Place a part in the simulation at ``offset`` m from the stop S, yawed ``yaw`` rad."""
+        request = SpawnPart.Request(part=part, offset=float(offset), yaw=float(yaw))
+        return self.call(self.spawn_client, request, timeout)
+
+    def send_grasp(self, goal: Grasp.Goal, feedback: 'Callable[[Any], None] | None' = None,
+                   timeout: float = 10.0) -> Any:
+        """
+        Send a grasp goal and wait for the server's answer.
+
+        :param feedback: called with each ``Grasp.Feedback``
+        :return: the accepted ClientGoalHandle
+        :raises TimeoutError: no server or no answer in time
+        :raises RuntimeError: the goal was rejected
+        """
+        if not self.spin_until(self.grasp_client.server_is_ready, timeout):
+            raise TimeoutError(f'grasp action server not available within {timeout:g} s')
+
+        def on_feedback(message: Any) -> None:
+            if feedback is not None:
+                feedback(message.feedback)
+
+        handle = self.wait_future(self.grasp_client.send_goal_async(goal, on_feedback), timeout,
+                                  'the grasp goal')
+        if not handle.accepted:
+            raise RuntimeError('the grasp goal was rejected by the driver')
+        return handle
+
+    def grasp_result(self, handle: Any, timeout: float) -> Grasp.Result:
+        """Wait for an accepted goal's result (TimeoutError past ``timeout`` s)."""
+        return self.wait_future(handle.get_result_async(), timeout, 'the grasp result').result
+
+    def grasp(self, goal: Grasp.Goal, feedback: 'Callable[[Any], None] | None' = None,
+              timeout: float = 120.0) -> Grasp.Result:
+        """Run one grasp through the action and return its result."""
+        return self.grasp_result(self.send_grasp(goal, feedback), timeout)
+
+    def cancel(self, handle: Any, timeout: float = 10.0) -> Any:
+        """Request the cancellation of a goal and wait for the server's answer."""
+        return self.wait_future(handle.cancel_goal_async(), timeout, 'the cancel request')
+
+    def locate(self, goal: Grasp.Goal, timeout: float = 120.0) -> Locate.Response:
+        """Run one grasp through the ``locate`` service; the response mirrors Grasp.Result."""
+        request = Locate.Request(part=goal.part, scheme=goal.scheme,
+                                 max_current=goal.max_current, timeout=goal.timeout)
+        return self.call(self.locate_client, request, timeout)
+
+    def destroy(self) -> None:
+        """Destroy the clients (the node stays the caller's)."""
+        self.grasp_client.destroy()
+        for client in (self.locate_client, self.stop_client, self.release_client,
+                       self.reset_client, self.spawn_client):
+            self.node.destroy_client(client)
+
+
+@contextlib.contextmanager
+def client_session(name: str, namespace: str = '/gripper',
+                   domain_id: 'int | None' = None) -> Iterator[GripperClient]:
+    """
+    Open a private ROS context with one node and a :class:`GripperClient`; close it after.
+
+    rclpy's signal handlers are not installed, so Ctrl-C raises KeyboardInterrupt in the caller
+    (which can then cancel its goal) instead of shutting the context down under it.
+
+    :param name: node name of the client
+    :param namespace: the driver's namespace
+    :param domain_id: ROS domain to join (None: ROS_DOMAIN_ID of the environment)
+    """
+    context = Context()
+    rclpy.init(args=[], context=context, domain_id=domain_id,
+               signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node(name, context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    client = GripperClient(node, executor, namespace)
+    try:
+        yield client
+    finally:
+        client.destroy()
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)

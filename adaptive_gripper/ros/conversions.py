@@ -1,0 +1,146 @@
+"""
+Conversions between the pure core's records and adaptive_gripper_interfaces messages.
+
+Frames: contacts, supports and free motions are in the gripper frame (see
+:mod:`adaptive_gripper.hardware.interface`); units SI. No rclpy here: messages are plain Python
+classes, so these functions are unit-tested without a ROS context.
+"""
+
+from typing import Any, Sequence
+
+from adaptive_gripper.hardware.interface import Contact, HardwareState, MotorReading
+from adaptive_gripper.parts import make_part, PartSpec
+from adaptive_gripper_interfaces.msg import ContactArray, LocatingState, MotorState, Part
+from adaptive_gripper_interfaces.msg import SupportContact
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Point, Twist, Vector3
+import numpy as np
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Header
+
+
+SHAPES = {'cylinder': Part.SHAPE_CYLINDER, 'prism': Part.SHAPE_PRISM}
+SHAPE_NAMES = {value: name for name, value in SHAPES.items()}
+
+
+def stamp(seconds: float) -> Time:
+    """Return the ROS time of ``seconds`` (s, >= 0)."""
+    nanoseconds = int(round(seconds * 1e9))
+    return Time(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
+
+
+def seconds(time: Time) -> float:
+    """Return a ROS time (or duration-like message with sec and nanosec) in s."""
+    return time.sec + time.nanosec * 1e-9
+
+
+def part_to_msg(part: PartSpec) -> Part:
+    """Return the Part message of a part spec (preset name kept, full geometry filled in)."""
+    section = [Point(x=float(x), y=float(y), z=0.0) for x, y in np.asarray(part.section)]
+    return Part(preset=part.preset, shape=SHAPES[part.shape], radius=float(part.radius),
+                length=float(part.length), section=section)
+
+
+def part_from_msg(message: Part) -> PartSpec:
+    """
+    Build and validate the part spec of a Part message (see :func:`parts.make_part`).
+
+    A preset with SHAPE_UNSET and zero sizes is the preset as the paper gives it; sizes given next
+    to a preset override it. Section vertices use x (u, across the part) and y (v, its height).
+
+    :raises ValueError: unknown preset or shape, non-finite or non-positive size, bad section
+    """
+    section = [[point.x, point.y] for point in message.section]
+    return make_part(message.preset, int(message.shape), float(message.radius),
+                     float(message.length), section or None)
+
+
+def same_part(first: 'PartSpec | None', second: 'PartSpec | None') -> bool:
+    """Return whether two part specs describe the same part (same preset, shape and sizes)."""
+    if first is None or second is None:
+        return first is second
+    return (first.preset == second.preset and first.shape == second.shape
+            and first.radius == second.radius and first.length == second.length
+            and np.array_equal(first.section, second.section))
+
+
+def contact_to_msg(contact: Contact) -> SupportContact:
+    """Return the SupportContact message of a contact record (gripper frame)."""
+    x, y, z = (float(value) for value in contact.position)
+    nx, ny, nz = (float(value) for value in contact.normal)
+    return SupportContact(body=contact.body, position=Point(x=x, y=y, z=z),
+                          normal=Vector3(x=nx, y=ny, z=nz),
+                          normal_force=float(contact.normal_force))
+
+
+def contact_from_msg(message: SupportContact) -> Contact:
+    """Return the contact record of a SupportContact message."""
+    position = message.position
+    normal = message.normal
+    return Contact(body=message.body,
+                   position=np.array([position.x, position.y, position.z]),
+                   normal=np.array([normal.x, normal.y, normal.z]),
+                   normal_force=float(message.normal_force))
+
+
+def contacts_to_msg(contacts: 'Sequence[Contact] | None', header: Header) -> ContactArray:
+    """Return the ContactArray of a sample (an empty list when the backend senses none)."""
+    return ContactArray(header=header,
+                        contacts=[contact_to_msg(contact) for contact in contacts or ()])
+
+
+def contacts_from_msg(message: ContactArray) -> tuple[Contact, ...]:
+    """Return the contact records of a ContactArray."""
+    return tuple(contact_from_msg(contact) for contact in message.contacts)
+
+
+def motor_to_msg(motor: MotorReading, header: Header, stalled: bool = False) -> MotorState:
+    """Return the MotorState message of a motor reading."""
+    return MotorState(header=header, voltage=float(motor.voltage), current=float(motor.current),
+                      velocity=float(motor.velocity), position=float(motor.position),
+                      current_limit=float(motor.current_limit), limiting=bool(motor.limiting),
+                      stalled=bool(stalled))
+
+
+def joint_state_to_msg(state: HardwareState, header: Header, prefix: str = '') -> JointState:
+    """Return the JointState of a hardware state; joint names get ``prefix`` in front."""
+    return JointState(header=header, name=[prefix + name for name in state.joint_names],
+                      position=[float(value) for value in state.joint_positions],
+                      velocity=[float(value) for value in state.joint_velocities])
+
+
+def twist(motion: Sequence[float]) -> Twist:
+    """Return the Twist of a free motion [vx, vy, vz, wx, wy, wz] (m/s, rad/s per unit)."""
+    vx, vy, vz, wx, wy, wz = (float(value) for value in motion)
+    return Twist(linear=Vector3(x=vx, y=vy, z=vz), angular=Vector3(x=wx, y=wy, z=wz))
+
+
+def twist_values(message: Twist) -> list[float]:
+    """Return [vx, vy, vz, wx, wy, wz] of a Twist."""
+    return [message.linear.x, message.linear.y, message.linear.z,
+            message.angular.x, message.angular.y, message.angular.z]
+
+
+def finite_or(value: Any, default: float) -> float:
+    """Return ``value`` as a float, or ``default`` when it is None."""
+    return default if value is None else float(value)
+
+
+def locating_to_msg(snapshot: Any, header: Header) -> LocatingState:
+    """
+    Return the LocatingState of a locating snapshot (see :mod:`adaptive_gripper.locating`).
+
+    :param snapshot: a :class:`~adaptive_gripper.locating.locator.LocatingSnapshot` (or any
+        record with its fields)
+    :param header: stamp of the contacts it was computed from, gripper frame
+    """
+    return LocatingState(
+        header=header, stage=int(snapshot.stage), stage_name=snapshot.stage_name,
+        rank=int(snapshot.rank), dof=int(snapshot.dof),
+        determinant=float(snapshot.determinant),
+        condition_number=float(snapshot.condition_number),
+        free_motions=[twist(row) for row in np.asarray(snapshot.free_motions).reshape(-1, 6)],
+        reactions=[float(value) for value in np.asarray(snapshot.reactions).ravel()],
+        reactions_positive=bool(snapshot.reactions_positive),
+        distance_to_stop=float(snapshot.distance_to_stop),
+        contact_count=int(snapshot.contact_count), source=snapshot.source)

@@ -1,0 +1,102 @@
+"""
+Validation of grasp goals (action and ``locate`` service alike), before anything moves.
+
+A goal that cannot run is not rejected bare: the driver accepts it and aborts it at once with the
+:class:`GoalRefused` code and message found here, so the client learns why.
+"""
+
+from dataclasses import dataclass
+import math
+from typing import Any
+
+from adaptive_gripper.parts import PartSpec
+from adaptive_gripper.ros.conversions import part_from_msg
+from adaptive_gripper_interfaces.action import Grasp
+
+
+SCHEME_NAMES = {Grasp.Goal.SCHEME_BASIC: 'basic', Grasp.Goal.SCHEME_JOINT_B_FIXED: 'joint_b_fixed'}
+
+
+class GoalRefused(Exception):
+    """A goal that cannot run: ``code`` is a Grasp.Result ERROR_* value, ``message`` says why."""
+
+    def __init__(self, code: int, message: str) -> None:
+        """Keep the error code and the message for the result."""
+        super().__init__(message)
+        self.code = code
+        self.message = message
+
+
+@dataclass(frozen=True)
+class GoalLimits:
+    """
+    What the driver admits, from its parameters and its backend.
+
+    :param design: 'adaptive' or 'rigid'
+    :param max_current: the largest current limit a goal may ask for, A
+    :param default_current: the current limit of a goal that asks for 0, A
+    :param default_timeout: the timeout of a goal that asks for 0, s
+    :param max_part_size: the largest part extent across the jaws the stroke admits, m
+    """
+
+    design: str
+    max_current: float
+    default_current: float
+    default_timeout: float
+    max_part_size: float
+
+
+@dataclass(frozen=True)
+class ValidGoal:
+    """A goal that passed validation, with defaults filled in (SI units)."""
+
+    part: PartSpec
+    scheme: str
+    max_current: float
+    timeout: float
+
+
+def part_extent(part: PartSpec) -> float:
+    """Return the part's largest extent across its axis, m (diameter; the section's diameter)."""
+    if part.shape == 'cylinder':
+        return 2.0 * float(part.radius)
+    vertices = part.section
+    return float(max(math.dist(p, q) for p in vertices for q in vertices))
+
+
+def validate_goal(goal: Any, limits: GoalLimits) -> ValidGoal:
+    """
+    Check a Grasp goal (or Locate request, same fields) and fill in its defaults.
+
+    :param goal: message with ``part``, ``scheme``, ``max_current`` and ``timeout``
+    :param limits: what the driver admits
+    :return: the validated goal
+    :raises GoalRefused: ERROR_INVALID_GOAL with the reason
+    """
+    invalid = Grasp.Result.ERROR_INVALID_GOAL
+    if goal.scheme not in SCHEME_NAMES:
+        raise GoalRefused(invalid, f'unknown scheme {goal.scheme}: use SCHEME_BASIC (0) or '
+                                   'SCHEME_JOINT_B_FIXED (1)')
+    scheme = SCHEME_NAMES[goal.scheme]
+    if limits.design == 'rigid' and scheme == 'joint_b_fixed':
+        raise GoalRefused(invalid, 'the rigid design has no joint B: use SCHEME_BASIC')
+    if not math.isfinite(goal.max_current) or goal.max_current < 0.0:
+        raise GoalRefused(invalid, f'max_current must be finite and >= 0 A, got '
+                                   f'{goal.max_current} (0 takes the default)')
+    if goal.max_current > limits.max_current:
+        raise GoalRefused(invalid, f'max_current {goal.max_current:g} A exceeds the driver '
+                                   f'maximum {limits.max_current:g} A')
+    if not math.isfinite(goal.timeout) or goal.timeout < 0.0:
+        raise GoalRefused(invalid, f'timeout must be finite and >= 0 s, got {goal.timeout} '
+                                   '(0 takes the default)')
+    try:
+        part = part_from_msg(goal.part)
+    except ValueError as error:
+        raise GoalRefused(invalid, f'invalid part: {error}') from error
+    extent = part_extent(part)
+    if extent > limits.max_part_size:
+        raise GoalRefused(invalid, f'part is {extent * 1e3:.1f} mm across, the stroke admits '
+                                   f'at most {limits.max_part_size * 1e3:.1f} mm')
+    return ValidGoal(part=part, scheme=scheme,
+                     max_current=goal.max_current or limits.default_current,
+                     timeout=goal.timeout or limits.default_timeout)

@@ -1,0 +1,118 @@
+"""
+Declarative node parameters: declared with a typed default and a descriptor, checked on set.
+
+A node lists its parameters as :class:`ParameterSpec` rows, declares them with
+:func:`declare_all` and gets one on-set callback that refuses an invalid value with a reason (the
+type and range checks of the descriptor are rclpy's own; choices and custom checks are here).
+Initial values from a YAML file go through the same checks, so a bad file stops the node at
+start-up with the offending name.
+"""
+
+from dataclasses import dataclass, field
+import math
+from typing import Any, Callable
+
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+
+# A check returns None when the value is fine, else the reason it is refused.
+Check = Callable[[Any], 'str | None']
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """
+    One node parameter.
+
+    :param name: parameter name (dots for groups, e.g. 'sim.real_time_factor')
+    :param default: typed default (its Python type fixes the parameter type)
+    :param description: what it means, with its unit
+    :param minimum: inclusive lower bound for floats, or None
+    :param maximum: inclusive upper bound for floats, or None
+    :param choices: allowed values for strings, or empty
+    :param read_only: fixed after start-up
+    :param check: further check of a value, returning a reason or None
+    """
+
+    name: str
+    default: Any
+    description: str
+    minimum: 'float | None' = None
+    maximum: 'float | None' = None
+    choices: tuple[str, ...] = field(default=())
+    read_only: bool = False
+    check: 'Check | None' = None
+
+    def descriptor(self) -> ParameterDescriptor:
+        """Build the ROS descriptor: description, constraints, range and read-only flag."""
+        constraints = ''
+        if self.choices:
+            constraints = 'one of: ' + ', '.join(self.choices)
+        descriptor = ParameterDescriptor(name=self.name, description=self.description,
+                                         additional_constraints=constraints,
+                                         read_only=self.read_only)
+        if isinstance(self.default, float) and (self.minimum is not None
+                                                or self.maximum is not None):
+            descriptor.floating_point_range = [FloatingPointRange(
+                from_value=-math.inf if self.minimum is None else float(self.minimum),
+                to_value=math.inf if self.maximum is None else float(self.maximum),
+                step=0.0)]
+        return descriptor
+
+    def reason(self, value: Any) -> 'str | None':
+        """Return why ``value`` is refused, or None when it is acceptable."""
+        if isinstance(value, float) and not math.isfinite(value):
+            return f'{self.name} must be finite, got {value}'
+        if self.choices and value not in self.choices:
+            return f"{self.name} must be one of {', '.join(self.choices)}, got '{value}'"
+        if self.minimum is not None and value < self.minimum:
+            return f'{self.name} must be at least {self.minimum:g}, got {value}'
+        if self.maximum is not None and value > self.maximum:
+            return f'{self.name} must be at most {self.maximum:g}, got {value}'
+        return self.check(value) if self.check is not None else None
+
+
+def declare_all(node: Node, specs: 'list[ParameterSpec]',
+                cross_check: 'Callable[[dict[str, Any]], str | None] | None' = None) -> None:
+    """
+    Declare every parameter with its descriptor and install one validating on-set callback.
+
+    :param node: the node
+    :param specs: its parameters
+    :param cross_check: given all values after a change (name -> value), a reason to refuse the
+        combination or None; e.g. a default current above the maximum current
+    :raises rclpy.exceptions.InvalidParameterValueException: an initial value is refused
+    """
+    by_name = {spec.name: spec for spec in specs}
+
+    def on_set(parameters: 'list[Parameter]') -> SetParametersResult:
+        values = {name: node.get_parameter(name).value for name in by_name
+                  if node.has_parameter(name)}
+        for parameter in parameters:
+            spec = by_name.get(parameter.name)
+            if spec is None:
+                continue
+            reason = spec.reason(parameter.value)
+            if reason is not None:
+                return SetParametersResult(successful=False, reason=reason)
+            values[parameter.name] = parameter.value
+        if cross_check is not None and len(values) == len(by_name):
+            reason = cross_check(values)
+            if reason is not None:
+                return SetParametersResult(successful=False, reason=reason)
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(on_set)
+    for spec in specs:
+        node.declare_parameter(spec.name, spec.default, spec.descriptor())
+    if cross_check is not None:
+        reason = cross_check({spec.name: node.get_parameter(spec.name).value for spec in specs})
+        if reason is not None:
+            raise ValueError(f'{node.get_name()}: {reason}')
+
+
+def values(node: Node, specs: 'list[ParameterSpec]') -> dict[str, Any]:
+    """Return the current values of ``specs`` (name -> value)."""
+    return {spec.name: node.get_parameter(spec.name).value for spec in specs}

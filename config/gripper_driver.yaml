@@ -1,0 +1,24 @@
+# gripper_driver (namespace /gripper): every parameter, with its default. SI units.
+# Read by `adaptive-gripper bringup` and launch/bringup.launch.py; override with
+# `--ros-args -p name:=value`. Each value is checked when set; a bad one is refused with a reason.
+gripper_driver:
+  ros__parameters:
+    backend: simulation        # hardware backend (read-only)
+    design: adaptive           # adaptive (Section 3.2) or rigid (Section 3.1) (read-only)
+    control_rate: 250.0        # Hz, >= 200: backend steps per second of backend time (read-only)
+    supply_voltage: 12.0       # V ("a DC motor (10A, 12V)")
+    default_current: 5.0       # A, the current limit of a goal asking for 0
+    max_current: 10.0          # A, the largest a goal may ask for
+    default_timeout: 60.0      # s of backend time, for a goal asking for 0
+    goal_policy: reject        # reject (ERROR_BUSY) or preempt (cancel the active grasp)
+    stall_window: 1.0          # s at the current limit without progress before ERROR_STALLED
+    feedback_rate: 25.0        # Hz of grasp action feedback (>= 20)
+    estimator_timeout: 0.05    # s of wall time to wait for a locating_state (real_time_factor 0)
+    frame_id: gripper          # frame of contacts and locating states (read-only)
+    joint_prefix: ''           # prefix of the names on joint_states (read-only)
+    rigid:
+      params_file: ''          # Section 3.1 design ('': config/rigid_jaw_example.yaml) (read-only)
+    sim:
+      real_time_factor: 1.0    # 1 real time, 0 as fast as possible with /clock (read-only)
+      default_offset: 0.03     # m: a goal whose part is not in the gripper spawns it this far from S
+      default_yaw: 0.0         # rad about Z, for that spawn

@@ -1,0 +1,35 @@
+"""
+Launch both adaptive_gripper nodes (for a full ROS 2 install: ``ros2 launch``).
+
+``ros2 launch adaptive_gripper bringup.launch.py real_time_factor:=0.0`` runs the simulation as
+fast as it can (the driver then publishes /clock and both nodes use it). Without ros2launch,
+``adaptive-gripper bringup`` does the same in one process.
+"""
+
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.substitutions import LaunchConfiguration, PathJoinSubstitution, PythonExpression
+from launch_ros.actions import Node
+from launch_ros.substitutions import FindPackageShare
+
+
+def generate_launch_description() -> LaunchDescription:
+    """Return the driver and the estimator, configured from share/adaptive_gripper/config."""
+    config = PathJoinSubstitution([FindPackageShare('adaptive_gripper'), 'config'])
+    namespace = LaunchConfiguration('namespace')
+    real_time_factor = LaunchConfiguration('real_time_factor')
+    use_sim_time = PythonExpression(['float(', real_time_factor, ') == 0.0'])
+    return LaunchDescription([
+        DeclareLaunchArgument('namespace', default_value='gripper',
+                              description='namespace of both nodes'),
+        DeclareLaunchArgument('real_time_factor', default_value='1.0',
+                              description='1: real time; 0: as fast as possible, with /clock'),
+        Node(package='adaptive_gripper', executable='gripper_driver', name='gripper_driver',
+             namespace=namespace, output='screen',
+             parameters=[PathJoinSubstitution([config, 'gripper_driver.yaml']),
+                         {'sim.real_time_factor': real_time_factor}]),
+        Node(package='adaptive_gripper', executable='locating_estimator',
+             name='locating_estimator', namespace=namespace, output='screen',
+             parameters=[PathJoinSubstitution([config, 'locating_estimator.yaml']),
+                         {'use_sim_time': use_sim_time}]),
+    ])
