@@ -34,6 +34,8 @@ setup(
     entry_points={
         'console_scripts': [
             'adaptive-gripper = adaptive_gripper.cli.main:main',
+            'gripper_driver = adaptive_gripper.nodes.driver:main',
+            'locating_estimator = adaptive_gripper.nodes.estimator:main',
         ],
     },
 )

@@ -16,7 +16,7 @@ import pytest
 from std_msgs.msg import Header
 
 LIMITS = GoalLimits(design='adaptive', max_current=10.0, default_current=2.0,
-                    default_timeout=30.0, max_part_size=0.08)
+                    default_timeout=30.0, max_height=0.06, max_width=0.08, max_length=0.05)
 
 
 @pytest.mark.parametrize('name', ['T1', 'T2', 'C', 'P'])
@@ -94,7 +94,8 @@ def test_valid_goal_takes_defaults():
     ({'max_current': float('inf')}, 'max_current'),
     ({'timeout': float('nan')}, 'timeout'),
     ({'part': Part(preset='nope')}, 'preset'),
-    ({'part': Part(shape=Part.SHAPE_CYLINDER, radius=0.2)}, 'stroke'),
+    ({'part': Part(shape=Part.SHAPE_CYLINDER, radius=0.2)}, 'tall'),
+    ({'part': Part(preset='C', length=0.3)}, 'long'),
 ])
 def test_invalid_goals_are_refused_with_a_reason(changes, words):
     goal = make_goal(Part(preset='C'))
@@ -106,7 +107,7 @@ def test_invalid_goals_are_refused_with_a_reason(changes, words):
 
 
 def test_rigid_design_has_no_joint_b():
-    rigid = GoalLimits('rigid', 10.0, 2.0, 30.0, 0.08)
+    rigid = GoalLimits('rigid', 10.0, 2.0, 30.0)
     with pytest.raises(GoalRefused, match='joint B'):
         validate_goal(make_goal(Part(preset='C'), 'joint_b_fixed'), rigid)
 

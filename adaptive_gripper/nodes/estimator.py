@@ -17,9 +17,9 @@ from adaptive_gripper.locating.observer import ObserverConfig
 from adaptive_gripper.locating.stages import StageConfig
 from adaptive_gripper.ros import conversions
 from adaptive_gripper.ros.parameters import declare_all, ParameterSpec, values
+from adaptive_gripper.ros.spin import spin_node
 from adaptive_gripper_interfaces.msg import ContactArray, LocatingState
-import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 
@@ -129,16 +129,4 @@ class LocatingEstimator(Node):
 
 def main(args: 'list[str] | None' = None) -> None:
     """Run the estimator alone (``ros2 run adaptive_gripper locating_estimator``)."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = LocatingEstimator()
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    spin_node(LocatingEstimator, SingleThreadedExecutor, args)

@@ -36,14 +36,18 @@ class GoalLimits:
     :param max_current: the largest current limit a goal may ask for, A
     :param default_current: the current limit of a goal that asks for 0, A
     :param default_timeout: the timeout of a goal that asks for 0, s
-    :param max_part_size: the largest part extent across the jaws the stroke admits, m
+    :param max_height: tallest section the open jaw clears, m
+    :param max_width: widest section the guide holds, m
+    :param max_length: longest part the jaws hold, m
     """
 
     design: str
     max_current: float
     default_current: float
     default_timeout: float
-    max_part_size: float
+    max_height: float = math.inf
+    max_width: float = math.inf
+    max_length: float = math.inf
 
 
 @dataclass(frozen=True)
@@ -57,7 +61,7 @@ class ValidGoal:
 
 
 def part_extent(part: PartSpec) -> float:
-    """Return the part's largest extent across its axis, m (diameter; the section's diameter)."""
+    """Return the part's largest extent across its axis, m (a cylinder's diameter)."""
     if part.shape == 'cylinder':
         return 2.0 * float(part.radius)
     vertices = part.section
@@ -93,10 +97,12 @@ def validate_goal(goal: Any, limits: GoalLimits) -> ValidGoal:
         part = part_from_msg(goal.part)
     except ValueError as error:
         raise GoalRefused(invalid, f'invalid part: {error}') from error
-    extent = part_extent(part)
-    if extent > limits.max_part_size:
-        raise GoalRefused(invalid, f'part is {extent * 1e3:.1f} mm across, the stroke admits '
-                                   f'at most {limits.max_part_size * 1e3:.1f} mm')
+    for size, limit, what in ((part.height, limits.max_height, 'tall: the open jaw clears'),
+                              (part.width, limits.max_width, 'wide: the guide holds'),
+                              (part.length, limits.max_length, 'long: the jaws hold')):
+        if size > limit:
+            raise GoalRefused(invalid, f'part is {size * 1e3:.1f} mm {what} at most '
+                                       f'{limit * 1e3:.1f} mm (outside the stroke)')
     return ValidGoal(part=part, scheme=scheme,
                      max_current=goal.max_current or limits.default_current,
                      timeout=goal.timeout or limits.default_timeout)

@@ -1,0 +1,103 @@
+"""
+``adaptive-gripper demo``: what the package does, in a few minutes.
+
+1. The theory of Section 3.1 on the paper's numerical example, beside the paper's values.
+2. The 3-2-1 support sets of Section 3.2 (Stage 1 and located), from the theory library.
+3. The simulated bring-up and the paper's Table I through the ROS ``grasp`` action: every preset
+   under both schemes, printed beside the paper's table and drawn as a PNG bar chart.
+"""
+
+import argparse
+from pathlib import Path
+import sys
+
+from adaptive_gripper.cli import analyze as analyze_cli
+from adaptive_gripper.cli import supports as supports_cli
+from adaptive_gripper.cli.experiment import (add_experiment_arguments, PAPER_TABLE, PARTS,
+                                             run_experiment, summary, table_lines)
+from adaptive_gripper.hardware.config import config_path
+from adaptive_gripper.theory.rigid_jaw import analyze, load_params
+from adaptive_gripper.theory.support_set import load_support_set
+from adaptive_gripper.theory.supports import analyze_supports
+
+HELP = 'the main job: theory, simulated bring-up and Table I through ROS'
+
+SUPPORT_FILES = (('Stage 1: the stop not reached (paper: one free motion, along Y)',
+                  'supports_321_stage1.yaml'),
+                 ('Stage 2: on the stop (paper: located, det R_d = -2 b d^2, i.e. -3.6e-05 for '
+                  'b = 0.02 m, d = 0.03 m)', 'supports_321_located.yaml'))
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``demo``."""
+    parser.add_argument('--output', default='out', metavar='DIR',
+                        help='where the bar chart goes (default: out/)')
+    add_experiment_arguments(parser)
+
+
+def plot_table(data: dict, path: Path) -> Path:
+    """Draw simulated and paper location times per part and scheme as grouped bars (PNG)."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    times = {(row['part'], row['scheme']): row['location_time'] for row in data['rows']}
+    series = [('simulated, basic', [times.get((p, 'basic')) for p in PARTS], '#1f77b4', ''),
+              ('simulated, joint B fixed', [times.get((p, 'joint_b_fixed')) for p in PARTS],
+               '#ff7f0e', ''),
+              ('paper, basic', [PAPER_TABLE['basic'][p] for p in PARTS], '#aec7e8', '//'),
+              ('paper, joint B fixed', [PAPER_TABLE['joint_b_fixed'][p] for p in PARTS],
+               '#ffbb78', '//')]
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    width = 0.2
+    for index, (label, values, colour, hatch) in enumerate(series):
+        positions = [part + (index - 1.5) * width for part in range(len(PARTS))]
+        ax.bar(positions, [value if value is not None else 0.0 for value in values], width,
+               label=label, color=colour, hatch=hatch, edgecolor='black', linewidth=0.5)
+    ax.set_xticks(range(len(PARTS)), PARTS)
+    ax.set_xlabel('part')
+    ax.set_ylabel('location time (s)')
+    reduction = data['mean_reduction']
+    ax.set_title('Table I: location time, simulation through ROS vs the paper\n'
+                 f'mean reduction with joint B fixed: simulated '
+                 f'{"n/a" if reduction is None else f"{reduction * 100:.0f} %"}, paper 34 %')
+    ax.legend(fontsize=8)
+    ax.grid(axis='y', alpha=0.3)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def theory_lines() -> 'list[str]':
+    """Return the theory part: Section 3.1 beside the paper, and the 3-2-1 support sets."""
+    lines = ["== 1. Theory: the rigid jaw of Section 3.1 (the paper's numerical example)",
+             analyze_cli.report(analyze(load_params()), with_paper=True), '',
+             '== 2. Theory: the 3-2-1 locating scheme of Section 3.2 (Fig. 9)']
+    for title, name in SUPPORT_FILES:
+        support_set = load_support_set(config_path(name))
+        analysis = analyze_supports(support_set.points, support_set.directions,
+                                    support_set.wrench)
+        lines += [title, supports_cli.report(analysis, support_set.names), '']
+    return lines
+
+
+def run(args: argparse.Namespace) -> int:
+    """Print the theory, run Table I through ROS, print it beside the paper's and plot it."""
+    print('\n'.join(theory_lines()), flush=True)
+    print("== 3. Simulation through ROS: the paper's Table I (location time, s)", flush=True)
+
+    def progress(text: str) -> None:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+
+    rows = run_experiment(args, progress)
+    data = summary(rows)
+    print('\n'.join(table_lines(data)))
+    for row in data['rows']:
+        if not row['success']:
+            print(f'  {row["part"]} {row["scheme"]}: {row["error"]}')
+    chart = plot_table(data, Path(args.output) / 'table1.png')
+    print(f'bar chart: {chart}')
+    return 0 if all(row['success'] for row in data['rows']) else 1

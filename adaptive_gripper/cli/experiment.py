@@ -1,0 +1,175 @@
+"""
+``adaptive-gripper experiment``: the paper's Table I in simulation, through the ROS interface.
+
+Every preset under both schemes is grasped through the ``grasp`` action of a running driver:
+jaws opened (``release``), the part placed at the same offset (``sim/spawn_part``), the grasp
+sent and its location time recorded. Without ``--attach`` the command first starts its own
+``bringup`` (simulation as fast as possible) on a private ROS_DOMAIN_ID and stops it afterwards.
+"""
+
+import argparse
+from dataclasses import dataclass
+import math
+import sys
+from typing import Callable
+
+from adaptive_gripper.cli.common import CliError, print_json
+from adaptive_gripper.ros.client import (client_session, ERROR_NAMES, GripperClient, make_goal,
+                                         preset_part, SCHEMES)
+from adaptive_gripper.ros.process import BringupProcess, private_domain_id
+
+HELP = "the paper's Table I in simulation through ROS"
+
+PARTS = ('T1', 'T2', 'C', 'P')
+# Table I of the paper: location time in s on the plastic prototype.
+PAPER_TABLE = {'basic': {'T1': 15.0, 'T2': 14.0, 'C': 7.0, 'P': 11.0},
+               'joint_b_fixed': {'T1': 8.0, 'T2': 10.0, 'C': 5.0, 'P': 8.0}}
+PAPER_MEAN_REDUCTION = 0.34
+
+
+@dataclass
+class Row:
+    """One grasp of the experiment (times in s of simulation time)."""
+
+    part: str
+    scheme: str
+    success: bool
+    location_time: float
+    total_time: float
+    error: str
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``experiment``."""
+    parser.add_argument('--json', action='store_true', help='print the result as JSON')
+    add_experiment_arguments(parser)
+
+
+def add_experiment_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options shared with ``demo``."""
+    parser.add_argument('--offset', type=float, default=0.03, metavar='A',
+                        help='initial distance of each part from the stop S, m (default 0.03)')
+    parser.add_argument('--timeout', type=float, default=0.0, metavar='S',
+                        help='per-grasp timeout, s of simulation time (0: the driver default)')
+    parser.add_argument('--attach', action='store_true',
+                        help='use the driver already running (same ROS_DOMAIN_ID) instead of '
+                             'starting a private bring-up')
+    parser.add_argument('--namespace', default='/gripper', help='the driver namespace')
+
+
+def mean(values: 'list[float]') -> float:
+    """Return the mean of ``values`` (nan for none)."""
+    return sum(values) / len(values) if values else math.nan
+
+
+def summary(rows: 'list[Row]') -> dict:
+    """
+    Return the contract's JSON: rows, mean_reduction, plus means and the paper's table.
+
+    The mean reduction is ``1 - mean(joint_b_fixed) / mean(basic)`` over the parts located under
+    both schemes, as the paper's 34 % is ``1 - 7.75 / 11.75``.
+    """
+    times = {(row.part, row.scheme): row.location_time for row in rows if row.success}
+    both = [part for part in PARTS if (part, 'basic') in times
+            and (part, 'joint_b_fixed') in times]
+    basic = mean([times[(part, 'basic')] for part in both])
+    fixed = mean([times[(part, 'joint_b_fixed')] for part in both])
+    return {
+        'rows': [{'part': row.part, 'scheme': row.scheme, 'success': row.success,
+                  'location_time': row.location_time if row.success else None,
+                  'total_time': row.total_time, 'error': row.error} for row in rows],
+        'mean_reduction': 1.0 - fixed / basic if both else None,
+        'mean_location_time': {'basic': basic if both else None,
+                               'joint_b_fixed': fixed if both else None},
+        'parts_compared': both,
+        'paper': {'rows': PAPER_TABLE, 'mean_reduction': PAPER_MEAN_REDUCTION},
+    }
+
+
+def run_rows(client: GripperClient, offset: float, timeout: float,
+             progress: Callable[[str], None]) -> 'list[Row]':
+    """Grasp every preset under both schemes through the action; return the rows in order."""
+    rows = []
+    total = len(PARTS) * len(SCHEMES)
+    for part_name in PARTS:
+        for scheme in SCHEMES:
+            progress(f'[{len(rows) + 1}/{total}] {part_name} {scheme}: ')
+            released = client.trigger('release', timeout=30.0)
+            if not released.success:
+                raise CliError(f'cannot open the jaws before {part_name}: {released.message}')
+            part = preset_part(part_name)
+            spawned = client.spawn(part, offset)
+            if not spawned.success:
+                raise CliError(f'cannot place {part_name}: {spawned.message}')
+            result = client.grasp(make_goal(part, scheme, timeout=timeout), timeout=600.0)
+            error = '' if result.success else (
+                f'{ERROR_NAMES.get(result.error_code, result.error_code)}: {result.message}')
+            rows.append(Row(part_name, scheme, bool(result.success), result.location_time,
+                            result.total_time, error))
+            progress(f'location time {result.location_time:.2f} s\n' if result.success
+                     else f'failed ({error})\n')
+    client.trigger('release', timeout=30.0)
+    return rows
+
+
+def run_experiment(args: argparse.Namespace, progress: Callable[[str], None]) -> 'list[Row]':
+    """Run the experiment against an attached or a private bring-up."""
+    if not (math.isfinite(args.offset) and 0.0 <= args.offset <= 1.0):
+        raise CliError(f'--offset must be within [0, 1] m, got {args.offset}')
+    if not (math.isfinite(args.timeout) and args.timeout >= 0.0):
+        raise CliError(f'--timeout must be finite and >= 0 s, got {args.timeout}')
+    bringup = domain = None
+    if not args.attach:
+        domain = private_domain_id()
+        progress(f'starting the simulated bring-up (ROS_DOMAIN_ID {domain}, as fast as '
+                 'possible)\n')
+        bringup = BringupProcess(real_time_factor=0.0, domain_id=domain).start()
+    try:
+        with client_session('adaptive_gripper_experiment', args.namespace,
+                            domain_id=domain) as client:
+            if not client.wait_for_driver(30.0):
+                detail = bringup.log().strip().splitlines()[-1:] if bringup else []
+                raise CliError('no gripper_driver answered within 30 s'
+                               + (f': {detail[0]}' if detail else ''))
+            return run_rows(client, args.offset, args.timeout, progress)
+    finally:
+        if bringup is not None:
+            bringup.stop()
+
+
+def table_lines(data: dict) -> 'list[str]':
+    """Return the table of simulated location times beside the paper's Table I."""
+    times = {(row['part'], row['scheme']): row['location_time'] for row in data['rows']}
+    header = f'{"location time (s)":<28}' + ''.join(f'{part:>8}' for part in PARTS) + \
+        f'{"mean":>8}'
+    lines = [header]
+    labels = {'basic': 'basic scheme', 'joint_b_fixed': 'joint B fixed'}
+    for scheme in SCHEMES:
+        simulated = [times.get((part, scheme)) for part in PARTS]
+        paper = [PAPER_TABLE[scheme][part] for part in PARTS]
+        mean_sim = data['mean_location_time'][scheme]
+        lines.append(f'{labels[scheme] + ", simulated":<28}' + ''.join(
+            f'{value:8.2f}' if value is not None else f'{"failed":>8}' for value in simulated)
+            + (f'{mean_sim:8.2f}' if mean_sim is not None else f'{"-":>8}'))
+        lines.append(f'{labels[scheme] + ", paper":<28}' + ''.join(
+            f'{value:8.2f}' for value in paper) + f'{mean(paper):8.2f}')
+    reduction = data['mean_reduction']
+    lines.append('mean reduction with joint B fixed: simulated '
+                 + (f'{reduction * 100:.0f} %' if reduction is not None else 'n/a')
+                 + f', paper {PAPER_MEAN_REDUCTION * 100:.0f} %')
+    return lines
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the experiment; print JSON (--json) or the table."""
+    def progress(text: str) -> None:
+        sys.stderr.write(text)
+        sys.stderr.flush()
+
+    rows = run_experiment(args, progress)
+    data = summary(rows)
+    if args.json:
+        print_json(data)
+    else:
+        print('\n'.join(table_lines(data)))
+    return 0 if all(row.success for row in rows) else 1

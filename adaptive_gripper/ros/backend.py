@@ -1,0 +1,55 @@
+"""
+The driver's view of its hardware backend: creation by name, workspace limits, open jaws.
+
+Only the simulation backend exists; a serial backend would be created here from its port.
+"""
+
+import math
+
+from adaptive_gripper.hardware.interface import GripperHardware, HardwareState
+from adaptive_gripper.ros.goals import GoalLimits
+
+#: Motor angle (rad) within which the jaws count as open (0 is the open pose) ...
+OPEN_ANGLE = 0.02
+#: ... once the motor has (nearly) stopped, rad/s.
+OPEN_SPEED = 0.05
+
+BACKENDS = ('simulation',)
+
+
+def create_backend(name: str, design: str) -> GripperHardware:
+    """
+    Create the backend ``name`` for ``design`` ('adaptive' or 'rigid').
+
+    :raises ValueError: unknown backend
+    """
+    if name != 'simulation':
+        raise ValueError(f"unknown backend '{name}': use one of {', '.join(BACKENDS)}")
+    # Imported here: pybullet is needed only when the simulation backend is chosen.
+    from adaptive_gripper.hardware.sim_backend import create_simulation
+    return create_simulation(design=design)
+
+
+def goal_limits(backend: GripperHardware, max_current: float, default_current: float,
+                default_timeout: float) -> GoalLimits:
+    """Return what goals may ask of ``backend``: currents, timeout and the jaws' reach (SI)."""
+    reach = getattr(getattr(backend, 'model', None), 'reach', None)
+    sizes = {}
+    if reach is not None:
+        sizes = {'max_height': reach.max_height, 'max_width': reach.max_width,
+                 'max_length': reach.max_length}
+    return GoalLimits(design=backend.design, max_current=max_current,
+                      default_current=default_current, default_timeout=default_timeout,
+                      **sizes)
+
+
+def max_offset(backend: GripperHardware) -> float:
+    """Return the largest gap a (m) between a part and the stop S the jaws reach (inf: unknown)."""
+    reach = getattr(getattr(backend, 'model', None), 'reach', None)
+    return reach.max_offset if reach is not None else math.inf
+
+
+def jaws_open(state: HardwareState) -> bool:
+    """Return whether the jaws are back at their open pose (motor near angle 0, at rest)."""
+    motor = state.motor
+    return motor.position <= OPEN_ANGLE and abs(motor.velocity) < OPEN_SPEED
