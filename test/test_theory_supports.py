@@ -276,12 +276,16 @@ def test_batched_matches_single() -> None:
 
 def test_batched_plucker_rows() -> None:
     rng = np.random.default_rng(7)
-    points = rng.normal(size=(4, 6, 3))
-    directions = rng.normal(size=(4, 6, 3))
-    rows = plucker_rows(points, directions)
-    assert rows.shape == (4, 6, 6)
-    for index in range(4):
-        np.testing.assert_allclose(rows[index], plucker_rows(points[index], directions[index]))
+    for count in (2, 30):  # a small and a large stack take different cross-product paths
+        points = rng.normal(size=(count, 6, 3))
+        directions = rng.normal(size=(count, 6, 3))
+        rows = plucker_rows(points, directions)
+        assert rows.shape == (count, 6, 6)
+        unit = directions / np.linalg.norm(directions, axis=2, keepdims=True)
+        np.testing.assert_allclose(rows[..., 3:], np.cross(points, unit), atol=1e-15)
+        for index in range(count):
+            np.testing.assert_allclose(rows[index],
+                                       plucker_rows(points[index], directions[index]))
 
 
 @pytest.mark.parametrize('points, directions, message', [

@@ -15,6 +15,7 @@ motion is ``[vx, vy, vz, wx, wy, wz]`` (m, rad for a small motion; m/s, rad/s fo
 """
 
 from dataclasses import dataclass
+import math
 from typing import Optional
 
 import numpy as np
@@ -30,6 +31,10 @@ from numpy.typing import ArrayLike, NDArray
 #: its smallest singular value above about 2e-3 of the largest. 1e-3 separates the two; choose
 #: a smaller value for exact (analytic) supports at a much smaller scale.
 DEFAULT_RTOL = 1e-3
+
+_LEVI_CIVITA = np.zeros((3, 3, 3))
+_LEVI_CIVITA[0, 1, 2] = _LEVI_CIVITA[1, 2, 0] = _LEVI_CIVITA[2, 0, 1] = 1.0
+_LEVI_CIVITA[0, 2, 1] = _LEVI_CIVITA[2, 1, 0] = _LEVI_CIVITA[1, 0, 2] = -1.0
 
 
 @dataclass(frozen=True)
@@ -104,9 +109,9 @@ def _check_rtol(rtol: float) -> float:
     return float(rtol)
 
 
-def _float_rows(values: ArrayLike, width: int, name: str,
-                shape: str = 'N, 3') -> NDArray[np.float64]:
-    """Return ``values`` as floats of shape ``shape`` (last axis ``width``); name a bad item."""
+def _shaped(values: ArrayLike, width: int, name: str,
+            shape: str = 'N, 3') -> NDArray[np.float64]:
+    """Return ``values`` as floats of shape ``shape`` (last axis ``width``) or raise."""
     try:
         array = np.asarray(values, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -115,10 +120,22 @@ def _float_rows(values: ArrayLike, width: int, name: str,
         array = array.reshape(0, width)
     if array.ndim not in (shape.count(',') + 1, 3) or array.shape[-1] != width:
         raise ValueError(f'{name} must have shape ({shape}), got {array.shape}')
+    return array
+
+
+def _check_finite_rows(array: NDArray[np.float64], name: str) -> None:
+    """Raise naming the first row of ``array`` with a non-finite entry, if any."""
     bad = ~np.isfinite(array).all(axis=-1)
     if bad.any():
         index = tuple(int(i) for i in np.argwhere(bad)[0])
         raise ValueError(f'{name}[{_index(index)}] is not finite: {array[index].tolist()}')
+
+
+def _float_rows(values: ArrayLike, width: int, name: str,
+                shape: str = 'N, 3') -> NDArray[np.float64]:
+    """Return ``values`` as finite floats of shape ``shape``; name a bad item."""
+    array = _shaped(values, width, name, shape)
+    _check_finite_rows(array, name)
     return array
 
 
@@ -137,20 +154,31 @@ def plucker_rows(points: ArrayLike, directions: ArrayLike) -> NDArray[np.float64
     :raises ValueError: naming the first offending item, for a wrong shape, a non-finite entry
         or a zero direction, e.g. ``directions[2] is zero``
     """
-    points = _float_rows(points, 3, 'points')
-    directions = _float_rows(directions, 3, 'directions')
+    points = _shaped(points, 3, 'points')
+    directions = _shaped(directions, 3, 'directions')
     if points.shape != directions.shape:
         raise ValueError(f'points {points.shape} and directions {directions.shape} '
                          'must have the same shape')
-    norms = np.sqrt(np.einsum('...i,...i->...', directions, directions))
-    # A direction below 1e-12 of the largest is treated as zero: its sense would be noise.
-    scale = float(norms.max()) if norms.size else 0.0
-    zero = norms <= 1e-12 * max(scale, 1.0)
-    if zero.any():
-        index = tuple(int(i) for i in np.argwhere(zero)[0])
+    # A sum is a cheap finiteness test (inf and NaN propagate); the full test names the item.
+    if not math.isfinite(float(points.sum())):
+        _check_finite_rows(points, 'points')
+    if not math.isfinite(float(directions.sum())):
+        _check_finite_rows(directions, 'directions')
+    norms = np.sqrt((directions * directions).sum(axis=-1))
+    # Directions are dimensionless: one shorter than 1e-12 has no meaningful sense.
+    if norms.size and norms.min() <= 1e-12:
+        index = tuple(int(i) for i in np.argwhere(norms <= 1e-12)[0])
         raise ValueError(f'directions[{_index(index)}] is zero: a support needs a direction')
-    unit = directions / norms[..., None]
-    return np.concatenate((unit, np.cross(points, unit)), axis=-1)
+    rows = np.empty(points.shape[:-1] + (6,))
+    unit = rows[..., :3]
+    np.divide(directions, norms[..., None], out=unit)
+    # r x a: np.cross is fastest on stacks but costs ~15 us per call on a few supports, where
+    # an einsum with the Levi-Civita symbol takes ~2.5 us.
+    if norms.size > 64:
+        rows[..., 3:] = np.cross(points, unit)
+    else:
+        np.einsum('ijk,...j,...k->...i', _LEVI_CIVITA, points, unit, out=rows[..., 3:])
+    return rows
 
 
 def _as_matrix(matrix: ArrayLike) -> NDArray[np.float64]:
@@ -168,7 +196,7 @@ def _as_wrench(wrench: ArrayLike) -> NDArray[np.float64]:
     if array.shape != (6,):
         raise ValueError(f'wrench must be 6 numbers [Fx, Fy, Fz, Mx, My, Mz], '
                          f'got shape {array.shape}')
-    if not np.isfinite(array).all():
+    if not all(math.isfinite(value) for value in array.tolist()):
         raise ValueError(f'wrench is not finite: {array.tolist()}')
     return array
 
@@ -198,20 +226,26 @@ def analyze_matrix(matrix: ArrayLike, wrench: Optional[ArrayLike] = None,
     :raises ValueError: for a matrix of the wrong shape or with non-finite rows, a wrench that is
         not 6 finite numbers, or ``rtol`` outside (0, 1)
     """
-    rtol = _check_rtol(rtol)
-    matrix = _as_matrix(matrix)
+    return _analyze_rows(_as_matrix(matrix), wrench, _check_rtol(rtol))
+
+
+def _analyze_rows(matrix: NDArray[np.float64], wrench: Optional[ArrayLike],
+                  rtol: float) -> SupportAnalysis:
+    """Analyse a validated (N, 6) support matrix (see :func:`analyze_matrix`)."""
     wrench_vec = None if wrench is None else _as_wrench(wrench)
     count = matrix.shape[0]
     if count:
         left, singular, right = np.linalg.svd(matrix)
-        rank = int(np.count_nonzero(singular > rtol * singular[0])) if singular[0] > 0 else 0
     else:
         left, singular, right = np.zeros((0, 0)), np.zeros(0), np.eye(6)
-        rank = 0
+    # Python floats: a six-element test is cheaper without numpy's per-call overhead.
+    values = singular.tolist()
+    largest = values[0] if values else 0.0
+    rank = sum(1 for value in values if value > rtol * largest) if largest > 0.0 else 0
     free = _canonical_signs(right[rank:].copy())
     determinant = float(np.linalg.det(matrix)) if count == 6 else 0.0
-    sixth = singular[5] if singular.size == 6 else 0.0
-    condition = float(singular[0] / sixth) if sixth > 0.0 else float('inf')
+    sixth = values[5] if len(values) == 6 else 0.0
+    condition = largest / sixth if sixth > 0.0 else float('inf')
     fields = {'matrix': matrix, 'singular_values': singular, 'rank': rank, 'dof': 6 - rank,
               'free_motions': free, 'determinant': determinant,
               'condition_number': condition, 'rtol': rtol}
@@ -219,10 +253,11 @@ def analyze_matrix(matrix: ArrayLike, wrench: Optional[ArrayLike] = None,
         return SupportAnalysis(**fields)
     # Minimum-norm P of R_d^T P = -F from the SVD already at hand: R_d^T = V S U^T.
     reactions = -left[:, :rank] @ ((right[:rank] @ wrench_vec) / singular[:rank])
-    residual = float(np.linalg.norm(matrix.T @ reactions + wrench_vec))
-    scale = float(np.linalg.norm(wrench_vec))
+    imbalance = matrix.T @ reactions + wrench_vec
+    residual = math.sqrt(float(imbalance @ imbalance))
+    scale = math.sqrt(float(wrench_vec @ wrench_vec))
     equilibrium = residual <= rtol * scale
-    positive = bool(equilibrium and count > 0 and np.all(reactions > rtol * scale))
+    positive = bool(equilibrium and count > 0 and float(reactions.min()) > rtol * scale)
     return SupportAnalysis(**fields, wrench=wrench_vec, reactions=reactions, residual=residual,
                            equilibrium=bool(equilibrium), reactions_positive=positive)
 
@@ -244,10 +279,11 @@ def analyze_supports(points: ArrayLike, directions: ArrayLike,
     :raises ValueError: naming the offending item (see :func:`plucker_rows` and
         :func:`analyze_matrix`)
     """
+    rtol = _check_rtol(rtol)
     rows = plucker_rows(points, directions)
     if rows.ndim != 2:
         raise ValueError(f'points must have shape (N, 3), got {rows.shape[:-1] + (3,)}')
-    return analyze_matrix(rows, wrench, rtol)
+    return _analyze_rows(rows, wrench, rtol)
 
 
 def small_motion(analysis: SupportAnalysis, displacements: ArrayLike) -> NDArray[np.float64]:

@@ -1,0 +1,96 @@
+"""
+Speed of the locating theory: support-matrix analyses and adaptivity-area point tests.
+
+Prints rates (no pass/fail): single analyses per second (target >= 20,000), batched analyses per
+second (target >= 200,000) and ``inside()`` point tests per second (target >= 10 million), each
+with what limits it. Run: ``.venv/bin/python bench/bench_theory.py [--seconds S]``.
+"""
+
+import argparse
+import time
+from typing import Callable
+
+from adaptive_gripper.theory.rigid_jaw import inside, load_params
+from adaptive_gripper.theory.supports import analyze_matrices, analyze_supports, plucker_rows
+import numpy as np
+
+
+def rate(work: Callable[[], int], seconds: float) -> float:
+    """Return items per second of ``work`` (which returns how many items it did), best of 3."""
+    best = 0.0
+    for _ in range(3):
+        done, start = 0, time.perf_counter()
+        while True:
+            done += work()
+            elapsed = time.perf_counter() - start
+            if elapsed >= seconds / 3.0:
+                break
+        best = max(best, done / elapsed)
+    return best
+
+
+def contact_sets(rng: np.random.Generator, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """Return ``count`` noisy 3-2-1 support sets (points, directions), shape (count, 6, 3)."""
+    points = np.array([[-0.02, 0.01, 0.0], [-0.02, 0.04, 0.0], [0.02, 0.04, 0.0],
+                       [-0.03, 0.01, 0.0], [-0.03, 0.04, 0.0], [0.0, 0.0, 0.0]])
+    directions = np.array([[0, 0, 1], [0, 0, 1], [0, 0, 1], [1, 0, 0], [1, 0, 0], [0, 1, 0]],
+                          dtype=float)
+    return (points + rng.normal(scale=1e-4, size=(count, 6, 3)),
+            directions + rng.normal(scale=1e-4, size=(count, 6, 3)))
+
+
+def main() -> None:
+    """Measure and print the three rates."""
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
+    parser.add_argument('--seconds', type=float, default=3.0, help='time per measurement')
+    args = parser.parse_args()
+    rng = np.random.default_rng(0)
+    points, directions = contact_sets(rng, 1000)
+    wrench = np.array([-10.0, -10.0, -10.0, -0.25, -0.13, 0.38])
+    cursor = iter(range(10 ** 12))
+
+    def single() -> int:
+        index = next(cursor) % len(points)
+        analyze_supports(points[index], directions[index], wrench)
+        return 1
+
+    def single_without_wrench() -> int:
+        index = next(cursor) % len(points)
+        analyze_supports(points[index], directions[index])
+        return 1
+
+    single_rate = rate(single, args.seconds)
+    print(f'single analyses (6 supports, with wrench): {single_rate:12,.0f} /s  (target 20,000)')
+    bare_rate = rate(single_without_wrench, args.seconds)
+    print(f'single analyses (6 supports, no wrench):   {bare_rate:12,.0f} /s')
+    print('  limited by numpy per-call overhead: the SVD alone is ~11 us (mostly its Python '
+          'wrapper), and validation, Plücker rows, det and reactions are ~20 small-array calls '
+          'of ~0.5-2 us each')
+
+    stack_points, stack_directions = contact_sets(rng, 100_000)
+    stack = plucker_rows(stack_points, stack_directions)
+    batched_rate = rate(lambda: analyze_matrices(stack).ranks.size, args.seconds)
+    print(f'batched analyses (100,000 x 6 x 6):        {batched_rate:12,.0f} /s  (target 200,000)')
+    from_points = rate(lambda: analyze_matrices(plucker_rows(stack_points, stack_directions))
+                       .ranks.size, args.seconds)
+    print(f'batched from points (Plücker rows too):    {from_points:12,.0f} /s')
+    print('  limited by LAPACK on one core: numpy loops one SVD (gesdd, ~3 us) and one LU '
+          '(~0.4 us) per 6x6 matrix; building the rows adds ~0.3 us per set')
+
+    params = load_params()
+    count = 10_000_000
+    radii = rng.uniform(0.0, 0.025, count)
+    gaps = rng.uniform(-0.005, 0.09, count)
+    inside_rate = rate(lambda: inside(radii, gaps, 0.038, params).size, args.seconds)
+    print(f'inside() point tests (scalar l, 1e7):      {inside_rate:12,.0f} /s  '
+          '(target 10 million)')
+    lengths = rng.uniform(0.034, 0.041, count)
+    array_rate = rate(lambda: inside(radii, gaps, lengths, params).size, args.seconds)
+    print(f'inside() point tests (l per point, 1e7):   {array_rate:12,.0f} /s')
+    print('  limited by memory bandwidth: a handful of elementwise passes over 80 MB arrays '
+          '(no trigonometry per point: the area is linear in (R, a)); a sqrt per point when '
+          'l varies')
+
+
+if __name__ == '__main__':
+    main()
