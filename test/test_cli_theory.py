@@ -180,3 +180,19 @@ def test_installed_command(tmp_path: Path) -> None:
                          capture_output=True, text=True, env=env, timeout=120)
     assert bad.returncode == 2 and bad.stdout == ''
     assert len(bad.stderr.splitlines()) == 1 and 'cannot read' in bad.stderr
+
+
+def test_analyze_plot_into_a_file_is_refused(tmp_path: Path,
+                                             capsys: pytest.CaptureFixture) -> None:
+    blocker = tmp_path / 'not_a_folder'
+    blocker.write_text('')
+    line = run_bad(capsys, ['analyze', '--plot', str(blocker)])
+    assert 'cannot create the plot folder' in line
+
+
+def test_supports_empty_set(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    path = tmp_path / 'empty.yaml'
+    path.write_text('supports: []\nwrench: [0, 0, -1, 0, 0, 0]\n')
+    data = run_json(capsys, ['supports', str(path), '--json'])
+    assert data['rank'] == 0 and data['dof'] == 6 and len(data['free_motions']) == 6
+    assert data['reactions'] == [] and data['equilibrium'] is False

@@ -25,11 +25,12 @@ from numpy.typing import ArrayLike, NDArray
 #:
 #: The direction columns of ``R_d`` are unit (order 1) and the moment columns are lengths in m,
 #: a few hundredths for a hand-sized gripper. Contacts from a physics simulation or a sensor are
-#: noisy: normals tilt by 1e-4 to 1e-3 rad and points jitter by 1e-4 m, which lifts a singular
-#: value that should be zero to about 1e-4 to 1e-3 of the largest one. A genuine support set at
-#: gripper scale (supports at least about 5 mm apart within 0.1 m of the frame origin) keeps
-#: its smallest singular value above about 2e-3 of the largest. 1e-3 separates the two; choose
-#: a smaller value for exact (analytic) supports at a much smaller scale.
+#: noisy: with 0.1 to 0.3 mm of jitter in the points and 0.1 to 0.3 mrad in the normals, a
+#: singular value that should be zero rises to 1e-4 to 6e-4 of the largest one (measured on 8
+#: Stage 1 contacts). A genuine support set at gripper scale (supports at least about 5 mm apart
+#: within 0.1 m of the frame origin) keeps its smallest singular value above about 2e-3 of the
+#: largest. 1e-3 separates the two. Noise near 1 mm / 1 mrad reaches 2e-3: cluster the contacts
+#: or raise rtol; exact supports much closer together than 5 mm need a smaller rtol.
 DEFAULT_RTOL = 1e-3
 
 _LEVI_CIVITA = np.zeros((3, 3, 3))
