@@ -118,11 +118,14 @@ class RigidJawParams:
 def _package_file(name: str) -> Path:
     """Find ``config/<name>``: in the source tree, then in the installed share directories."""
     here = Path(__file__).resolve()
-    candidates = [here.parents[2] / 'config' / name,
-                  Path(sys.prefix) / 'share' / 'adaptive_gripper' / 'config' / name]
+    share = Path('share') / 'adaptive_gripper' / 'config' / name
+    candidates = [here.parents[2] / 'config' / name, Path(sys.prefix) / share]
+    if len(here.parents) > 5:
+        # <prefix>/lib/pythonX.Y/site-packages/adaptive_gripper/theory/: a colcon or pip prefix.
+        candidates.append(here.parents[5] / share)
     for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
         if prefix:
-            candidates.append(Path(prefix) / 'share' / 'adaptive_gripper' / 'config' / name)
+            candidates.append(Path(prefix) / share)
     for candidate in candidates:
         if candidate.is_file():
             return candidate
