@@ -133,6 +133,11 @@ class GraspController:
         self._lost_since: Optional[float] = None
 
     @property
+    def timeout(self) -> float:
+        """Return the time limit of the present (or last) grasp in s."""
+        return self._timeout
+
+    @property
     def active(self) -> bool:
         """Whether a grasp is running."""
         return self.status.active

@@ -73,14 +73,14 @@ class PartSpec:
         """Return the cross-section area in m^2."""
         if self.shape == 'cylinder':
             return math.pi * self.radius ** 2
-        return _polygon_area(self.section)
+        return polygon_area(self.section)
 
     @property
     def centroid(self) -> NDArray[np.float64]:
         """Return the centroid of the section, (u, v) in m, shape (2,)."""
         if self.shape == 'cylinder':
             return np.array([self.radius, self.radius])
-        return _polygon_centroid(self.section)
+        return polygon_centroid(self.section)
 
     def mass(self, density: float = PLASTIC_DENSITY) -> float:
         """Return the mass in kg of the part made of a material of ``density`` kg/m^3."""
@@ -101,12 +101,14 @@ class PartSpec:
         return points - points.min(axis=0)
 
 
-def _polygon_area(section: NDArray[np.float64]) -> float:
+def polygon_area(section: NDArray[np.float64]) -> float:
+    """Return the signed area (m^2, positive counter-clockwise) of a polygon (K, 2) in m."""
     u, v = section[:, 0], section[:, 1]
     return 0.5 * float(np.sum(u * np.roll(v, -1) - np.roll(u, -1) * v))
 
 
-def _polygon_centroid(section: NDArray[np.float64]) -> NDArray[np.float64]:
+def polygon_centroid(section: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Return the centroid (u, v) in m of a polygon (K, 2) in m."""
     u, v = section[:, 0], section[:, 1]
     cross = u * np.roll(v, -1) - np.roll(u, -1) * v
     area = 0.5 * np.sum(cross)
@@ -122,7 +124,7 @@ def section_inertia(section: NDArray[np.float64]) -> NDArray[np.float64]:
     :param section: counter-clockwise polygon (u, v) in m, shape (K, 2)
     :return: [I_uu, I_vv, I_uv] in m^4 (I_uu = integral of v^2, I_vv of u^2, I_uv of u v)
     """
-    points = section - _polygon_centroid(section)
+    points = section - polygon_centroid(section)
     u, v = points[:, 0], points[:, 1]
     un, vn = np.roll(u, -1), np.roll(v, -1)
     cross = u * vn - un * v
@@ -140,7 +142,7 @@ def _validate_section(section: 'NDArray[np.float64] | list') -> NDArray[np.float
         raise ValueError(f'section needs at least 3 vertices, got {len(points)}')
     if not np.all(np.isfinite(points)):
         raise ValueError('section has a non-finite vertex coordinate')
-    area = _polygon_area(points)
+    area = polygon_area(points)
     if area < 0:
         points = points[::-1]
         area = -area

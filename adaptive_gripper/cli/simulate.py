@@ -1,0 +1,105 @@
+"""``adaptive-gripper simulate``: one grasp in the physics simulation, without ROS."""
+
+import argparse
+import math
+from pathlib import Path
+import sys
+
+from adaptive_gripper.cli.common import CliError, print_json
+from adaptive_gripper.grasp import GraspConfig, SCHEMES
+from adaptive_gripper.parts import make_part, PRESETS
+
+HELP = 'one grasp in the physics simulation, without ROS'
+
+# A run taking longer than this (wall time, s) reports its progress on stderr, once a second.
+PROGRESS_AFTER = 2.0
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Declare the options of ``simulate``."""
+    parser.add_argument('--part', required=True, choices=sorted(PRESETS),
+                        help='part preset (T1, T2, C, P); --radius/--length make it custom')
+    parser.add_argument('--scheme', default='basic', choices=sorted(SCHEMES),
+                        help='joint B free (basic) or locked (joint_b_fixed); Table I')
+    parser.add_argument('--design', default='adaptive', choices=('adaptive', 'rigid'),
+                        help='the adaptive jaw of Section 3.2 or the rigid jaw of Section 3.1')
+    parser.add_argument('--offset', type=float, default=0.03,
+                        help='a: initial gap between the part and the stop S, m (default 0.03)')
+    parser.add_argument('--radius', type=float, default=0.0,
+                        help='cylinder radius, m (with --part C: a custom cylinder)')
+    parser.add_argument('--length', type=float, default=0.0, help='part length l, m')
+    parser.add_argument('--yaw', type=float, default=0.0, help='psi: initial turn about Z, rad')
+    parser.add_argument('--max-current', type=float, default=0.0,
+                        help='driver current limit, A (0: the default)')
+    parser.add_argument('--timeout', type=float, default=0.0, help='time limit, s (0: default)')
+    parser.add_argument('--config', default=None, help='simulation YAML (config/sim_*.yaml)')
+    parser.add_argument('--render', metavar='DIR', default=None,
+                        help='write PNG frames: first contact, mid-location, on the stop')
+    parser.add_argument('--json', action='store_true', help='print the result as JSON')
+
+
+def _finite(name: str, value: float) -> float:
+    if not math.isfinite(value):
+        raise CliError(f'--{name} must be a finite number, got {value}')
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run one grasp; print the result; exit 0 when located, 1 when the grasp failed."""
+    for name in ('offset', 'radius', 'length', 'yaw', 'max_current', 'timeout'):
+        _finite(name.replace('_', '-'), getattr(args, name))
+    if args.max_current < 0 or args.timeout < 0:
+        raise CliError('--max-current and --timeout must not be negative')
+    if args.scheme == 'joint_b_fixed' and args.design == 'rigid':
+        raise CliError('--scheme joint_b_fixed needs joint B: the rigid design has none')
+    part = make_part(args.part, radius=args.radius, length=args.length)
+    render_dir = Path(args.render) if args.render else None
+    if render_dir is not None:
+        render_dir.mkdir(parents=True, exist_ok=True)
+    # Imported here: the command line's other commands need no physics engine.
+    from adaptive_gripper.hardware.sim_backend import create_simulation
+    from adaptive_gripper.sim.run import run_grasp
+    gripper = create_simulation(args.design, args.config)
+    try:
+        on_frame = _frame_writer(render_dir) if render_dir is not None else None
+        outcome = run_grasp(gripper, part, args.scheme, args.offset, args.yaw,
+                            args.max_current, args.timeout, GraspConfig(),
+                            on_frame=on_frame, on_progress=_Progress())
+    finally:
+        gripper.close()
+    result = outcome.as_dict()
+    result.update(part=args.part, scheme=args.scheme, design=args.design, offset=args.offset)
+    if args.json:
+        print_json(result)
+    else:
+        located = (f'located in {outcome.location_time:.3f} s' if outcome.success
+                   else f'failed ({outcome.error}): {outcome.message}')
+        print(f'{args.design} gripper, part {args.part}, scheme {args.scheme}, a = '
+              f'{args.offset:g} m: {located}; simulated {outcome.sim_time:.3f} s in '
+              f'{outcome.wall_time:.3f} s')
+        for stamp, name in outcome.stages:
+            print(f'  {stamp:8.3f} s  {name}')
+    return 0 if outcome.success else 1
+
+
+def _frame_writer(folder: Path):
+    import matplotlib.image
+
+    def write(name: str, gripper) -> None:
+        matplotlib.image.imsave(folder / f'{name}.png', gripper.render())
+    return write
+
+
+class _Progress:
+    """Writes one progress line on stderr per second of wall time once a run is long."""
+
+    def __init__(self) -> None:
+        self.next = PROGRESS_AFTER
+
+    def __call__(self, wall: float, state, snapshot) -> None:
+        if wall >= self.next:
+            self.next = wall + 1.0
+            sys.stderr.write(f'simulate: {state.stamp:.2f} s simulated in {wall:.1f} s, '
+                             f'{snapshot.stage_name}, gap {snapshot.distance_to_stop * 1e3:.1f}'
+                             ' mm\n')
+            sys.stderr.flush()

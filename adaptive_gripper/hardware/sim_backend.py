@@ -1,0 +1,605 @@
+"""
+The pybullet simulation backend of the gripper hardware interface.
+
+:class:`SimulatedGripper` takes a pybullet client connected with DIRECT (no display) and a
+:class:`~adaptive_gripper.sim.model.GripperModel`; :func:`create_simulation` makes both. The
+physics steps at a fixed time step (1 kHz by default) and is deterministic for a given
+configuration: same commands, same results. Per step, the DC-motor model
+(:mod:`adaptive_gripper.hardware.motor`) turns the commanded voltage into the torque on the motor
+joint, and the torsion spring-dampers of joints B and F act on the linkage. Joint B is locked by
+a fixed pybullet constraint at its present angle.
+
+The gripper frame is pybullet's world frame; gravity is turned by the configured tilt about X.
+
+Sim-only extras (not in :class:`GripperHardware`): :meth:`SimulatedGripper.spawn_part`,
+:meth:`~SimulatedGripper.remove_part`, :meth:`~SimulatedGripper.part_gap`,
+:meth:`~SimulatedGripper.part_pose`, :meth:`~SimulatedGripper.part_weight_wrench`,
+:meth:`~SimulatedGripper.mechanism_dof`, :meth:`~SimulatedGripper.render` and the limits in
+:attr:`~SimulatedGripper.reach` (the largest part the open jaw clears, the largest offset) that a
+driver validates goals against. Limits of the model: the linkage is planar and only the contact
+link (and jaw 1's surfaces) collide with the part; the other links are assumed to pass beside it.
+"""
+
+import contextlib
+import ctypes
+import math
+import os
+import sys
+import tempfile
+from typing import Iterator, Optional
+
+from adaptive_gripper.hardware.interface import (Contact, GripperHardware, HardwareError,
+                                                 HardwareState, MotorReading,
+                                                 UnsupportedCommand)
+from adaptive_gripper.hardware.motor import DCMotor, load_motor_params, MotorParams
+from adaptive_gripper.locating.observer import merge_contacts
+from adaptive_gripper.parts import PartSpec, polygon_area, polygon_centroid, section_inertia
+from adaptive_gripper.sim.model import build_model, GripperModel, load_config, Reach
+import numpy as np
+from numpy.typing import NDArray
+
+
+@contextlib.contextmanager
+def _quiet_output() -> Iterator[None]:
+    """
+    Send what the C library prints on stdout and stderr meanwhile to /dev/null.
+
+    pybullet prints its build time on import and importer warnings, which would spoil the JSON
+    that commands write on stdout and their one-line errors on stderr.
+    """
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = [os.dup(1), os.dup(2)]
+    try:
+        with open(os.devnull, 'w') as sink:
+            os.dup2(sink.fileno(), 1)
+            os.dup2(sink.fileno(), 2)
+            try:
+                yield
+            finally:
+                ctypes.CDLL(None).fflush(None)
+                os.dup2(saved[0], 1)
+                os.dup2(saved[1], 2)
+    finally:
+        for descriptor in saved:
+            os.close(descriptor)
+
+
+with _quiet_output():
+    import pybullet
+
+# Opening: voltage per rad of remaining travel, and the angle (rad) counted as open.
+_OPEN_GAIN = 40.0
+_OPEN_TOLERANCE = 0.01
+
+
+class SimulatedGripper(GripperHardware):
+    """A simulated gripper (adaptive or rigid design) with its DC motor, in one pybullet client."""
+
+    def __init__(self, client: int, model: GripperModel,
+                 motor_params: 'MotorParams | None' = None) -> None:
+        """
+        Load the gripper into ``client`` (connected with ``pybullet.DIRECT``).
+
+        :param client: pybullet physics client id; this object steps it and owns its contents
+        :param model: the design (see :func:`adaptive_gripper.sim.model.build_model`)
+        :param motor_params: the DC motor (None: config/motor.yaml)
+        """
+        self._client = client
+        self.model = model
+        self.motor = DCMotor(motor_params or load_motor_params())
+        settings = model.settings
+        self._dt = settings.time_step
+        pybullet.resetSimulation(physicsClientId=client)
+        pybullet.setPhysicsEngineParameter(
+            fixedTimeStep=self._dt, numSolverIterations=settings.solver_iterations,
+            numSubSteps=0, deterministicOverlappingPairs=1, physicsClientId=client)
+        pybullet.setGravity(*settings.gravity_vector, physicsClientId=client)
+        self.body = self._load_urdf(model.urdf)
+        self.joints: dict[str, int] = {}
+        self.links: dict[str, int] = {'jaw_1': -1}
+        for index in range(pybullet.getNumJoints(self.body, physicsClientId=client)):
+            info = pybullet.getJointInfo(self.body, index, physicsClientId=client)
+            self.links[info[12].decode()] = index
+            if info[2] == pybullet.JOINT_REVOLUTE:
+                self.joints[info[1].decode()] = index
+        self.joint_names = tuple(self.joints)
+        self._joint_ids = [self.joints[name] for name in self.joint_names]
+        pybullet.setJointMotorControlArray(
+            self.body, self._joint_ids, pybullet.VELOCITY_CONTROL,
+            forces=[0.0] * len(self._joint_ids), physicsClientId=client)
+        self._surface_of = {(self.body, self.links[link]): name
+                            for link, name in model.surfaces.items()
+                            if link not in model.surface_boxes}
+        for link, friction in model.friction.items():
+            if link in self.links:
+                pybullet.changeDynamics(self.body, self.links[link], lateralFriction=friction,
+                                        physicsClientId=client)
+        # Jaw 1's surfaces collide as static bodies of their own: a contact with a link of the
+        # linkage's multibody costs the solver several times more than one with a static body.
+        for link, (centre, half) in model.surface_boxes.items():
+            pybullet.setCollisionFilterGroupMask(self.body, self.links[link], 0, 0,
+                                                 physicsClientId=client)
+            shape = pybullet.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half,
+                                                  physicsClientId=client)
+            static = pybullet.createMultiBody(0.0, shape, -1, centre, physicsClientId=client)
+            pybullet.changeDynamics(static, -1, lateralFriction=model.friction[link],
+                                    physicsClientId=client)
+            self._surface_of[(static, -1)] = model.surfaces[link]
+        self._add_motor_inertia()
+        self._carried = [self._carry(link) for link in model.carried_shapes]
+        self._closures = [self._pin(a, b, point) for a, b, point in model.closures]
+        self._motor_id = self.joints[model.motor_joint]
+        self._spring_ids = {self.joints[name]: gains for name, gains in model.springs.items()}
+        self._lock: Optional[int] = None
+        self._opening = False
+        self._faults: list[str] = []
+        self._time = 0.0
+        self._part: Optional[int] = None
+        self._part_spec: Optional[PartSpec] = None
+        self._part_vertices = np.zeros((0, 3))
+        self._part_mass = 0.0
+        self._inertial_offset = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+        self._state = self._read_state()
+
+    # --- construction -------------------------------------------------------------------------
+
+    def _load_urdf(self, text: str) -> int:
+        handle, path = tempfile.mkstemp(suffix='.urdf', prefix='adaptive_gripper_')
+        try:
+            with os.fdopen(handle, 'w', encoding='utf-8') as stream:
+                stream.write(text)
+            with _quiet_output():
+                return pybullet.loadURDF(path, useFixedBase=True,
+                                         flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
+                                         physicsClientId=self._client)
+        finally:
+            os.unlink(path)
+
+    def _add_motor_inertia(self) -> None:
+        """Add the rotor inertia reflected through the gearbox, J N^2, to the motor's link."""
+        link = self.joints[self.model.motor_joint]
+        info = pybullet.getDynamicsInfo(self.body, link, physicsClientId=self._client)
+        inertia = list(info[2])
+        # The link's inertial frame is parallel to the joint frame (axis +Y = the motor axis).
+        inertia[1] += self.motor.params.reflected_inertia
+        pybullet.changeDynamics(self.body, link, localInertiaDiagonal=inertia,
+                                physicsClientId=self._client)
+
+    def _com_frame(self, link: int) -> tuple:
+        state = pybullet.getLinkState(self.body, link, physicsClientId=self._client)
+        return state[0], state[1]
+
+    def _local(self, link: int, point: 'tuple | NDArray[np.float64]') -> tuple:
+        """Return a world point in the link's centre-of-mass frame."""
+        position, orientation = self._com_frame(link)
+        inverse = pybullet.invertTransform(position, orientation)
+        return pybullet.multiplyTransforms(inverse[0], inverse[1], list(point),
+                                           (0, 0, 0, 1))[0]
+
+    def _carry(self, link_name: str) -> int:
+        """
+        Move a link's collision box to a light rigid body fixed to the link; return its id.
+
+        A contact with a link of the multibody costs the solver a pass through the whole tree
+        per row and iteration; with a rigid body fixed to the link it costs one fixed constraint
+        whatever the number of contact points.
+        """
+        client, link = self._client, self.links[link_name]
+        shape = pybullet.getCollisionShapeData(self.body, link, physicsClientId=client)[0]
+        pybullet.setCollisionFilterGroupMask(self.body, link, 0, 0, physicsClientId=client)
+        com = self._com_frame(link)
+        world = pybullet.multiplyTransforms(com[0], com[1], shape[5], shape[6])
+        box = pybullet.createCollisionShape(pybullet.GEOM_BOX,
+                                            halfExtents=[v / 2 for v in shape[3]],
+                                            physicsClientId=client)
+        mass = self.model.part_density * float(np.prod(shape[3]))
+        carrier = pybullet.createMultiBody(mass, box, -1, world[0], world[1],
+                                           physicsClientId=client)
+        pybullet.changeDynamics(carrier, -1, lateralFriction=self.model.friction[link_name],
+                                physicsClientId=client)
+        inverse = pybullet.invertTransform(*com)
+        relative = pybullet.multiplyTransforms(inverse[0], inverse[1], *world)
+        constraint = pybullet.createConstraint(
+            self.body, link, carrier, -1, pybullet.JOINT_FIXED, (0, 0, 0), relative[0],
+            (0, 0, 0), relative[1], (0, 0, 0, 1), physicsClientId=client)
+        pybullet.changeConstraint(constraint, maxForce=1e4, physicsClientId=client)
+        self._surface_of[(carrier, -1)] = self.model.surfaces[link_name]
+        return carrier
+
+    def _pin(self, link_a: str, link_b: str, point: tuple[float, float, float]) -> int:
+        """Close a loop: a pin joint (point-to-point constraint) at a world point."""
+        a, b = self.links[link_a], self.links[link_b]
+        constraint = pybullet.createConstraint(
+            self.body, a, self.body, b, pybullet.JOINT_POINT2POINT, (0, 1, 0),
+            self._local(a, point), self._local(b, point), physicsClientId=self._client)
+        pybullet.changeConstraint(constraint, maxForce=1e4, physicsClientId=self._client)
+        return constraint
+
+    # --- GripperHardware ----------------------------------------------------------------------
+
+    @property
+    def design(self) -> str:
+        """Return 'adaptive' or 'rigid'."""
+        return self.model.design
+
+    @property
+    def time_step(self) -> float:
+        """Return the physics time step in s."""
+        return self._dt
+
+    @property
+    def reach(self) -> Reach:
+        """Return the workspace limits a part must satisfy (sim-only; see :class:`Reach`)."""
+        return self.model.reach
+
+    @property
+    def client(self) -> int:
+        """Return the pybullet client id."""
+        return self._client
+
+    def set_voltage(self, voltage: float) -> None:
+        """Command the motor voltage in V (clipped to the supply); ends an :meth:`open`."""
+        self.motor.set_voltage(voltage)
+        self._opening = False
+
+    def set_current_limit(self, current: float) -> None:
+        """Set the driver's current limit in A (ValueError outside (0, max_current])."""
+        self.motor.set_current_limit(current)
+
+    def set_joint_b_locked(self, locked: bool) -> None:
+        """Lock joint B at its present angle, or free it (adaptive design only)."""
+        name = self.model.lockable_joint
+        if not name:
+            raise UnsupportedCommand(f'the {self.design} design has no joint B')
+        if locked and self._lock is None:
+            parent = self.links['link_3']
+            child = self.links['link_9']
+            joint_point = pybullet.getLinkState(self.body, child,
+                                                physicsClientId=self._client)[4]
+            world = (joint_point, (0, 0, 0, 1))
+            frames = []
+            for link in (parent, child):
+                position, orientation = self._com_frame(link)
+                inverse = pybullet.invertTransform(position, orientation)
+                frames.append(pybullet.multiplyTransforms(inverse[0], inverse[1], *world))
+            self._lock = pybullet.createConstraint(
+                self.body, parent, self.body, child, pybullet.JOINT_FIXED, (0, 0, 0),
+                frames[0][0], frames[1][0], frames[0][1], frames[1][1],
+                physicsClientId=self._client)
+            pybullet.changeConstraint(self._lock, maxForce=self.model.lock_force,
+                                      physicsClientId=self._client)
+        elif not locked and self._lock is not None:
+            pybullet.removeConstraint(self._lock, physicsClientId=self._client)
+            self._lock = None
+        self._state = self._read_state()
+
+    @property
+    def joint_b_locked(self) -> bool:
+        """Return whether joint B is locked."""
+        return self._lock is not None
+
+    def open(self) -> None:  # noqa: A003 (the interface names it)
+        """Drive the motor back to its open position (angle 0), then stop it."""
+        self._opening = True
+
+    def clear_faults(self) -> None:
+        """Clear latched faults; the motor is left at 0 V."""
+        self._faults.clear()
+        self.motor.set_voltage(0.0)
+        self._opening = False
+
+    def read(self) -> HardwareState:
+        """Return the latest state without advancing."""
+        return self._state
+
+    def step(self, duration: float) -> HardwareState:
+        """Advance by ``duration`` s, rounded to whole physics steps (at least one)."""
+        if not (math.isfinite(duration) and duration >= 0):
+            raise ValueError(f'duration must be a non-negative number of s, got {duration}')
+        steps = max(1, int(round(duration / self._dt)))
+        client, body, motor = self._client, self.body, self.motor
+        ids = [self._motor_id] + list(self._spring_ids)
+        gains = list(self._spring_ids.values())
+        locked_b = self.joints.get(self.model.lockable_joint) if self._lock is not None else None
+        for _ in range(steps):
+            states = pybullet.getJointStates(body, ids, physicsClientId=client)
+            if self._opening:
+                remaining = states[0][0]
+                if remaining <= _OPEN_TOLERANCE:
+                    self._opening = False
+                    motor.set_voltage(0.0)
+                else:
+                    motor.set_voltage(-min(motor.params.supply_voltage, _OPEN_GAIN * remaining))
+            torques = [motor.step(self._dt, states[0][1])]
+            for (angle, velocity, _, _), (stiffness, damping), joint in zip(
+                    states[1:], gains, ids[1:]):
+                torques.append(0.0 if joint == locked_b
+                               else -stiffness * angle - damping * velocity)
+            pybullet.setJointMotorControlArray(body, ids, pybullet.TORQUE_CONTROL,
+                                               forces=torques, physicsClientId=client)
+            pybullet.stepSimulation(physicsClientId=client)
+        self._time += steps * self._dt
+        self._state = self._read_state()
+        return self._state
+
+    def close(self) -> None:
+        """Disconnect the pybullet client (idempotent)."""
+        if self._client is not None and pybullet.isConnected(self._client):
+            pybullet.disconnect(self._client)
+
+    # --- state --------------------------------------------------------------------------------
+
+    def _read_state(self) -> HardwareState:
+        states = pybullet.getJointStates(self.body, self._joint_ids, physicsClientId=self._client)
+        motor_state = states[self.joint_names.index(self.model.motor_joint)]
+        motor = self.motor
+        reading = MotorReading(voltage=motor.voltage, current=motor.current,
+                               velocity=motor_state[1], position=motor_state[0],
+                               current_limit=motor.current_limit, limiting=motor.limiting)
+        return HardwareState(
+            stamp=self._time, motor=reading, joint_names=self.joint_names,
+            joint_positions=tuple(s[0] for s in states),
+            joint_velocities=tuple(s[1] for s in states),
+            joint_b_locked=self._lock is not None, contacts=self._contacts(),
+            faults=tuple(self._faults))
+
+    def _contacts(self) -> tuple[Contact, ...]:
+        """Return the part's contacts with the gripper's surfaces (near-duplicates merged)."""
+        if self._part is None:
+            return ()
+        tolerance = self.model.settings.contact_tolerance
+        raw = []
+        for point in pybullet.getContactPoints(bodyA=self._part, physicsClientId=self._client):
+            surface = self._surface_of.get((point[2], point[4]))
+            if surface is None or point[8] > tolerance:
+                continue
+            # normalOnB points from the gripper (B) toward the part (A): the action on the part.
+            raw.append(Contact(surface, np.array(point[6]), np.array(point[7]),
+                               max(0.0, float(point[9]))))
+        return tuple(merge_contacts(raw, self.model.settings.merge_distance, 0.05))
+
+    # --- sim-only extras ----------------------------------------------------------------------
+
+    def spawn_part(self, part: PartSpec, offset: float, yaw: float = 0.0) -> None:
+        """
+        Place a part on the guide and let it settle (sim-only).
+
+        The part lies with its axis along +Y, its end face on the wall (y = 0; the rigid design:
+        wall 8 at y = -b), its nearest point at ``offset`` from the stop S, turned by ``yaw``
+        (psi) about +Z. The motor is switched off and the physics runs for the configured settle
+        time.
+
+        :param part: the part (see :mod:`adaptive_gripper.parts`)
+        :param offset: a, the gap between the part and the stop S, m (>= 0)
+        :param yaw: psi in rad, |psi| < pi/4
+        :raises ValueError: a gap or yaw out of range, a part too large for the jaws
+        """
+        reach = self.reach
+        if not (math.isfinite(offset) and 0.0 <= offset <= reach.max_offset):
+            raise ValueError(f'offset {offset} m is outside [0, {reach.max_offset:.3f}] m')
+        if not (math.isfinite(yaw) and abs(yaw) < math.pi / 4):
+            raise ValueError(f'yaw {yaw} rad is outside (-pi/4, pi/4)')
+        if part.height > reach.max_height:
+            raise ValueError(f'part height {part.height:.4f} m exceeds the open jaw clearance '
+                             f'{reach.max_height:.4f} m')
+        if part.length > reach.max_length:
+            raise ValueError(f'part length {part.length:.4f} m exceeds the '
+                             f'{reach.max_length:.4f} m between the walls')
+        self.remove_part()
+        self.motor.set_voltage(0.0)
+        self._opening = False
+        polygon = part.polygon(24)
+        centroid = polygon_centroid(polygon)
+        section = polygon - centroid
+        half = part.length / 2
+        # Section (u, v) -> (x, z); axis along y. Vertices relative to the centre of mass.
+        vertices = np.array([[u, y, v] for u, v in section for y in (-half, half)])
+        mass = part.mass(self.model.part_density)
+        inertia, orientation = _part_inertia(polygon, part.length, mass)
+        rotation = np.array(pybullet.getMatrixFromQuaternion(
+            pybullet.getQuaternionFromEuler((0, 0, yaw)))).reshape(3, 3)
+        placed = vertices @ rotation.T
+        wall_y = -self.model.extra['params'].b if self.design == 'rigid' else 0.0
+        centre = np.array([offset - placed[:, 0].min(), wall_y + 2e-4 - placed[:, 1].min(),
+                           1e-4 - placed[:, 2].min()])
+        client = self._client
+        shape = pybullet.createCollisionShape(pybullet.GEOM_MESH, vertices=vertices.tolist(),
+                                              physicsClientId=client)
+        visual = pybullet.createVisualShape(pybullet.GEOM_MESH, vertices=vertices.tolist(),
+                                            indices=_hull_indices(len(section)),
+                                            rgbaColor=(0.95, 0.75, 0.1, 1),
+                                            physicsClientId=client)
+        base_orientation = pybullet.getQuaternionFromEuler((0, 0, yaw))
+        self._inertial_offset = ((0.0, 0.0, 0.0), orientation)
+        self._part = pybullet.createMultiBody(
+            mass, shape, visual, basePosition=centre.tolist(),
+            baseOrientation=base_orientation, baseInertialFramePosition=(0, 0, 0),
+            baseInertialFrameOrientation=orientation, physicsClientId=client)
+        pybullet.changeDynamics(self._part, -1, lateralFriction=self.model.friction['part'],
+                                localInertiaDiagonal=inertia.tolist(), physicsClientId=client)
+        self._part_spec = part
+        self._part_vertices = vertices
+        self._part_mass = mass
+        if self.model.settings.settle_time > 0:
+            self.step(self.model.settings.settle_time)
+        self._state = self._read_state()
+
+    def remove_part(self) -> None:
+        """Take the part out of the simulation (no-op without one)."""
+        if self._part is not None:
+            pybullet.removeBody(self._part, physicsClientId=self._client)
+        self._part = None
+        self._part_spec = None
+        self._state = self._read_state()
+
+    @property
+    def part(self) -> Optional[PartSpec]:
+        """Return the part in the gripper, or None."""
+        return self._part_spec
+
+    def part_pose(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Return the part's centre of mass [x, y, z] (m) and its orientation [x, y, z, w]."""
+        if self._part is None:
+            raise HardwareError('no part in the gripper')
+        position, orientation = pybullet.getBasePositionAndOrientation(
+            self._part, physicsClientId=self._client)
+        # pybullet reports the inertial frame; undo its rotation to get the part's frame.
+        inverse = pybullet.invertTransform(*self._inertial_offset)
+        frame = pybullet.multiplyTransforms(position, orientation, *inverse)
+        return np.array(frame[0]), np.array(frame[1])
+
+    def part_vertices(self) -> NDArray[np.float64]:
+        """Return the part's hull vertices in the gripper frame, m, shape (V, 3)."""
+        position, orientation = self.part_pose()
+        rotation = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+        return self._part_vertices @ rotation.T + position
+
+    def part_gap(self) -> float:
+        """Return a, the gap between the part's nearest point and the stop face x = 0, m."""
+        return float(self.part_vertices()[:, 0].min())
+
+    def part_weight_wrench(self) -> NDArray[np.float64]:
+        """Return the part's weight as a wrench [F, r x F] about S (N, N m), shape (6,)."""
+        position, _ = self.part_pose()
+        force = self._part_mass * self.model.settings.gravity_vector
+        return np.concatenate([force, np.cross(position, force)])
+
+    def part_speed(self) -> float:
+        """Return the speed of the part's centre of mass, m/s."""
+        if self._part is None:
+            return 0.0
+        velocity, _ = pybullet.getBaseVelocity(self._part, physicsClientId=self._client)
+        return float(np.linalg.norm(velocity))
+
+    def mechanism_dof(self) -> int:
+        """
+        Return the mobility of the linkage in its present pose (parts ignored).
+
+        Computed, not counted: the Jacobian of the loop-closure pins (and of joint B's lock)
+        with respect to the tree's joint angles, by finite differences; mobility = number of
+        joints - rank. The simulation state is restored afterwards.
+        """
+        client, body = self._client, self.body
+        saved = pybullet.saveState(physicsClientId=client)
+        angles = np.array([s[0] for s in pybullet.getJointStates(body, self._joint_ids,
+                                                                 physicsClientId=client)])
+
+        def residual(values: NDArray[np.float64]) -> NDArray[np.float64]:
+            for joint, value in zip(self._joint_ids, values):
+                pybullet.resetJointState(body, joint, value, physicsClientId=client)
+            errors = []
+            for constraint in self._closures:
+                info = pybullet.getConstraintInfo(constraint, physicsClientId=client)
+                points = []
+                for link, pivot in ((info[1], info[6]), (info[3], info[7])):
+                    position, orientation = self._com_frame(link)
+                    points.append(np.array(pybullet.multiplyTransforms(
+                        position, orientation, pivot, (0, 0, 0, 1))[0]))
+                errors.extend((points[0] - points[1])[[0, 2]])
+            if self._lock is not None:
+                errors.append(values[self.joint_names.index(self.model.lockable_joint)])
+            return np.array(errors)
+
+        base = residual(angles)
+        step = 1e-6
+        jacobian = np.zeros((len(base), len(angles)))
+        for column in range(len(angles)):
+            shifted = angles.copy()
+            shifted[column] += step
+            jacobian[:, column] = (residual(shifted) - base) / step
+        pybullet.restoreState(saved, physicsClientId=client)
+        pybullet.removeState(saved, physicsClientId=client)
+        rank = np.linalg.matrix_rank(jacobian, tol=1e-6) if len(base) else 0
+        return len(angles) - int(rank)
+
+    def render(self, width: int = 0, height: int = 0) -> NDArray[np.uint8]:
+        """
+        Render the scene with pybullet's TinyRenderer, seen from -Y (X right, Z up).
+
+        :return: RGB image, shape (height, width, 3)
+        """
+        width = width or self.model.settings.render_size[0]
+        height = height or self.model.settings.render_size[1]
+        view, projection = self.camera(width, height)
+        image = pybullet.getCameraImage(width, height, view, projection,
+                                        renderer=pybullet.ER_TINY_RENDERER,
+                                        physicsClientId=self._client)
+        return np.reshape(np.asarray(image[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
+
+    def camera(self, width: int, height: int) -> tuple[list, list]:
+        """Return the view and projection matrices of :meth:`render` (pybullet's layout)."""
+        target = (0.06, 0.0, 0.07) if self.design == 'adaptive' else (0.04, 0.0, 0.035)
+        distance = 0.45 if self.design == 'adaptive' else 0.3
+        view = pybullet.computeViewMatrix((target[0], target[1] - distance, target[2]), target,
+                                          (0, 0, 1))
+        projection = pybullet.computeProjectionMatrixFOV(40, width / height, 0.01, 2.0)
+        return view, projection
+
+
+def _part_inertia(polygon: NDArray[np.float64], length: float,
+                  mass: float) -> tuple[NDArray[np.float64], tuple]:
+    """Principal moments (kg m^2) and the quaternion of their axes for an extruded section."""
+    i_uu, i_vv, i_uv = section_inertia(polygon)
+    area = polygon_area(polygon)
+    density = mass / (area * length)
+    # Section coordinates (u, v) are (x, z); the axis is y.
+    tensor = density * np.array([
+        [length * i_uu + area * length ** 3 / 12, 0.0, -length * i_uv],
+        [0.0, length * (i_uu + i_vv), 0.0],
+        [-length * i_uv, 0.0, length * i_vv + area * length ** 3 / 12]])
+    moments, axes = np.linalg.eigh(tensor)
+    if np.linalg.det(axes) < 0:
+        axes[:, 0] = -axes[:, 0]
+    return moments, _quaternion(axes)
+
+
+def _quaternion(matrix: NDArray[np.float64]) -> tuple[float, float, float, float]:
+    """Return the quaternion [x, y, z, w] of a rotation matrix."""
+    trace = np.trace(matrix)
+    if trace > 0:
+        s = 2.0 * math.sqrt(1.0 + trace)
+        return ((matrix[2, 1] - matrix[1, 2]) / s, (matrix[0, 2] - matrix[2, 0]) / s,
+                (matrix[1, 0] - matrix[0, 1]) / s, s / 4)
+    i = int(np.argmax(np.diag(matrix)))
+    j, k = (i + 1) % 3, (i + 2) % 3
+    s = 2.0 * math.sqrt(1.0 + matrix[i, i] - matrix[j, j] - matrix[k, k])
+    q = [0.0, 0.0, 0.0, 0.0]
+    q[i] = s / 4
+    q[j] = (matrix[j, i] + matrix[i, j]) / s
+    q[k] = (matrix[k, i] + matrix[i, k]) / s
+    q[3] = (matrix[k, j] - matrix[j, k]) / s
+    return tuple(q)
+
+
+def _hull_indices(count: int) -> list[int]:
+    """Triangles of an extruded convex polygon with vertices (k, -y), (k, +y) interleaved."""
+    indices = []
+    for k in range(count):
+        a, b = 2 * k, 2 * ((k + 1) % count)
+        indices += [a, b, a + 1, b, b + 1, a + 1]
+    for k in range(1, count - 1):
+        indices += [0, 2 * (k + 1), 2 * k, 1, 2 * k + 1, 2 * (k + 1) + 1]
+    return indices
+
+
+def create_simulation(design: str = 'adaptive', config: 'dict | str | None' = None,
+                      motor_params: 'MotorParams | None' = None) -> SimulatedGripper:
+    """
+    Create a simulated gripper in a private pybullet DIRECT client.
+
+    :param design: 'adaptive' or 'rigid' (used when ``config`` does not name one)
+    :param config: a configuration dict (see config/sim_*.yaml), a path to one, or None for the
+        packaged config/sim_<design>.yaml
+    :param motor_params: the DC motor (None: config/motor.yaml)
+    :return: the gripper; call :meth:`SimulatedGripper.close` to free the client
+    """
+    if config is None or isinstance(config, (str, os.PathLike)):
+        config = load_config(config, design)
+    model = build_model(config, design)
+    client = pybullet.connect(pybullet.DIRECT)
+    try:
+        return SimulatedGripper(client, model, motor_params)
+    except Exception:
+        pybullet.disconnect(client)
+        raise

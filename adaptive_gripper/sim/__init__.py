@@ -1,0 +1,1 @@
+"""The simulated grippers: their descriptions (URDF, configuration) and the in-process grasp."""

@@ -1,0 +1,436 @@
+"""
+The simulated grippers' descriptions: configuration files and URDF text (pure: no pybullet).
+
+Both designs are planar linkages in the XZ plane of the gripper frame (all joint axes along +Y).
+The URDF holds the kinematic tree; the closed loops that URDF cannot express are listed in
+:attr:`GripperModel.closures` and added by the backend as pybullet constraints. Every link frame
+is parallel to the gripper frame in the open pose (all joint angles 0) with its origin at the
+joint to its parent, so a joint's angle is the turn of its child about +Y relative to the open
+pose, and a positive motor angle closes the jaw.
+"""
+
+from dataclasses import dataclass, field
+import math
+from pathlib import Path
+from typing import Any, Optional
+
+from adaptive_gripper.hardware.config import config_path
+from adaptive_gripper.theory.rigid_jaw import load_params, RigidJawParams
+import numpy as np
+from numpy.typing import NDArray
+import yaml
+
+#: The adaptive design's tree joints, as joint_states publishes them (parent -> child at point).
+ADAPTIVE_JOINTS = (
+    ('joint_o', 'jaw_1', 'link_3', 'O'),
+    ('joint_b', 'link_3', 'link_9', 'B'),
+    ('joint_d', 'link_3', 'link_8', 'D'),
+    ('joint_e', 'link_9', 'link_4', 'E'),
+    ('joint_e5', 'link_4', 'link_5', 'E'),
+    ('joint_f', 'link_8', 'link_7', 'F'),
+    ('joint_g', 'link_4', 'link_6', 'G'),
+)
+#: The adaptive design's loop closures: (link, link, point), pins added as constraints.
+ADAPTIVE_CLOSURES = (('link_5', 'link_8', 'F'), ('link_6', 'link_7', 'H'))
+#: Bars drawn and weighed for each moving link of the adaptive design (point pairs).
+ADAPTIVE_BARS = {'link_3': ('O', 'D'), 'link_9': ('B', 'E'), 'link_8': ('D', 'F'),
+                 'link_4': ('E', 'G'), 'link_5': ('E', 'F'), 'link_7': ('F', 'H'),
+                 'link_6': ('G', 'H')}
+_COLOURS = {'jaw': (0.55, 0.55, 0.6, 1), 'link_3': (0.85, 0.45, 0.1, 1),
+            'spring': (0.2, 0.6, 0.2, 1), 'group': (0.2, 0.4, 0.85, 1),
+            'contact': (0.6, 0.15, 0.6, 1), 'rubber': (0.1, 0.1, 0.1, 1),
+            'active': (0.85, 0.45, 0.1, 1)}
+
+
+@dataclass(frozen=True)
+class SimSettings:
+    """Physics settings shared by both designs (the ``simulation:`` section), SI units."""
+
+    time_step: float
+    solver_iterations: int
+    gravity: float
+    tilt: float
+    settle_time: float
+    contact_tolerance: float
+    merge_distance: float
+    render_size: tuple[int, int]
+
+    @property
+    def gravity_vector(self) -> NDArray[np.float64]:
+        """Return gravity in the gripper frame (m/s^2): -Z turned by ``tilt`` about X toward -Y."""
+        return self.gravity * np.array([0.0, -math.sin(self.tilt), -math.cos(self.tilt)])
+
+
+@dataclass(frozen=True)
+class GripperModel:
+    """
+    A design ready for the backend: URDF text, surfaces, closures and motor joint.
+
+    :param design: 'adaptive' or 'rigid'
+    :param urdf: the URDF document
+    :param settings: physics settings
+    :param friction: link name -> friction factor, and 'part'
+    :param part_density: kg/m^3
+    :param surfaces: link name -> surface name in contacts ('guide', 'wall', 'stop',
+        'contact_link', 'active_link')
+    :param closures: (link a, link b, pin point [x, y, z] in the gripper frame, open pose)
+    :param springs: joint name -> (stiffness N m/rad, damping N m s/rad)
+    :param motor_joint: name of the joint on the motor
+    :param lockable_joint: name of joint B ('' when the design has none)
+    :param lock_force: strength of joint B's lock, N
+    :param points: named points of the linkage in the open pose, [x, z] in m
+    :param reach: description of the workspace limits, see :class:`Reach`
+    :param surface_boxes: jaw 1's surfaces as boxes: link name -> (centre [x, y, z], half
+        extents), in the gripper frame
+    :param carried_shapes: links whose collision box the backend carries as a rigid body of
+        its own fixed to the link (a solver shortcut, same mechanics)
+    :param extra: design-specific values (the rigid design's parameters)
+    """
+
+    design: str
+    urdf: str
+    settings: SimSettings
+    friction: dict[str, float]
+    part_density: float
+    surfaces: dict[str, str]
+    closures: tuple[tuple[str, str, tuple[float, float, float]], ...]
+    springs: dict[str, tuple[float, float]]
+    motor_joint: str
+    lockable_joint: str
+    lock_force: float
+    points: dict[str, tuple[float, float]]
+    reach: 'Reach'
+    surface_boxes: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = field(
+        default_factory=dict)
+    carried_shapes: tuple[str, ...] = ()
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Reach:
+    """
+    What a part must satisfy to be within the jaws (a driver validates goals against it).
+
+    :param max_height: tallest section the open jaw clears, m
+    :param max_width: widest section the guide holds, m
+    :param max_offset: largest gap a between the part and the stop S, m
+    :param max_length: longest part between the wall(s), m
+    """
+
+    max_height: float
+    max_width: float
+    max_offset: float
+    max_length: float
+
+
+def _number(section: dict, key: str, where: str) -> float:
+    try:
+        value = float(section[key])
+    except KeyError:
+        raise ValueError(f'{where}: missing key {key}') from None
+    except (TypeError, ValueError):
+        raise ValueError(f'{where}: {key} must be a number, got {section[key]!r}') from None
+    if not math.isfinite(value):
+        raise ValueError(f'{where}: {key} must be finite, got {value}')
+    return value
+
+
+def _settings(data: dict, where: str) -> SimSettings:
+    sim = data.get('simulation')
+    if not isinstance(sim, dict):
+        raise ValueError(f'{where}: missing section simulation')
+    size = sim.get('render_size', [640, 480])
+    settings = SimSettings(
+        time_step=_number(sim, 'time_step', where),
+        solver_iterations=int(_number(sim, 'solver_iterations', where)),
+        gravity=_number(sim, 'gravity', where), tilt=_number(sim, 'tilt', where),
+        settle_time=_number(sim, 'settle_time', where),
+        contact_tolerance=_number(sim, 'contact_tolerance', where),
+        merge_distance=_number(sim, 'merge_distance', where),
+        render_size=(int(size[0]), int(size[1])))
+    if not 1e-4 <= settings.time_step <= 0.01:
+        raise ValueError(f'{where}: time_step must be within [1e-4, 0.01] s')
+    if settings.solver_iterations < 1:
+        raise ValueError(f'{where}: solver_iterations must be at least 1')
+    for name in ('gravity', 'settle_time', 'contact_tolerance', 'merge_distance'):
+        if getattr(settings, name) < 0:
+            raise ValueError(f'{where}: {name} must not be negative')
+    return settings
+
+
+def load_config(path: 'str | Path | None' = None, design: str = 'adaptive') -> dict:
+    """Read a simulation YAML file into a dict (None: the packaged config/sim_<design>.yaml)."""
+    if design not in ('adaptive', 'rigid'):
+        raise ValueError(f'unknown design {design!r}: expected adaptive or rigid')
+    file = Path(path) if path is not None else config_path(f'sim_{design}.yaml')
+    try:
+        with open(file, encoding='utf-8') as stream:
+            data = yaml.safe_load(stream)
+    except yaml.YAMLError as exc:
+        raise ValueError(f'{file}: invalid YAML: {exc}') from None
+    if not isinstance(data, dict):
+        raise ValueError(f'{file}: expected a mapping')
+    data.setdefault('design', design)
+    data['_source'] = str(file)
+    return data
+
+
+def build_model(config: 'dict | None' = None, design: str = 'adaptive') -> GripperModel:
+    """Build the :class:`GripperModel` of a configuration (None: the packaged default)."""
+    data = config if config is not None else load_config(design=design)
+    kind = data.get('design', design)
+    if kind == 'adaptive':
+        return _adaptive_model(data)
+    if kind == 'rigid':
+        return _rigid_model(data)
+    raise ValueError(f'unknown design {kind!r}: expected adaptive or rigid')
+
+
+# --- URDF writing -------------------------------------------------------------------------------
+
+def _fmt(values: 'list[float] | tuple[float, ...] | NDArray[np.float64]') -> str:
+    return ' '.join(f'{float(v):.6g}' for v in values)
+
+
+class _Urdf:
+    """Accumulates the URDF document of one robot."""
+
+    def __init__(self, name: str) -> None:
+        self.parts = [f'<?xml version="1.0"?>\n<!-- generated by adaptive_gripper.sim.model '
+                      f'from config/sim_*.yaml: do not edit -->\n<robot name="{name}">']
+        self.colours: set[str] = set()
+
+    def material(self, name: str) -> str:
+        if name not in self.colours:
+            self.colours.add(name)
+            self.parts.append(f'  <material name="{name}"><color rgba="{_fmt(_COLOURS[name])}"/>'
+                              '</material>')
+        return name
+
+    def link(self, name: str, boxes: list[dict], density: float,
+             mass_override: Optional[float] = None) -> None:
+        """Add a link made of boxes: dicts with center, pitch, size, colour, collision."""
+        lines = [f'  <link name="{name}">']
+        masses = [density * float(np.prod(box['size'])) for box in boxes]
+        total = sum(masses) if mass_override is None else mass_override
+        if not boxes:
+            # A frame without bodies: a token inertia keeps URDF importers quiet.
+            lines.append('    <inertial><mass value="0.001"/><inertia ixx="1e-9" ixy="0" '
+                         'ixz="0" iyy="1e-9" iyz="0" izz="1e-9"/></inertial>')
+        elif total > 0:
+            centre = sum(m * np.asarray(b['center']) for m, b in zip(masses, boxes)) / sum(masses)
+            inertia = np.zeros((3, 3))
+            for mass, box in zip(masses, boxes):
+                mass *= total / sum(masses)
+                a, b, c = box['size']
+                local = mass / 12.0 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
+                rot = _rot_y(box['pitch'])
+                offset = np.asarray(box['center']) - centre
+                inertia += rot @ local @ rot.T + mass * (offset @ offset * np.eye(3)
+                                                         - np.outer(offset, offset))
+            lines.append(f'    <inertial><origin xyz="{_fmt(centre)}" rpy="0 0 0"/>'
+                         f'<mass value="{total:.6g}"/><inertia ixx="{inertia[0, 0]:.6g}" '
+                         f'ixy="{inertia[0, 1]:.6g}" ixz="{inertia[0, 2]:.6g}" '
+                         f'iyy="{inertia[1, 1]:.6g}" iyz="{inertia[1, 2]:.6g}" '
+                         f'izz="{inertia[2, 2]:.6g}"/></inertial>')
+        for box in boxes:
+            origin = f'<origin xyz="{_fmt(box["center"])}" rpy="0 {box["pitch"]:.6g} 0"/>'
+            geometry = f'<geometry><box size="{_fmt(box["size"])}"/></geometry>'
+            if box.get('visual', True):
+                lines.append(f'    <visual>{origin}{geometry}<material '
+                             f'name="{self.material(box["colour"])}"/></visual>')
+            if box.get('collision'):
+                lines.append(f'    <collision>{origin}{geometry}</collision>')
+        lines.append('  </link>')
+        self.parts.append('\n'.join(lines))
+
+    def joint(self, name: str, kind: str, parent: str, child: str, origin: NDArray[np.float64],
+              limits: tuple[float, float] = (0.0, 0.0)) -> None:
+        text = (f'  <joint name="{name}" type="{kind}"><parent link="{parent}"/>'
+                f'<child link="{child}"/><origin xyz="{_fmt(origin)}" rpy="0 0 0"/>')
+        if kind == 'revolute':
+            text += (f'<axis xyz="0 1 0"/><limit lower="{limits[0]:.6g}" '
+                     f'upper="{limits[1]:.6g}" effort="1000" velocity="100"/>')
+        self.parts.append(text + '</joint>')
+
+    def text(self) -> str:
+        return '\n'.join(self.parts + ['</robot>', ''])
+
+
+def _rot_y(pitch: float) -> NDArray[np.float64]:
+    c, s = math.cos(pitch), math.sin(pitch)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def _bar(p: NDArray[np.float64], q: NDArray[np.float64], y: float, section: tuple[float, float],
+         colour: str, collision: bool = False, visual: bool = True) -> dict:
+    """Return a box from p to q (both [x, z] in the link frame) at y, of section (z, y) sizes."""
+    delta = q - p
+    length = float(np.hypot(delta[0], delta[1]))
+    centre = (p + q) / 2.0
+    return {'center': (centre[0], y, centre[1]), 'pitch': math.atan2(-delta[1], delta[0]),
+            'size': (max(length, 1e-4), section[1], section[0]), 'colour': colour,
+            'collision': collision, 'visual': visual}
+
+
+def _box_extent(box: dict) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    return tuple(float(v) for v in box['center']), tuple(float(v) / 2 for v in box['size'])
+
+
+def _block(x: tuple[float, float], y: tuple[float, float], z: tuple[float, float],
+           colour: str = 'jaw') -> dict:
+    return {'center': (sum(x) / 2, sum(y) / 2, sum(z) / 2), 'pitch': 0.0,
+            'size': (x[1] - x[0], y[1] - y[0], z[1] - z[0]), 'colour': colour,
+            'collision': True}
+
+
+def _points(linkage: dict, where: str) -> dict[str, NDArray[np.float64]]:
+    raw = linkage.get('points')
+    names = ('O', 'B', 'D', 'E', 'F', 'G', 'H')
+    if not isinstance(raw, dict) or set(raw) != set(names):
+        raise ValueError(f'{where}: linkage.points must name exactly {", ".join(names)}')
+    points = {}
+    for name in names:
+        value = np.asarray(raw[name], dtype=float)
+        if value.shape != (2,) or not np.all(np.isfinite(value)):
+            raise ValueError(f'{where}: linkage.points.{name} must be [x, z] in m')
+        points[name] = value
+    return points
+
+
+def _adaptive_model(data: dict) -> GripperModel:
+    where = data.get('_source', 'adaptive configuration')
+    settings = _settings(data, where)
+    jaw = data['jaw1']
+    linkage = data['linkage']
+    points = _points(linkage, where)
+    bar = tuple(float(v) for v in linkage['bar'])
+    density = _number(linkage, 'density', where)
+    urdf = _Urdf('adaptive_gripper')
+    length, width = jaw['guide_length'], jaw['guide_width']
+    urdf.link('jaw_1', [], 0.0)
+    # Jaw 1's surfaces are links of their own so that a contact names its surface.
+    fixed = {'guide': _block((-0.02, length), (-0.01, width), (-0.01, 0.0)),
+             'wall': _block((-0.02, length), (-0.01, 0.0), (0.0, jaw['wall_height'])),
+             'stop': _block((-0.01, 0.0), (0.0, width), (0.0, jaw['stop_height']))}
+    for name, box in fixed.items():
+        urdf.link(name, [box], 1000.0)
+        urdf.joint(f'{name}_mount', 'fixed', 'jaw_1', name, np.zeros(3))
+    colours = {'link_3': 'link_3', 'link_9': 'spring', 'link_8': 'spring', 'link_4': 'group',
+               'link_5': 'group', 'link_7': 'group', 'link_6': 'contact'}
+    # Bars are staggered along Y as the plates of a real linkage would be.
+    depth = {'link_3': 0.046, 'link_9': 0.040, 'link_8': 0.040, 'link_4': 0.034,
+             'link_5': 0.028, 'link_7': 0.034, 'link_6': float(linkage['plate_y'])}
+    origins = {'jaw_1': np.zeros(2)}
+    for _, _, child, point in ADAPTIVE_JOINTS:
+        origins[child] = points[point]
+    plate = tuple(float(v) for v in linkage['plate'])
+    margin = tuple(float(v) for v in linkage['plate_margin'])
+    for name, (p, q) in ADAPTIVE_BARS.items():
+        start, end = points[p] - origins[name], points[q] - origins[name]
+        boxes = [_bar(start, end, depth[name], bar, colours[name])]
+        if name == 'link_6':
+            along = (end - start) / np.linalg.norm(end - start)
+            normal = np.array([along[1], -along[0]])  # toward the part: down and toward S
+            offset = normal * (bar[0] / 2 + plate[0] / 2)
+            boxes.append(_bar(start - margin[0] * along + offset, end + margin[1] * along + offset,
+                              depth[name], (plate[0], plate[1]), 'rubber', collision=True))
+        urdf.link(name, boxes, density)
+    springs_cfg = linkage['springs']
+    free = tuple(float(v) for v in linkage['joint_range'])
+    for name, parent, child, point in ADAPTIVE_JOINTS:
+        origin = points[point] - origins[parent]
+        if name == 'joint_o':
+            limits = tuple(float(v) for v in linkage['motor_range'])
+        elif name in springs_cfg:
+            limits = tuple(float(v) for v in springs_cfg[name]['range'])
+        else:
+            limits = free
+        urdf.joint(name, 'revolute', parent, child, np.array([origin[0], 0.0, origin[1]]),
+                   limits)
+    springs = {name: (_number(spec, 'stiffness', where), _number(spec, 'damping', where))
+               for name, spec in springs_cfg.items()}
+    closures = tuple((a, b, (float(points[p][0]), float(depth[a]), float(points[p][1])))
+                     for a, b, p in ADAPTIVE_CLOSURES)
+    friction = {key: float(value) for key, value in data['friction'].items()}
+    link_friction = {'guide': friction['guide'], 'wall': friction['wall'],
+                     'stop': friction['stop'], 'link_6': friction['rubber'],
+                     'part': friction['part']}
+    lowest = min(points['G'][1], points['H'][1]) - bar[0] / 2 - plate[0]
+    reach = Reach(max_height=float(lowest), max_width=float(length) / 2,
+                  max_offset=float(points['H'][0]), max_length=float(width))
+    return GripperModel(
+        design='adaptive', urdf=urdf.text(), settings=settings, friction=link_friction,
+        part_density=_number(data, 'part_density', where),
+        surfaces={'guide': 'guide', 'wall': 'wall', 'stop': 'stop', 'link_6': 'contact_link'},
+        closures=closures, springs=springs, motor_joint='joint_o', lockable_joint='joint_b',
+        lock_force=_number(linkage, 'lock_force', where),
+        points={k: (float(v[0]), float(v[1])) for k, v in points.items()}, reach=reach,
+        surface_boxes={name: _box_extent(box) for name, box in fixed.items()},
+        carried_shapes=('link_6',))
+
+
+def rigid_face(params: RigidJawParams, alpha: float) -> tuple[NDArray[np.float64],
+                                                              NDArray[np.float64]]:
+    """
+    Return link 7's face line at the face angle ``alpha`` (rad), in the XZ plane.
+
+    The face passes at the signed distance h - c from the hinge N = (-b1, H) along its unit
+    normal toward the part, (-sin alpha, -cos alpha): a cylinder of radius R touching it from
+    below satisfies eq. (15).
+
+    :return: (foot point [x, z] in m, unit direction [cos alpha, -sin alpha] along the face)
+    """
+    hinge = np.array([-params.b1, params.H])
+    normal = np.array([-math.sin(alpha), -math.cos(alpha)])
+    return hinge + (params.h - params.c) * normal, np.array([math.cos(alpha), -math.sin(alpha)])
+
+
+def _rigid_model(data: dict) -> GripperModel:
+    where = data.get('_source', 'rigid configuration')
+    settings = _settings(data, where)
+    params = load_params(data.get('design_file') or None)
+    jaw = data['jaw1']
+    link = data['link7']
+    alpha0 = _number(link, 'alpha_open', where)
+    urdf = _Urdf('rigid_gripper')
+    length, height = float(jaw['guide_length']), float(jaw['wall_height'])
+    b = params.b
+    urdf.link('jaw_1', [], 0.0)
+    fixed = {'guide': _block((-0.04, length), (-b - 0.01, b + 0.01), (-0.01, 0.0)),
+             'wall_8': _block((-0.02, length), (-b - 0.01, -b), (0.0, height)),
+             'wall_9': _block((-0.02, length), (b, b + 0.01), (0.0, height)),
+             'stop': _block((-0.01, 0.0), (-b, b), (0.0, params.h))}
+    for name, box in fixed.items():
+        urdf.link(name, [box], 1000.0)
+        urdf.joint(f'{name}_mount', 'fixed', 'jaw_1', name, np.zeros(3))
+    hinge = np.array([-params.b1, params.H])
+    foot, along = rigid_face(params, alpha0)
+    thickness = _number(link, 'thickness', where)
+    face_length = _number(link, 'face_length', where)
+    outward = -np.array([-math.sin(alpha0), -math.cos(alpha0)])  # away from the part
+    blade = _bar(foot - hinge + outward * thickness / 2,
+                 foot - hinge + face_length * along + outward * thickness / 2, 0.0,
+                 (thickness, params.e), 'active', collision=True)
+    bracket = _bar(np.zeros(2), foot - hinge + outward * thickness, 0.0,
+                   (thickness, params.e), 'active')
+    urdf.link('link_7', [blade, bracket], _number(link, 'density', where))
+    alpha_max = _number(link, 'alpha_range', where)
+    urdf.joint('joint_n', 'revolute', 'jaw_1', 'link_7', np.array([hinge[0], 0.0, hinge[1]]),
+               (-0.02, alpha_max - alpha0))
+    friction = {key: float(value) for key, value in data['friction'].items()}
+    link_friction = {'guide': params.f2, 'wall_8': params.f3, 'wall_9': params.f3,
+                     'stop': params.f1, 'link_7': friction['active_link'],
+                     'part': friction['part']}
+    top = foot[1] + (0.0 - foot[0]) * math.tan(-alpha0)
+    reach = Reach(max_height=float(top), max_width=length / 2, max_offset=params.a_max * 1.5,
+                  max_length=2 * b)
+    return GripperModel(
+        design='rigid', urdf=urdf.text(), settings=settings, friction=link_friction,
+        part_density=_number(data, 'part_density', where),
+        surfaces={'guide': 'guide', 'wall_8': 'wall', 'wall_9': 'wall', 'stop': 'stop',
+                  'link_7': 'active_link'},
+        closures=(), springs={}, motor_joint='joint_n', lockable_joint='', lock_force=0.0,
+        points={'N': (float(hinge[0]), float(hinge[1]))}, reach=reach,
+        surface_boxes={name: _box_extent(box) for name, box in fixed.items()},
+        extra={'params': params, 'alpha_open': alpha0})

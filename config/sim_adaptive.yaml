@@ -1,0 +1,54 @@
+# The adaptive gripper of Section 3.2 (paper Figs. 7-8) in the pybullet simulation. SI units (m,
+# kg, N m/rad). Points are in the XZ plane of the gripper frame (origin at the basing stop S on the
+# guide, +X along the guide away from S, +Z into the part), in the open pose (motor angle 0).
+# The figures are lost: the linkage follows the text (docs/sim/linkage.png shows it):
+#   input link 3 turns about O on the motor; spring links 9 (joint B on link 3) and 8 (joint D on
+#   link 3) carry the class-IV group's closed contour 4-5-6-7 at E and F: link 5 is its top (E-F),
+#   links 4 (E-G) and 7 (F-H) its sides, contact link 6 (G-H) its bottom with the rubber plate.
+#   Joint B (3-9) and joint F (8-7) carry torsion spring-dampers; joint B can be locked (Table I).
+#   Links 3, 9, 5, 8 form a parallelogram: turning at B lets the group lag horizontally behind
+#   link 3 (the compliance that the basic scheme adapts with); the contour 4-5-6-7 lets link 6 turn
+#   to lie on the part's face (held by the spring at F).
+design: adaptive
+simulation:
+  time_step: 0.001            # s, fixed physics step (1 kHz)
+  solver_iterations: 60
+  gravity: 9.81               # m/s^2
+  tilt: 0.35                  # rad: the gripper is turned about X so the part's weight presses its
+                              # end face on the wall (back plate): the 3-2-1 scheme's loading
+  settle_time: 0.15           # s simulated after spawning a part, motor off, before a grasp
+  contact_tolerance: 0.0002   # m: a gap up to this counts as touching
+  merge_distance: 0.0005      # m: pybullet contact points closer than this on one surface merge
+  render_size: [640, 480]     # px, PNG frames of --render
+jaw1:
+  guide_length: 0.20          # m along X from the stop
+  guide_width: 0.08           # m along Y from the wall
+  wall_height: 0.07           # m: the back plate (wall) at y = 0
+  stop_height: 0.032          # m: the basing stop S, face at x = 0
+friction:                     # Coulomb factors; pybullet multiplies the two bodies' values, so the
+  part: 1.0                   # part has 1 and each gripper surface the pair's factor
+  guide: 0.25                 # plastic on plastic
+  wall: 0.25
+  stop: 0.25
+  rubber: 1.0                 # the rubber plate of contact link 6
+part_density: 1050.0          # kg/m^3, ABS
+linkage:
+  points:
+    O: [-0.020, 0.170]
+    B: [0.040, 0.170]
+    D: [0.100, 0.170]
+    E: [0.040, 0.120]
+    F: [0.100, 0.120]
+    G: [0.058, 0.090]
+    H: [0.100, 0.066]
+  bar: [0.008, 0.006]          # m, bar section (Z thickness, Y width) of the plastic links
+  plate: [0.004, 0.036]        # m, rubber plate (thickness, width along Y)
+  plate_margin: [0.004, 0.012] # m, plate overhang beyond G and beyond H
+  plate_y: 0.021               # m, plate centre along Y (a preset part spans 0 to 0.038)
+  density: 1050.0              # kg/m^3, plastic links
+  motor_range: [-0.05, 1.30]   # rad, end stops of the motor joint O (0: open)
+  springs:                     # torsion spring-dampers, zero torque in the open pose
+    joint_b: {stiffness: 0.5, damping: 0.005, range: [-0.7, 0.7]}
+    joint_f: {stiffness: 2.0, damping: 0.01, range: [-0.7, 0.7]}
+  joint_range: [-1.2, 1.2]     # rad, limits of the other joints (free pins)
+  lock_force: 500.0            # N (m): strength of the lock of joint B
