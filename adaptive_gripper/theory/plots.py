@@ -27,28 +27,30 @@ def corner_labels(polygons: list) -> list:
     Name the corners of the adaptivity polygons as the paper does (Fig. 6).
 
     The first polygon (l_min) is rotated to end at the shared corner (R_max, 0) and named A, B,
-    C, ...; the second (l_max) starts at that corner with the same letter and goes on (C, D, E,
-    F): for the paper's design, triangle ABC and quadrangle CDEF.
+    C, ...; the second (l_max) starts at that corner and goes on; a corner both polygons have
+    keeps its first letter. For the paper's design: triangle ABC and quadrangle CDEF.
 
     :param polygons: two vertex arrays (K, 2) counter-clockwise, as from
         :func:`adaptive_gripper.theory.rigid_jaw.adaptivity_polygon`
     :return: for each polygon, a list of ``(letter, (R, a))`` in that polygon's order
     """
-    named = []
-    letter = ord('A')
+    named, seen = [], []
     for index, polygon in enumerate(polygons):
         if len(polygon) == 0:
             named.append([])
             continue
         shared = int(np.argmax(polygon[:, 0] - polygon[:, 1]))  # (R_max, 0): right, on a = 0
         first = (shared + 1) % len(polygon) if index == 0 else shared
-        ordered = np.roll(polygon, -first, axis=0)
-        if index > 0 and named and named[0]:
-            letter -= 1  # the shared corner keeps its letter
         labels = []
-        for vertex in ordered:
-            labels.append((chr(letter), (float(vertex[0]), float(vertex[1]))))
-            letter += 1
+        for vertex in np.roll(polygon, -first, axis=0):
+            corner = (float(vertex[0]), float(vertex[1]))
+            match = [letter for letter, point in seen if math.dist(point, corner) < 1e-9]
+            if match:
+                letter = match[0]
+            else:
+                letter = chr(ord('A') + len(seen))
+                seen.append((letter, corner))
+            labels.append((letter, corner))
         named.append(labels)
     return named
 
@@ -107,6 +109,7 @@ def plot_adaptivity_area(params: RigidJawParams, path: Path) -> Path:
     r_right = 1.25 * r_max
     fig, ax = plt.subplots(figsize=(7.5, 5.8), dpi=120)
     styles = (('tab:orange', '//'), ('tab:blue', '\\\\'))
+    drawn = set()
     for length, polygon, named, (color, hatch) in zip((params.l_min, params.l_max), polygons,
                                                       labels, styles):
         if len(polygon) == 0:
@@ -116,9 +119,13 @@ def plot_adaptivity_area(params: RigidJawParams, path: Path) -> Path:
         ax.fill(polygon[:, 0] * MM, polygon[:, 1] * MM, facecolor=color, alpha=0.25, hatch=hatch,
                 edgecolor=color, linewidth=1.5,
                 label=f'l = {length * MM:.1f} mm: {shape} {letters}')
+        left_edge = float(polygon[:, 0].min())
         for letter, (radius, gap) in named:
             ax.plot([radius * MM], [gap * MM], 'o', color=color)
-            offset, align = _label_place(radius, gap, r_max, params)
+            if letter in drawn:
+                continue
+            drawn.add(letter)
+            offset, align = _label_place(radius, gap, r_max, left_edge, params)
             ax.annotate(f'{letter} ({radius * MM:.2f}, {gap * MM:.1f})', (radius * MM, gap * MM),
                         xytext=offset, textcoords='offset points', ha=align, fontsize=9,
                         fontweight='bold')
@@ -154,12 +161,14 @@ def _finish(fig: plt.Figure, ax: plt.Axes, path: Path, title: str) -> Path:
     return path
 
 
-def _label_place(radius: float, gap: float, r_max: float, params: RigidJawParams) -> tuple:
+def _label_place(radius: float, gap: float, r_max: float, left_edge: float,
+                 params: RigidJawParams) -> tuple:
     """Return (offset in points, alignment) putting a corner label clear of lines and areas."""
     if gap <= 1e-9:
         return ((8, 4), 'left') if radius >= r_max - 1e-9 else ((4, -14), 'left')
     if gap >= params.a_max - 1e-9:
-        return (-10, 7), 'left'
+        # The top edge: the left corner's label ends at it, the right corner's starts at it.
+        return ((-2, 7), 'right') if radius <= left_edge + 1e-9 else ((2, 7), 'left')
     return (-6, -4), 'right'  # on the line (16): left of it is inside the area
 
 
