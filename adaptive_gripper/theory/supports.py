@@ -191,7 +191,7 @@ def _as_matrix(matrix: ArrayLike) -> NDArray[np.float64]:
 
 def _as_wrench(wrench: ArrayLike) -> NDArray[np.float64]:
     try:
-        array = np.asarray(wrench, dtype=np.float64)
+        array = np.array(wrench, dtype=np.float64)  # a copy: the analysis keeps it
     except (TypeError, ValueError) as exc:
         raise ValueError(f'wrench must be 6 numbers [Fx, Fy, Fz, Mx, My, Mz]: {exc}') from None
     if array.shape != (6,):
@@ -227,7 +227,7 @@ def analyze_matrix(matrix: ArrayLike, wrench: Optional[ArrayLike] = None,
     :raises ValueError: for a matrix of the wrong shape or with non-finite rows, a wrench that is
         not 6 finite numbers, or ``rtol`` outside (0, 1)
     """
-    return _analyze_rows(_as_matrix(matrix), wrench, _check_rtol(rtol))
+    return _analyze_rows(_as_matrix(matrix).copy(), wrench, _check_rtol(rtol))
 
 
 def _analyze_rows(matrix: NDArray[np.float64], wrench: Optional[ArrayLike],
