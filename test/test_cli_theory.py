@@ -196,3 +196,17 @@ def test_supports_empty_set(tmp_path: Path, capsys: pytest.CaptureFixture) -> No
     data = run_json(capsys, ['supports', str(path), '--json'])
     assert data['rank'] == 0 and data['dof'] == 6 and len(data['free_motions']) == 6
     assert data['reactions'] == [] and data['equilibrium'] is False
+
+
+def test_analyze_design_that_clamps_nothing(tmp_path: Path,
+                                            capsys: pytest.CaptureFixture) -> None:
+    design = load_params().as_dict()
+    design.update(H=0.005, c=0.006)  # the hinge sits too low for any cylinder
+    path = tmp_path / 'narrow.yaml'
+    path.write_text(yaml.safe_dump(design))
+    data = run_json(capsys, ['analyze', '--params', str(path), '--json', '--plot',
+                             str(tmp_path / 'figures')])
+    assert data['R_max'] < 0.0
+    assert [area['polygon'] for area in data['adaptivity_area']] == [[], []]
+    assert main(['analyze', '--params', str(path)]) == 0
+    assert 'clamps no cylinder' in capsys.readouterr().out

@@ -53,9 +53,10 @@ def report(result: RigidJawAnalysis, with_paper: bool) -> str:
         lines.append(line)
     lines.append('adaptivity area (R, a) in mm:')
     for length, polygon in result.adaptivity_area:
-        corners = ', '.join(f'({r * MM:.2f}, {a * MM:.2f})' for r, a in polygon) or 'empty'
-        shape = {3: 'triangle', 4: 'quadrangle'}.get(len(polygon), 'polygon')
-        lines.append(f'  l = {length * MM:.1f} mm: {shape} {corners}')
+        corners = ', '.join(f'({r * MM:.2f}, {a * MM:.2f})' for r, a in polygon)
+        shape = {0: 'empty: the design clamps no cylinder of this length', 3: 'triangle',
+                 4: 'quadrangle'}.get(len(polygon), 'polygon')
+        lines.append(f'  l = {length * MM:.1f} mm: {shape} {corners}'.rstrip())
     if with_paper:
         lines.append('paper: triangle ABC (l = 35 mm), quadrangle CDEF (l = 40 mm); its line '
                      '168.27 - 8.8237 R carries its rounding of the trigonometric values')

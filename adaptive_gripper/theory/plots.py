@@ -10,7 +10,8 @@ import math
 from pathlib import Path
 
 from adaptive_gripper.theory.rigid_jaw import (a_line, adaptivity_polygon, alpha_bounds,
-                                               d_min_for_length, radius_at_stop, RigidJawParams)
+                                               d_min_for_length, radius_at_stop, radius_min,
+                                               RigidJawParams)
 import matplotlib
 import numpy as np
 
@@ -106,13 +107,17 @@ def plot_adaptivity_area(params: RigidJawParams, path: Path) -> Path:
     polygons = [adaptivity_polygon(length, params) for length in (params.l_min, params.l_max)]
     labels = corner_labels(polygons)
     r_max = radius_at_stop(alpha_min, params)
-    r_right = 1.25 * r_max
+    # Wide enough for R_max and the left edges, also when the design clamps nothing.
+    r_right = 1.25 * max([r_max, 2.0 * params.R_nom]
+                         + [float(radius_min(length, params))
+                            for length in (params.l_min, params.l_max)])
     fig, ax = plt.subplots(figsize=(7.5, 5.8), dpi=120)
     styles = (('tab:orange', '//'), ('tab:blue', '\\\\'))
     drawn = set()
     for length, polygon, named, (color, hatch) in zip((params.l_min, params.l_max), polygons,
                                                       labels, styles):
         if len(polygon) == 0:
+            ax.plot([], [], ' ', label=f'l = {length * MM:.1f} mm: empty (no cylinder clamps)')
             continue
         shape = {3: 'triangle', 4: 'quadrangle'}.get(len(polygon), 'polygon')
         letters = ''.join(letter for letter, _ in named)
