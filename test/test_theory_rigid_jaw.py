@@ -6,8 +6,9 @@ import math
 from adaptive_gripper.theory import rigid_jaw
 from adaptive_gripper.theory.rigid_jaw import (a_line, adaptivity_polygon, alpha_bounds,
                                                alpha_cur, alpha_cur_prism, analyze,
-                                               d_min_for_length, inside, k_ex, k_ext_psi, k_in,
-                                               load_params, long_position_ok, no_self_braking,
+                                               d_min_for_length, force_components, inside, k_ex,
+                                               k_ext_psi, k_in, load_params, long_position_ok,
+                                               moves_toward_stop, no_self_braking, normal_force,
                                                params_from_mapping, prism_no_upset, psi_max,
                                                radius_at_stop, radius_min, RigidJawParams)
 import numpy as np
@@ -264,3 +265,21 @@ def test_bad_files(tmp_path) -> None:
 def test_default_file_is_found_through_the_package() -> None:
     assert rigid_jaw.default_params_path().name == 'rigid_jaw_example.yaml'
     assert load_params(rigid_jaw.default_params_path()) == load_params()
+
+
+def test_statics_of_eqs_11_to_13(paper: RigidJawParams) -> None:
+    alpha_min = alpha_bounds(paper)[0]
+    alphas = np.radians(np.linspace(5.0, 80.0, 76))
+    p1, p2 = force_components(10.0, alphas)
+    np.testing.assert_allclose(np.hypot(p1, p2), 10.0)
+    slides = p1 - paper.k_f * paper.f2 * p2 > 0.0
+    np.testing.assert_array_equal(moves_toward_stop(alphas, paper), slides)
+    np.testing.assert_array_equal(slides, alphas > alpha_min)
+    # Eq. 13 on the paper's design: R = 10 mm at the stop, link at alpha_cur, lambda = 0.
+    alpha = float(alpha_cur(0.0, 10 * MM, paper))
+    lever = (paper.H - 10 * MM) * math.sin(alpha) + (paper.b1 + 10 * MM) * math.cos(alpha)
+    assert float(normal_force(0.5, 0.0, 0.0, 10 * MM, alpha, paper)) == pytest.approx(0.5 / lever)
+    grid_r, grid_a = np.meshgrid(np.linspace(4, 19, 16) * MM, np.linspace(0, 80, 9) * MM)
+    held = inside(grid_r, grid_a, 40 * MM, paper)
+    forces = normal_force(0.5, 0.2, grid_a, grid_r, alpha_cur(grid_a, grid_r, paper), paper)
+    assert held.any() and np.all(forces[held] > 0.0)  # a positive lever arm inside the area

@@ -393,6 +393,57 @@ def a_line(alpha: float, params: RigidJawParams) -> tuple[float, float]:
     return intercept, -(1.0 + cot + inv_sin)
 
 
+def normal_force(m_act: ArrayLike, pressure_angle: ArrayLike, a: ArrayLike, R: ArrayLike,
+                 alpha: ArrayLike, params: RigidJawParams) -> NDArray[np.float64]:
+    """
+    Return the normal force of link 7 on a cylinder from the active moment, eq. (13).
+
+    ``P_n = M_act cos(lambda) / [(H - R) sin(alpha) + (b1 + a + R) cos(alpha)]``.
+
+    :param m_act: active moment about the hinge N, N m
+    :param pressure_angle: pressure angle lambda at the contact point Q, rad
+    :param a: gap(s) between the part and the stop S, m
+    :param R: cylinder radius (radii), m
+    :param alpha: angle(s) of link 7, rad; all arguments broadcast together
+    :param params: the design
+    :return: P_n in N (inf where the lever arm vanishes)
+    """
+    alpha = np.asarray(alpha, dtype=np.float64)
+    radius = np.asarray(R, dtype=np.float64)
+    lever = ((params.H - radius) * np.sin(alpha)
+             + (params.b1 + np.asarray(a, dtype=np.float64) + radius) * np.cos(alpha))
+    with np.errstate(divide='ignore'):
+        return np.asarray(m_act, dtype=np.float64) * np.cos(pressure_angle) / lever
+
+
+def force_components(p_n: ArrayLike, alpha: ArrayLike) -> tuple:
+    """
+    Split the normal force of link 7 into its horizontal and vertical parts, eq. (12).
+
+    :param p_n: normal force(s) P_n, N
+    :param alpha: angle(s) of link 7, rad
+    :return: ``(P1, P2) = (P_n sin(alpha), P_n cos(alpha))`` in N: P1 pushes the part toward S,
+        P2 presses it on the base
+    """
+    p_n = np.asarray(p_n, dtype=np.float64)
+    alpha = np.asarray(alpha, dtype=np.float64)
+    return p_n * np.sin(alpha), p_n * np.cos(alpha)
+
+
+def moves_toward_stop(alpha: ArrayLike, params: RigidJawParams) -> NDArray[np.bool_]:
+    """
+    Test eq. (11) with P3 = 0: ``P1 - k_f f2 P2 > 0``, i.e. ``tan(alpha) > k_f f2``.
+
+    The part slides toward the stop S when (9) and (10) keep the walls free of friction (the
+    printed ``P2 f2 - P3 f3`` should be a sum, see THEORY.md; with P3 = 0 both agree).
+
+    :param alpha: angle(s) of link 7, rad
+    :param params: the design (uses k_f and f2)
+    :return: bool array of the shape of ``alpha``
+    """
+    return np.tan(np.asarray(alpha, dtype=np.float64)) > params.k_f * params.f2
+
+
 def radius_at_stop(alpha_fin: float, params: RigidJawParams) -> float:
     """
     Return the radius clamped at the stop (a = 0) with the final angle alpha_fin, eq. (17).
