@@ -33,8 +33,14 @@ def _landed(name: str) -> bool:
     return importlib.util.find_spec(_module_name(name)) is not None
 
 
-def build_parser() -> OneLineParser:
-    """Build the top-level parser with one sub-parser per subcommand."""
+def build_parser(command: 'str | None' = None) -> OneLineParser:
+    """
+    Build the top-level parser with one sub-parser per subcommand.
+
+    Only the module of ``command`` (the subcommand about to run) is imported, so that a command
+    does not pay for, or print the banners of, the others' imports (rclpy, pybullet). The others
+    are listed with their one-line help.
+    """
     parser = OneLineParser(
         prog='adaptive-gripper',
         description='Adaptive gripper that locates parts in hand: theory, simulation, ROS 2.')
@@ -42,21 +48,25 @@ def build_parser() -> OneLineParser:
                                        parser_class=OneLineParser)
     subparsers.required = True
     for name, (_, help_text, issue) in SUBCOMMANDS.items():
-        if _landed(name):
+        if not _landed(name):
+            note = f'{help_text} (not available yet: issue {issue})'
+            sub = subparsers.add_parser(name, help=note, description=note)
+            sub.set_defaults(run=None, issue=issue)
+        elif name == command:
             module = importlib.import_module(_module_name(name))
             sub = subparsers.add_parser(name, help=module.HELP, description=module.HELP)
             module.add_arguments(sub)
             sub.set_defaults(run=module.run)
         else:
-            note = f'{help_text} (not available yet: issue {issue})'
-            sub = subparsers.add_parser(name, help=note, description=note)
-            sub.set_defaults(run=None, issue=issue)
+            subparsers.add_parser(name, help=help_text, add_help=False)
     return parser
 
 
 def main(argv: 'list[str] | None' = None) -> int:
     """Run the command line; return the exit status (0 success, 2 bad input)."""
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    command = next((arg for arg in argv if not arg.startswith('-')), None)
+    parser = build_parser(command if command in SUBCOMMANDS else None)
     args = parser.parse_args(argv)
     if args.run is None:
         sys.stderr.write(f'adaptive-gripper {args.command}: not available yet '
