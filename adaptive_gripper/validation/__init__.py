@@ -1,0 +1,1 @@
+"""Checks of the simulation against the theory (sweeps, agreement figures)."""

@@ -1,0 +1,138 @@
+"""
+The rigid jaw in simulation against the analytic adaptivity area (issue 4, Fig. 6).
+
+Geometry helpers against the paper's polygons, then a handful of simulated grasps far from the
+boundary: clearly inside must locate, clearly above the line (16) must fail. Points left of the
+area (condition 10) or beyond a_max are not used: at psi = 0 nothing in the mechanics makes them
+fail (docs/sim/rigid_area.md).
+"""
+
+import math
+
+from adaptive_gripper.hardware.sim_backend import create_simulation
+from adaptive_gripper.theory.rigid_jaw import adaptivity_polygon, inside, load_params
+from adaptive_gripper.validation.rigid_area import (grid_axes, LEFT_EDGE, NEGATIVE_GAP,
+                                                    plot_agreement, signed_distance,
+                                                    simulate_point, STROKE, sweep,
+                                                    TOP_LINE, violated_conditions)
+import numpy as np
+import pytest
+
+MM = 1e-3
+LENGTH = 0.038
+
+
+@pytest.fixture(scope='module')
+def params():
+    return load_params()
+
+
+@pytest.fixture(scope='module')
+def rigid():
+    gripper = create_simulation('rigid')
+    yield gripper
+    gripper.close()
+
+
+def test_signed_distance_on_the_paper_quadrangle(params) -> None:
+    polygon = adaptivity_polygon(0.040, params)  # (4.0, 0), (19.07, 0), (10.0, 80), (4.0, 80)
+    corners = signed_distance(polygon[:, 0], polygon[:, 1], polygon)
+    np.testing.assert_allclose(corners, 0.0, atol=1e-12)
+    # 2 mm right of the left edge, well below the top: 2 mm inside.
+    assert signed_distance(6 * MM, 40 * MM, polygon) == pytest.approx(2 * MM)
+    # 3 mm left of the left edge, 5 mm below the bottom: outside by the diagonal to the corner.
+    assert signed_distance(1 * MM, -5 * MM, polygon) == pytest.approx(-math.hypot(3, 5) * MM)
+    # 10 mm above the top edge a = 80 mm.
+    assert signed_distance(6 * MM, 90 * MM, polygon) == pytest.approx(-10 * MM)
+
+
+def test_signed_distance_in_grid_steps_and_without_area(params) -> None:
+    polygon = adaptivity_polygon(0.040, params)
+    steps = signed_distance(6 * MM, 90 * MM, polygon, scale=(1 * MM, 5 * MM))
+    assert steps == pytest.approx(-2.0)
+    assert signed_distance(0.01, 0.01, np.zeros((0, 2))) == -np.inf
+
+
+def test_signed_distance_sign_matches_inside(params) -> None:
+    r, a = np.meshgrid(np.linspace(1, 24, 47) * MM, np.linspace(0, 120, 61) * MM)
+    distance = signed_distance(r, a, adaptivity_polygon(LENGTH, params))
+    clear = np.abs(distance) > 1e-9
+    np.testing.assert_array_equal((distance > 0)[clear], inside(r, a, LENGTH, params)[clear])
+
+
+@pytest.mark.parametrize('radius, gap, expected', [
+    (10.0, 30.0, ()),
+    (5.0, 30.0, (LEFT_EDGE,)),          # R_min(38 mm) = 7.42 mm from (10)
+    (10.0, 100.0, (TOP_LINE, STROKE)),  # line (16) at R = 10 mm: a = 80.0 mm
+    (6.0, 90.0, (LEFT_EDGE, STROKE)),   # under the line (115 mm) but beyond a_max
+    (18.0, 20.0, (TOP_LINE,)),
+    (10.0, -1.0, (NEGATIVE_GAP,)),
+])
+def test_violated_conditions(params, radius, gap, expected) -> None:
+    assert violated_conditions(radius * MM, gap * MM, LENGTH, params) == expected
+
+
+@pytest.mark.parametrize('first_last_step, message', [
+    (((0.002, 0.02), (0, 0.1, 0.01)), 'R range must be three numbers'),
+    (((0.002, 0.02, 0.0), (0, 0.1, 0.01)), 'positive step'),
+    (((0.02, 0.002, 0.001), (0, 0.1, 0.01)), 'first <= last'),
+    (((0.0, 0.02, 0.001), (0, 0.1, 0.01)), 'R range must start above 0'),
+    (((0.002, 0.02, 0.001), (-0.01, 0.1, 0.01)), 'a range must not start below 0'),
+    (((0.002, float('nan'), 0.001), (0, 0.1, 0.01)), 'R range must be finite'),
+])
+def test_grid_axes_rejects_bad_ranges(first_last_step, message) -> None:
+    with pytest.raises(ValueError, match=message):
+        grid_axes(*first_last_step)
+
+
+def test_grid_axes_includes_the_last_value() -> None:
+    radii, gaps = grid_axes((0.002, 0.022, 0.001), (0.0, 0.115, 0.005))
+    assert len(radii) == 21 and len(gaps) == 24
+    assert radii[-1] == pytest.approx(0.022) and gaps[-1] == pytest.approx(0.115)
+
+
+# Far from every edge of the area (distances in grid steps of 1 mm x 5 mm are >= 2).
+CLEARLY_INSIDE = [(10.0, 30.0), (14.0, 10.0), (11.0, 50.0)]
+# Far above the line (16): link 7 meets the part at 6.5-11.3 deg, well below arctan(k_f f2) = 14.6
+# and arctan(f2) = 11.3 deg: the push cannot overcome the friction on the guide.
+CLEARLY_ABOVE_LINE = [(10.0, 115.0), (19.0, 60.0), (15.0, 100.0)]
+
+
+@pytest.mark.parametrize('radius, gap', CLEARLY_INSIDE + CLEARLY_ABOVE_LINE)
+def test_simulated_outcome_matches_prediction_far_from_the_boundary(
+        rigid, params, radius, gap) -> None:
+    point = simulate_point(rigid, radius * MM, gap * MM, LENGTH, params,
+                           scale=(1 * MM, 5 * MM))
+    assert abs(point.grid_distance) >= 2.0
+    assert point.predicted == ((radius, gap) in CLEARLY_INSIDE)
+    assert point.success == point.predicted, (
+        f'R = {radius} mm, a = {gap} mm: predicted {point.predicted}, simulated '
+        f'{point.success} ({point.error})')
+    if point.success:
+        assert point.location_time is not None and point.location_time > 0
+    else:
+        assert point.error
+
+
+def test_sweep_summary_and_figure(rigid, tmp_path) -> None:
+    result = sweep([10 * MM, 19 * MM], [30 * MM, 110 * MM], LENGTH, gripper=rigid)
+    assert [(p.R, p.a) for p in result.points] == [
+        (10 * MM, 30 * MM), (10 * MM, 110 * MM), (19 * MM, 30 * MM), (19 * MM, 110 * MM)]
+    summary = result.summary()
+    assert summary['points'] == 4
+    assert summary['predicted_inside'] == 1
+    agree = sum(p.success == p.predicted for p in result.points)
+    assert summary['agreement'] == pytest.approx(agree / 4)
+    assert summary['disagreements'] == 4 - agree
+    assert summary['wall_time_per_point'] > 0
+    png = plot_agreement(result, tmp_path / 'agreement.png')
+    assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+
+
+def test_sweep_rejects_a_grid_the_jaw_cannot_take(rigid) -> None:
+    with pytest.raises(ValueError, match='clears cylinders up to'):
+        sweep([0.010, 0.030], [0.01], LENGTH, gripper=rigid)
+    with pytest.raises(ValueError, match='the guide takes gaps up to'):
+        sweep([0.010], [0.5], LENGTH, gripper=rigid)
+    with pytest.raises(ValueError, match='at least one radius'):
+        sweep([], [0.01], LENGTH, gripper=rigid)
