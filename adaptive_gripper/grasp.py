@@ -72,7 +72,7 @@ class GraspConfig:
     """
 
     close_voltage: float = 12.0
-    current_limit: float = 2.0
+    current_limit: float = 0.3
     timeout: float = 10.0
     stall_speed: float = 0.02
     stall_time: float = 0.3

@@ -10,9 +10,11 @@ nearest point to the basing stop S is at u = 0. All lengths in m, masses in kg.
 
 The presets follow Section 5 of the paper (THEORY.md): the stated angles and sizes of the two
 triangles do not describe one triangle each, so the height and base are kept and the triangles are
-taken right-angled at the corner facing the stop (a vertical face against S, the long side on the
-guide). The length l = 38 mm is not given by the paper; it is chosen inside 35 < l < 40 mm of
-eq. (9) so that the same parts also fit between the walls of the rigid jaw example.
+taken right-angled, lying on the base with the vertical leg at the back (away from S): the contact
+link presses on the top corner, and the line of that force meets the base inside it, so the
+part slides instead of tipping over its front edge. The length l = 38 mm is not given by the
+paper; it is chosen inside 35 < l < 40 mm of eq. (9) so that the same parts also fit between the
+walls of the rigid jaw example.
 """
 
 from dataclasses import dataclass, field
@@ -180,8 +182,8 @@ def _pentagon(height: float) -> NDArray[np.float64]:
 
 
 def _right_triangle(base: float, height: float) -> NDArray[np.float64]:
-    """Right triangle: the base on the guide, the vertical leg facing the stop (u = 0)."""
-    return np.array([[0.0, 0.0], [base, 0.0], [0.0, height]])
+    """Right triangle: the base on the guide, the vertical leg at the back (u = base)."""
+    return np.array([[0.0, 0.0], [base, 0.0], [base, height]])
 
 
 PRESETS: dict[str, PartSpec] = {

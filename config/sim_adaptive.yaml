@@ -24,7 +24,11 @@ jaw1:
   guide_length: 0.20          # m along X from the stop
   guide_width: 0.08           # m along Y from the wall
   wall_height: 0.07           # m: the back plate (wall) at y = 0
-  stop_height: 0.032          # m: the basing stop S, face at x = 0
+  stop_height: 0.050          # m: the basing stop S, face at x = 0 (taller than the parts)
+reach:                        # what fits in the open jaw, checked when a part is spawned
+  max_height: 0.052           # m, tallest section under the open contact link
+  max_width: 0.070            # m, widest section
+  max_offset: 0.045           # m, largest gap a to the stop S
 friction:                     # Coulomb factors; pybullet multiplies the two bodies' values, so the
   part: 1.0                   # part has 1 and each gripper surface the pair's factor
   guide: 0.25                 # plastic on plastic
@@ -34,21 +38,23 @@ friction:                     # Coulomb factors; pybullet multiplies the two bod
 part_density: 1050.0          # kg/m^3, ABS
 linkage:
   points:
-    O: [-0.020, 0.170]
-    B: [0.040, 0.170]
-    D: [0.100, 0.170]
-    E: [0.040, 0.120]
-    F: [0.100, 0.120]
-    G: [0.058, 0.090]
-    H: [0.100, 0.066]
+    O: [-0.020, 0.154]
+    Q: [-0.020, 0.129]
+    B: [0.0146, 0.0852]
+    E: [0.0496, 0.0852]
+    F: [0.0496, 0.0602]
+    G: [0.0796, 0.0852]
+    H: [0.0796, 0.0602]
+  pad: [[0.052, 0.058], [0.106, 0.042]]   # m, ends of the rubber plate's lower face
   bar: [0.008, 0.006]          # m, bar section (Z thickness, Y width) of the plastic links
   plate: [0.004, 0.036]        # m, rubber plate (thickness, width along Y)
-  plate_margin: [0.004, 0.012] # m, plate overhang beyond G and beyond H
   plate_y: 0.021               # m, plate centre along Y (a preset part spans 0 to 0.038)
   density: 1050.0              # kg/m^3, plastic links
-  motor_range: [-0.05, 1.30]   # rad, end stops of the motor joint O (0: open)
-  springs:                     # torsion spring-dampers, zero torque in the open pose
-    joint_b: {stiffness: 0.5, damping: 0.005, range: [-0.7, 0.7]}
-    joint_f: {stiffness: 2.0, damping: 0.01, range: [-0.7, 0.7]}
+  link_6_mass: 0.02            # kg: contact link 6 with its rubber pad
+  motor_range: [-0.05, 1.20]   # rad, end stops of the motor joint O (0: open)
+  springs:                     # torsion spring-dampers (torque 0 at rest), end stops at range
+    joint_b: {stiffness: 0.5, damping: 0.005, rest: 0.0, range: [-0.3, 0.05]}
+    joint_f: {stiffness: 2.0, damping: 0.005, rest: 0.0, range: [-0.9, 0.0]}
   joint_range: [-1.2, 1.2]     # rad, limits of the other joints (free pins)
+  end_stop_stiffness: 0.0      # N m/rad: rubber end stops beyond the range (0: hard limits)
   lock_force: 500.0            # N (m): strength of the lock of joint B

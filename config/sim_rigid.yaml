@@ -18,6 +18,10 @@ simulation:
 jaw1:
   guide_length: 0.20
   wall_height: 0.05
+reach:                        # what fits in the open jaw, checked when a part is spawned
+  max_height: 0.045           # m
+  max_width: 0.060            # m
+  max_offset: 0.120           # m (the analytic area ends at a_max = 0.08)
 friction:
   part: 1.0
   active_link: 0.2            # link 7's face (not in the analysis; the parts' plastic)

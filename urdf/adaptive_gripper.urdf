@@ -18,51 +18,52 @@
   </link>
   <joint name="wall_mount" type="fixed"><parent link="jaw_1"/><child link="wall"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>
   <link name="stop">
-    <inertial><origin xyz="-0.005 0.04 0.016" rpy="0 0 0"/><mass value="0.0256"/><inertia ixx="1.58379e-05" ixy="1.54074e-37" ixz="0" iyy="2.39787e-06" iyz="0" izz="1.38667e-05"/></inertial>
-    <visual><origin xyz="-0.005 0.04 0.016" rpy="0 0 0"/><geometry><box size="0.01 0.08 0.032"/></geometry><material name="jaw"/></visual>
-    <collision><origin xyz="-0.005 0.04 0.016" rpy="0 0 0"/><geometry><box size="0.01 0.08 0.032"/></geometry></collision>
+    <inertial><origin xyz="-0.005 0.04 0.025" rpy="0 0 0"/><mass value="0.04"/><inertia ixx="2.96667e-05" ixy="0" ixz="0" iyy="8.66667e-06" iyz="0" izz="2.16667e-05"/></inertial>
+    <visual><origin xyz="-0.005 0.04 0.025" rpy="0 0 0"/><geometry><box size="0.01 0.08 0.05"/></geometry><material name="jaw"/></visual>
+    <collision><origin xyz="-0.005 0.04 0.025" rpy="0 0 0"/><geometry><box size="0.01 0.08 0.05"/></geometry></collision>
   </link>
   <joint name="stop_mount" type="fixed"><parent link="jaw_1"/><child link="stop"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>
   <material name="link_3"><color rgba="0.85 0.45 0.1 1"/></material>
   <link name="link_3">
-    <inertial><origin xyz="0.06 0.046 0" rpy="0 0 0"/><mass value="0.006048"/><inertia ixx="5.04e-08" ixy="0" ixz="0" iyy="7.28986e-06" iyz="0" izz="7.27574e-06"/></inertial>
-    <visual><origin xyz="0.06 0.046 0" rpy="0 -0 0"/><geometry><box size="0.12 0.006 0.008"/></geometry><material name="link_3"/></visual>
+    <inertial><origin xyz="0.0173 0.046 -0.0344" rpy="0 0 0"/><mass value="0.00388132"/><inertia ixx="1.54682e-06" ixy="0" ixz="7.61642e-07" iyy="1.93892e-06" iyz="0" izz="4.1538e-07"/></inertial>
+    <visual><origin xyz="0.0173 0.046 -0.0344" rpy="0 1.10483 0"/><geometry><box size="0.0770104 0.006 0.008"/></geometry><material name="link_3"/></visual>
   </link>
   <material name="spring"><color rgba="0.2 0.6 0.2 1"/></material>
   <link name="link_9">
-    <inertial><origin xyz="0 0.04 -0.025" rpy="0 0 0"/><mass value="0.00252"/><inertia ixx="5.3256e-07" ixy="0" ixz="3.1324e-23" iyy="5.3844e-07" iyz="0" izz="2.1e-08"/></inertial>
-    <visual><origin xyz="0 0.04 -0.025" rpy="0 1.5708 0"/><geometry><box size="0.05 0.006 0.008"/></geometry><material name="spring"/></visual>
+    <inertial><origin xyz="0.0175 0.04 0" rpy="0 0 0"/><mass value="0.001764"/><inertia ixx="1.47e-08" ixy="0" ixz="0" iyy="1.89483e-07" iyz="0" izz="1.85367e-07"/></inertial>
+    <visual><origin xyz="0.0175 0.04 0" rpy="0 -0 0"/><geometry><box size="0.035 0.006 0.008"/></geometry><material name="spring"/></visual>
   </link>
   <link name="link_8">
-    <inertial><origin xyz="0 0.04 -0.025" rpy="0 0 0"/><mass value="0.00252"/><inertia ixx="5.3256e-07" ixy="0" ixz="3.1324e-23" iyy="5.3844e-07" iyz="0" izz="2.1e-08"/></inertial>
-    <visual><origin xyz="0 0.04 -0.025" rpy="0 1.5708 0"/><geometry><box size="0.05 0.006 0.008"/></geometry><material name="spring"/></visual>
+    <inertial><origin xyz="0.0348 0.046 -0.0344" rpy="0 0 0"/><mass value="0.00493241"/><inertia ixx="1.97371e-06" ixy="0" ixz="1.95508e-06" iyy="3.96302e-06" iyz="0" izz="2.01891e-06"/></inertial>
+    <visual><origin xyz="0.0348 0.046 -0.0344" rpy="0 0.779618 0"/><geometry><box size="0.0978652 0.006 0.008"/></geometry><material name="spring"/></visual>
   </link>
   <material name="group"><color rgba="0.2 0.4 0.85 1"/></material>
-  <link name="link_4">
-    <inertial><origin xyz="0.009 0.034 -0.015" rpy="0 0 0"/><mass value="0.00176328"/><inertia ixx="1.40025e-07" ixy="0" ixz="7.51987e-08" iyy="1.89259e-07" iyz="0" izz="5.98132e-08"/></inertial>
-    <visual><origin xyz="0.009 0.034 -0.015" rpy="0 1.03038 0"/><geometry><box size="0.0349857 0.006 0.008"/></geometry><material name="group"/></visual>
-  </link>
   <link name="link_5">
-    <inertial><origin xyz="0.03 0.028 0" rpy="0 0 0"/><mass value="0.003024"/><inertia ixx="2.52e-08" ixy="0" ixz="0" iyy="9.23328e-07" iyz="0" izz="9.16272e-07"/></inertial>
-    <visual><origin xyz="0.03 0.028 0" rpy="0 -0 0"/><geometry><box size="0.06 0.006 0.008"/></geometry><material name="group"/></visual>
+    <inertial><origin xyz="0 0.04 -0.0125" rpy="0 0 0"/><mass value="0.00126"/><inertia ixx="6.9405e-08" ixy="0" ixz="3.60689e-24" iyy="7.2345e-08" iyz="0" izz="1.05e-08"/></inertial>
+    <visual><origin xyz="0 0.04 -0.0125" rpy="0 1.5708 0"/><geometry><box size="0.025 0.006 0.008"/></geometry><material name="group"/></visual>
+  </link>
+  <link name="link_4">
+    <inertial><origin xyz="0.015 0.034 0" rpy="0 0 0"/><mass value="0.001512"/><inertia ixx="1.26e-08" ixy="0" ixz="0" iyy="1.21464e-07" iyz="0" izz="1.17936e-07"/></inertial>
+    <visual><origin xyz="0.015 0.034 0" rpy="0 -0 0"/><geometry><box size="0.03 0.006 0.008"/></geometry><material name="group"/></visual>
   </link>
   <link name="link_7">
-    <inertial><origin xyz="0 0.034 -0.027" rpy="0 0 0"/><mass value="0.0027216"/><inertia ixx="6.69514e-07" ixy="0" ixz="3.96071e-23" iyy="6.75864e-07" iyz="0" izz="2.268e-08"/></inertial>
-    <visual><origin xyz="0 0.034 -0.027" rpy="0 1.5708 0"/><geometry><box size="0.054 0.006 0.008"/></geometry><material name="group"/></visual>
+    <inertial><origin xyz="0.015 0.034 0" rpy="0 0 0"/><mass value="0.001512"/><inertia ixx="1.26e-08" ixy="0" ixz="0" iyy="1.21464e-07" iyz="0" izz="1.17936e-07"/></inertial>
+    <visual><origin xyz="0.015 0.034 0" rpy="0 -0 0"/><geometry><box size="0.03 0.006 0.008"/></geometry><material name="group"/></visual>
   </link>
   <material name="contact"><color rgba="0.6 0.15 0.6 1"/></material>
   <material name="rubber"><color rgba="0.1 0.1 0.1 1"/></material>
   <link name="link_6">
-    <inertial><origin xyz="0.0213968 0.021 -0.017753" rpy="0 0 0"/><mass value="0.0121713"/><inertia ixx="2.12339e-06" ixy="0" ixz="1.64846e-06" iyy="3.96397e-06" iyz="0" izz="3.95759e-06"/></inertial>
-    <visual><origin xyz="0.021 0.021 -0.012" rpy="0 0.519146 0"/><geometry><box size="0.0483735 0.006 0.008"/></geometry><material name="contact"/></visual>
-    <visual><origin xyz="0.0214961 0.021 -0.019194" rpy="0 0.519146 0"/><geometry><box size="0.0643735 0.036 0.004"/></geometry><material name="rubber"/></visual>
-    <collision><origin xyz="0.0214961 0.021 -0.019194" rpy="0 0.519146 0"/><geometry><box size="0.0643735 0.036 0.004"/></geometry></collision>
+    <inertial><origin xyz="-1.8288e-05 0.021 -0.0305265" rpy="0 0 0"/><mass value="0.02"/><inertia ixx="3.28624e-06" ixy="0" ixz="1.2063e-06" iyy="5.57242e-06" iyz="0" izz="5.9482e-06"/></inertial>
+    <visual><origin xyz="0 0.021 -0.0125" rpy="0 1.5708 0"/><geometry><box size="0.025 0.006 0.008"/></geometry><material name="contact"/></visual>
+    <visual><origin xyz="-3.18233e-05 0.021 -0.0332824" rpy="0 0.288055 0"/><geometry><box size="0.0563205 0.036 0.004"/></geometry><material name="rubber"/></visual>
+    <collision><origin xyz="-3.18233e-05 0.021 -0.0332824" rpy="0 0.288055 0"/><geometry><box size="0.0563205 0.036 0.004"/></geometry></collision>
+    <visual><origin xyz="0.000268177 0.021 -0.0281824" rpy="0 1.48673 0"/><geometry><box size="0.00638737 0.006 0.008"/></geometry><material name="contact"/></visual>
   </link>
-  <joint name="joint_o" type="revolute"><parent link="jaw_1"/><child link="link_3"/><origin xyz="-0.02 0 0.17" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-0.05" upper="1.3" effort="1000" velocity="100"/></joint>
-  <joint name="joint_b" type="revolute"><parent link="link_3"/><child link="link_9"/><origin xyz="0.06 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-0.7" upper="0.7" effort="1000" velocity="100"/></joint>
-  <joint name="joint_d" type="revolute"><parent link="link_3"/><child link="link_8"/><origin xyz="0.12 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-1.2" upper="1.2" effort="1000" velocity="100"/></joint>
-  <joint name="joint_e" type="revolute"><parent link="link_9"/><child link="link_4"/><origin xyz="0 0 -0.05" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-1.2" upper="1.2" effort="1000" velocity="100"/></joint>
-  <joint name="joint_e5" type="revolute"><parent link="link_4"/><child link="link_5"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-1.2" upper="1.2" effort="1000" velocity="100"/></joint>
-  <joint name="joint_f" type="revolute"><parent link="link_8"/><child link="link_7"/><origin xyz="0 0 -0.05" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-0.7" upper="0.7" effort="1000" velocity="100"/></joint>
-  <joint name="joint_g" type="revolute"><parent link="link_4"/><child link="link_6"/><origin xyz="0.018 0 -0.03" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-1.2" upper="1.2" effort="1000" velocity="100"/></joint>
+  <joint name="joint_o" type="revolute"><parent link="jaw_1"/><child link="link_3"/><origin xyz="-0.02 0 0.154" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-0.05" upper="1.2" effort="1000" velocity="100"/></joint>
+  <joint name="joint_b" type="revolute"><parent link="link_3"/><child link="link_9"/><origin xyz="0.0346 0 -0.0688" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-0.3" upper="0.05" effort="1000" velocity="100"/></joint>
+  <joint name="joint_e" type="revolute"><parent link="link_9"/><child link="link_5"/><origin xyz="0.035 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-1.2" upper="1.2" effort="1000" velocity="100"/></joint>
+  <joint name="joint_e4" type="revolute"><parent link="link_5"/><child link="link_4"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-1.2" upper="1.2" effort="1000" velocity="100"/></joint>
+  <joint name="joint_f" type="revolute"><parent link="link_5"/><child link="link_7"/><origin xyz="0 0 -0.025" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-0.9" upper="0" effort="1000" velocity="100"/></joint>
+  <joint name="joint_g" type="revolute"><parent link="link_4"/><child link="link_6"/><origin xyz="0.03 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-1.2" upper="1.2" effort="1000" velocity="100"/></joint>
+  <joint name="joint_q" type="revolute"><parent link="jaw_1"/><child link="link_8"/><origin xyz="-0.02 0 0.129" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-1.2" upper="1.2" effort="1000" velocity="100"/></joint>
 </robot>

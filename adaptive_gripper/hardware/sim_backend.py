@@ -68,6 +68,10 @@ def _quiet_output() -> Iterator[None]:
 with _quiet_output():
     import pybullet
 
+# Collision groups: the part collides with jaw 1's surfaces and the clamping link only; the
+# linkage passes beside jaw 1 (a planar model of links in planes of their own).
+_PART_GROUP, _SURFACE_GROUP, _CLAMP_GROUP = 1, 2, 4
+
 # Opening: voltage per rad of remaining travel, and the angle (rad) counted as open.
 _OPEN_GAIN = 40.0
 _OPEN_TOLERANCE = 0.01
@@ -122,7 +126,12 @@ class SimulatedGripper(GripperHardware):
                                                  physicsClientId=client)
             shape = pybullet.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half,
                                                   physicsClientId=client)
-            static = pybullet.createMultiBody(0.0, shape, -1, centre, physicsClientId=client)
+            # A speck as its visual: the URDF's link draws the surface (or leaves it out).
+            speck = pybullet.createVisualShape(pybullet.GEOM_SPHERE, radius=1e-6,
+                                               physicsClientId=client)
+            static = pybullet.createMultiBody(0.0, shape, speck, centre, physicsClientId=client)
+            pybullet.setCollisionFilterGroupMask(static, -1, _SURFACE_GROUP, _PART_GROUP,
+                                                 physicsClientId=client)
             pybullet.changeDynamics(static, -1, lateralFriction=model.friction[link],
                                     physicsClientId=client)
             self._surface_of[(static, -1)] = model.surfaces[link]
@@ -140,6 +149,7 @@ class SimulatedGripper(GripperHardware):
         self._part_vertices = np.zeros((0, 3))
         self._part_mass = 0.0
         self._inertial_offset = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+        self._initial = pybullet.saveState(physicsClientId=client)
         self._state = self._read_state()
 
     # --- construction -------------------------------------------------------------------------
@@ -194,8 +204,12 @@ class SimulatedGripper(GripperHardware):
                                             halfExtents=[v / 2 for v in shape[3]],
                                             physicsClientId=client)
         mass = self.model.part_density * float(np.prod(shape[3]))
-        carrier = pybullet.createMultiBody(mass, box, -1, world[0], world[1],
+        speck = pybullet.createVisualShape(pybullet.GEOM_SPHERE, radius=1e-6,
                                            physicsClientId=client)
+        carrier = pybullet.createMultiBody(mass, box, speck, world[0], world[1],
+                                           physicsClientId=client)
+        pybullet.setCollisionFilterGroupMask(carrier, -1, _CLAMP_GROUP, _PART_GROUP,
+                                             physicsClientId=client)
         pybullet.changeDynamics(carrier, -1, lateralFriction=self.model.friction[link_name],
                                 physicsClientId=client)
         inverse = pybullet.invertTransform(*com)
@@ -312,10 +326,9 @@ class SimulatedGripper(GripperHardware):
                 else:
                     motor.set_voltage(-min(motor.params.supply_voltage, _OPEN_GAIN * remaining))
             torques = [motor.step(self._dt, states[0][1])]
-            for (angle, velocity, _, _), (stiffness, damping), joint in zip(
-                    states[1:], gains, ids[1:]):
-                torques.append(0.0 if joint == locked_b
-                               else -stiffness * angle - damping * velocity)
+            for (angle, velocity, _, _), spring, joint in zip(states[1:], gains, ids[1:]):
+                torques.append(0.0 if joint == locked_b else _spring_torque(spring, angle,
+                                                                            velocity))
             pybullet.setJointMotorControlArray(body, ids, pybullet.TORQUE_CONTROL,
                                                forces=torques, physicsClientId=client)
             pybullet.stepSimulation(physicsClientId=client)
@@ -416,6 +429,9 @@ class SimulatedGripper(GripperHardware):
             mass, shape, visual, basePosition=centre.tolist(),
             baseOrientation=base_orientation, baseInertialFramePosition=(0, 0, 0),
             baseInertialFrameOrientation=orientation, physicsClientId=client)
+        pybullet.setCollisionFilterGroupMask(self._part, -1, _PART_GROUP,
+                                             _SURFACE_GROUP | _CLAMP_GROUP,
+                                             physicsClientId=client)
         pybullet.changeDynamics(self._part, -1, lateralFriction=self.model.friction['part'],
                                 localInertiaDiagonal=inertia.tolist(), physicsClientId=client)
         self._part_spec = part
@@ -423,6 +439,22 @@ class SimulatedGripper(GripperHardware):
         self._part_mass = mass
         if self.model.settings.settle_time > 0:
             self.step(self.model.settings.settle_time)
+        self._state = self._read_state()
+
+    def reset(self) -> None:
+        """
+        Return to the state after construction: no part, joint B free, open, motor off (sim-only).
+
+        The clock keeps running (stamps stay monotonic); everything else, including the
+        solver's warm-start caches, is as in a new simulation, so repeated grasps in one
+        gripper give the results of fresh ones.
+        """
+        self.remove_part()
+        self.set_joint_b_locked(False)
+        pybullet.restoreState(self._initial, physicsClientId=self._client)
+        self.motor.reset()
+        self._opening = False
+        self._faults.clear()
         self._state = self._read_state()
 
     def remove_part(self) -> None:
@@ -522,6 +554,11 @@ class SimulatedGripper(GripperHardware):
         width = width or self.model.settings.render_size[0]
         height = height or self.model.settings.render_size[1]
         view, projection = self.camera(width, height)
+        # The camera looks through the wall in front of the linkage (at y < 0).
+        for link in ('wall', 'wall_8'):
+            if link in self.links:
+                pybullet.changeVisualShape(self.body, self.links[link], rgbaColor=(1, 1, 1, 0),
+                                           physicsClientId=self._client)
         image = pybullet.getCameraImage(width, height, view, projection,
                                         renderer=pybullet.ER_TINY_RENDERER,
                                         physicsClientId=self._client)
@@ -535,6 +572,17 @@ class SimulatedGripper(GripperHardware):
                                           (0, 0, 1))
         projection = pybullet.computeProjectionMatrixFOV(40, width / height, 0.01, 2.0)
         return view, projection
+
+
+def _spring_torque(spring: tuple[float, ...], angle: float, velocity: float) -> float:
+    """Return a torsion spring-damper's torque (N m) with stiff rubber end stops."""
+    stiffness, damping, rest, lower, upper, stop = spring
+    torque = -stiffness * (angle - rest) - damping * velocity
+    if angle > upper:
+        torque -= stop * (angle - upper)
+    elif angle < lower:
+        torque -= stop * (angle - lower)
+    return torque
 
 
 def _part_inertia(polygon: NDArray[np.float64], length: float,

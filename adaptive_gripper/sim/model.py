@@ -24,18 +24,20 @@ import yaml
 ADAPTIVE_JOINTS = (
     ('joint_o', 'jaw_1', 'link_3', 'O'),
     ('joint_b', 'link_3', 'link_9', 'B'),
-    ('joint_d', 'link_3', 'link_8', 'D'),
-    ('joint_e', 'link_9', 'link_4', 'E'),
-    ('joint_e5', 'link_4', 'link_5', 'E'),
-    ('joint_f', 'link_8', 'link_7', 'F'),
+    ('joint_e', 'link_9', 'link_5', 'E'),
+    ('joint_e4', 'link_5', 'link_4', 'E'),
+    ('joint_f', 'link_5', 'link_7', 'F'),
     ('joint_g', 'link_4', 'link_6', 'G'),
+    ('joint_q', 'jaw_1', 'link_8', 'Q'),
 )
 #: The adaptive design's loop closures: (link, link, point), pins added as constraints.
-ADAPTIVE_CLOSURES = (('link_5', 'link_8', 'F'), ('link_6', 'link_7', 'H'))
+ADAPTIVE_CLOSURES = (('link_8', 'link_5', 'F'), ('link_6', 'link_7', 'H'))
 #: Bars drawn and weighed for each moving link of the adaptive design (point pairs).
-ADAPTIVE_BARS = {'link_3': ('O', 'D'), 'link_9': ('B', 'E'), 'link_8': ('D', 'F'),
-                 'link_4': ('E', 'G'), 'link_5': ('E', 'F'), 'link_7': ('F', 'H'),
+ADAPTIVE_BARS = {'link_3': ('O', 'B'), 'link_9': ('B', 'E'), 'link_8': ('Q', 'F'),
+                 'link_5': ('E', 'F'), 'link_4': ('E', 'G'), 'link_7': ('F', 'H'),
                  'link_6': ('G', 'H')}
+#: Named points of the adaptive linkage.
+ADAPTIVE_POINTS = ('O', 'Q', 'B', 'E', 'F', 'G', 'H')
 _COLOURS = {'jaw': (0.55, 0.55, 0.6, 1), 'link_3': (0.85, 0.45, 0.1, 1),
             'spring': (0.2, 0.6, 0.2, 1), 'group': (0.2, 0.4, 0.85, 1),
             'contact': (0.6, 0.15, 0.6, 1), 'rubber': (0.1, 0.1, 0.1, 1),
@@ -74,7 +76,8 @@ class GripperModel:
     :param surfaces: link name -> surface name in contacts ('guide', 'wall', 'stop',
         'contact_link', 'active_link')
     :param closures: (link a, link b, pin point [x, y, z] in the gripper frame, open pose)
-    :param springs: joint name -> (stiffness N m/rad, damping N m s/rad)
+    :param springs: joint name -> (stiffness N m/rad, damping N m s/rad, rest angle rad, lower
+        and upper end stop rad, end-stop stiffness N m/rad)
     :param motor_joint: name of the joint on the motor
     :param lockable_joint: name of joint B ('' when the design has none)
     :param lock_force: strength of joint B's lock, N
@@ -94,7 +97,7 @@ class GripperModel:
     part_density: float
     surfaces: dict[str, str]
     closures: tuple[tuple[str, str, tuple[float, float, float]], ...]
-    springs: dict[str, tuple[float, float]]
+    springs: dict[str, tuple[float, float, float, float, float, float]]
     motor_joint: str
     lockable_joint: str
     lock_force: float
@@ -278,15 +281,15 @@ def _box_extent(box: dict) -> tuple[tuple[float, ...], tuple[float, ...]]:
 
 
 def _block(x: tuple[float, float], y: tuple[float, float], z: tuple[float, float],
-           colour: str = 'jaw') -> dict:
+           visual: bool = True) -> dict:
     return {'center': (sum(x) / 2, sum(y) / 2, sum(z) / 2), 'pitch': 0.0,
-            'size': (x[1] - x[0], y[1] - y[0], z[1] - z[0]), 'colour': colour,
-            'collision': True}
+            'size': (x[1] - x[0], y[1] - y[0], z[1] - z[0]), 'colour': 'jaw',
+            'collision': True, 'visual': visual}
 
 
 def _points(linkage: dict, where: str) -> dict[str, NDArray[np.float64]]:
     raw = linkage.get('points')
-    names = ('O', 'B', 'D', 'E', 'F', 'G', 'H')
+    names = ADAPTIVE_POINTS
     if not isinstance(raw, dict) or set(raw) != set(names):
         raise ValueError(f'{where}: linkage.points must name exactly {", ".join(names)}')
     points = {}
@@ -319,36 +322,47 @@ def _adaptive_model(data: dict) -> GripperModel:
     colours = {'link_3': 'link_3', 'link_9': 'spring', 'link_8': 'spring', 'link_4': 'group',
                'link_5': 'group', 'link_7': 'group', 'link_6': 'contact'}
     # Bars are staggered along Y as the plates of a real linkage would be.
-    depth = {'link_3': 0.046, 'link_9': 0.040, 'link_8': 0.040, 'link_4': 0.034,
-             'link_5': 0.028, 'link_7': 0.034, 'link_6': float(linkage['plate_y'])}
+    depth = {'link_3': 0.046, 'link_9': 0.040, 'link_8': 0.046, 'link_4': 0.034,
+             'link_5': 0.040, 'link_7': 0.034, 'link_6': float(linkage['plate_y'])}
     origins = {'jaw_1': np.zeros(2)}
     for _, _, child, point in ADAPTIVE_JOINTS:
         origins[child] = points[point]
     plate = tuple(float(v) for v in linkage['plate'])
-    margin = tuple(float(v) for v in linkage['plate_margin'])
+    pad = np.asarray(linkage['pad'], dtype=float)
+    if pad.shape != (2, 2) or not np.all(np.isfinite(pad)):
+        raise ValueError(f'{where}: linkage.pad must be two points [[x, z], [x, z]] in m')
     for name, (p, q) in ADAPTIVE_BARS.items():
         start, end = points[p] - origins[name], points[q] - origins[name]
         boxes = [_bar(start, end, depth[name], bar, colours[name])]
         if name == 'link_6':
-            along = (end - start) / np.linalg.norm(end - start)
-            normal = np.array([along[1], -along[0]])  # toward the part: down and toward S
-            offset = normal * (bar[0] / 2 + plate[0] / 2)
-            boxes.append(_bar(start - margin[0] * along + offset, end + margin[1] * along + offset,
-                              depth[name], (plate[0], plate[1]), 'rubber', collision=True))
-        urdf.link(name, boxes, density)
+            # The rubber plate under link 6, from pad[0] to pad[1] (its lower face contacts),
+            # and the web joining it to the pins G and H.
+            low, high = pad - origins[name]
+            along = (high - low) / np.linalg.norm(high - low)
+            lift = -np.array([along[1], -along[0]]) * plate[0] / 2
+            boxes.append(_bar(low + lift, high + lift, depth[name], (plate[0], plate[1]),
+                              'rubber', collision=True))
+            boxes.append(_bar(end, (low + high) / 2 + 2 * lift, depth[name], bar, colours[name]))
+        urdf.link(name, boxes, density, _number(linkage, 'link_6_mass', where)
+                  if name == 'link_6' else None)
     springs_cfg = linkage['springs']
     free = tuple(float(v) for v in linkage['joint_range'])
     for name, parent, child, point in ADAPTIVE_JOINTS:
         origin = points[point] - origins[parent]
         if name == 'joint_o':
             limits = tuple(float(v) for v in linkage['motor_range'])
-        elif name in springs_cfg:
+        elif name in springs_cfg and not float(linkage.get('end_stop_stiffness', 0.0)):
             limits = tuple(float(v) for v in springs_cfg[name]['range'])
         else:
+            # With end_stop_stiffness > 0, spring joints have soft (rubber) end stops in the
+            # backend instead of hard limits.
             limits = free
         urdf.joint(name, 'revolute', parent, child, np.array([origin[0], 0.0, origin[1]]),
                    limits)
-    springs = {name: (_number(spec, 'stiffness', where), _number(spec, 'damping', where))
+    end_stop = _number(linkage, 'end_stop_stiffness', where)
+    springs = {name: (_number(spec, 'stiffness', where), _number(spec, 'damping', where),
+                      float(spec.get('rest', 0.0)), float(spec['range'][0]),
+                      float(spec['range'][1]), end_stop)
                for name, spec in springs_cfg.items()}
     closures = tuple((a, b, (float(points[p][0]), float(depth[a]), float(points[p][1])))
                      for a, b, p in ADAPTIVE_CLOSURES)
@@ -356,9 +370,11 @@ def _adaptive_model(data: dict) -> GripperModel:
     link_friction = {'guide': friction['guide'], 'wall': friction['wall'],
                      'stop': friction['stop'], 'link_6': friction['rubber'],
                      'part': friction['part']}
-    lowest = min(points['G'][1], points['H'][1]) - bar[0] / 2 - plate[0]
-    reach = Reach(max_height=float(lowest), max_width=float(length) / 2,
-                  max_offset=float(points['H'][0]), max_length=float(width))
+    limits = data.get('reach', {})
+    reach = Reach(max_height=_number(limits, 'max_height', where),
+                  max_width=_number(limits, 'max_width', where),
+                  max_offset=_number(limits, 'max_offset', where), max_length=float(width))
+    del plate
     return GripperModel(
         design='adaptive', urdf=urdf.text(), settings=settings, friction=link_friction,
         part_density=_number(data, 'part_density', where),
@@ -367,7 +383,7 @@ def _adaptive_model(data: dict) -> GripperModel:
         lock_force=_number(linkage, 'lock_force', where),
         points={k: (float(v[0]), float(v[1])) for k, v in points.items()}, reach=reach,
         surface_boxes={name: _box_extent(box) for name, box in fixed.items()},
-        carried_shapes=('link_6',))
+        carried_shapes=tuple(data.get('carried_shapes', ('link_6',))))
 
 
 def rigid_face(params: RigidJawParams, alpha: float) -> tuple[NDArray[np.float64],
@@ -422,9 +438,10 @@ def _rigid_model(data: dict) -> GripperModel:
     link_friction = {'guide': params.f2, 'wall_8': params.f3, 'wall_9': params.f3,
                      'stop': params.f1, 'link_7': friction['active_link'],
                      'part': friction['part']}
-    top = foot[1] + (0.0 - foot[0]) * math.tan(-alpha0)
-    reach = Reach(max_height=float(top), max_width=length / 2, max_offset=params.a_max * 1.5,
-                  max_length=2 * b)
+    limits = data.get('reach', {})
+    reach = Reach(max_height=_number(limits, 'max_height', where),
+                  max_width=_number(limits, 'max_width', where),
+                  max_offset=_number(limits, 'max_offset', where), max_length=2 * b)
     return GripperModel(
         design='rigid', urdf=urdf.text(), settings=settings, friction=link_friction,
         part_density=_number(data, 'part_density', where),
