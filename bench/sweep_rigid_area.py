@@ -47,6 +47,8 @@ def main() -> int:
     parser.add_argument('--png', default=str(ROOT / 'docs' / 'sim' / AGREEMENT_FILE),
                         help='overlay figure to write')
     parser.add_argument('--json', default=None, help='also write every point to this file')
+    parser.add_argument('--config', default=None,
+                        help='simulation YAML (default: the packaged config/sim_rigid.yaml)')
     args = parser.parse_args()
     try:
         radii, gaps = grid_axes([v / MM for v in args.r], [v / MM for v in args.a])
@@ -57,7 +59,7 @@ def main() -> int:
     start = time.perf_counter()
     try:
         result = sweep(radii, gaps, args.length / MM, math.radians(args.yaw),
-                       progress=_progress(start))
+                       progress=_progress(start), sim_config=args.config)
     except ValueError as exc:
         parser.error(str(exc))
     elapsed = time.perf_counter() - start

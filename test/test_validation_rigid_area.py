@@ -91,8 +91,10 @@ def test_grid_axes_includes_the_last_value() -> None:
     assert radii[-1] == pytest.approx(0.022) and gaps[-1] == pytest.approx(0.115)
 
 
-# Far from every edge of the area (distances in grid steps of 1 mm x 5 mm are >= 2).
-CLEARLY_INSIDE = [(10.0, 30.0), (14.0, 10.0), (11.0, 50.0)]
+# Far from every edge of the area (distances in grid steps of 1 mm x 5 mm are >= 2), and link 7
+# meets them at 24.6-28.8 deg: above arctan(k_f f2) = 14.6 deg and above 2 arctan(0.2) = 22.6
+# deg, below which a cylinder held between guide and face with friction 0.2 can self-lock.
+CLEARLY_INSIDE = [(10.0, 20.0), (12.0, 10.0), (11.0, 25.0)]
 # Far above the line (16): link 7 meets the part at 6.5-11.3 deg, well below arctan(k_f f2) = 14.6
 # and arctan(f2) = 11.3 deg: the push cannot overcome the friction on the guide.
 CLEARLY_ABOVE_LINE = [(10.0, 115.0), (19.0, 60.0), (15.0, 100.0)]

@@ -340,7 +340,8 @@ def check_grid(radii: NDArray[np.float64], gaps: NDArray[np.float64], length: fl
 
 def sweep(radii: ArrayLike, gaps: ArrayLike, length: float, yaw: float = 0.0,
           gripper: 'SimulatedGripper | None' = None, config: 'GraspConfig | None' = None,
-          progress: 'ProgressCallback | None' = None) -> SweepResult:
+          progress: 'ProgressCallback | None' = None,
+          sim_config: 'dict | str | None' = None) -> SweepResult:
     """
     Simulate every (R, a) of a grid with the rigid jaw and compare with the analytic area.
 
@@ -351,6 +352,8 @@ def sweep(radii: ArrayLike, gaps: ArrayLike, length: float, yaw: float = 0.0,
     :param gripper: a rigid-design simulation to use (None: a new one, closed afterwards)
     :param config: grasp configuration (None: the defaults)
     :param progress: called after each point with (index from 1, total, result)
+    :param sim_config: simulation configuration for a new gripper (a dict or a YAML path as
+        ``config/sim_rigid.yaml``; None: the packaged one); not used with ``gripper``
     :return: the sweep, points radius-major
     :raises ValueError: a grid the jaw cannot take (checked before the first grasp)
     """
@@ -359,7 +362,7 @@ def sweep(radii: ArrayLike, gaps: ArrayLike, length: float, yaw: float = 0.0,
     if len(radii) == 0 or len(gaps) == 0:
         raise ValueError('the grid needs at least one radius and one gap')
     own = gripper is None
-    sim = create_simulation('rigid') if own else gripper
+    sim = create_simulation('rigid', sim_config) if own else gripper
     try:
         if sim.design != 'rigid':
             raise ValueError(f'the sweep needs the rigid design, got {sim.design!r}')
