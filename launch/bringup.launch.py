@@ -2,13 +2,13 @@
 Launch both adaptive_gripper nodes (for a full ROS 2 install: ``ros2 launch``).
 
 ``ros2 launch adaptive_gripper bringup.launch.py real_time_factor:=0.0`` runs the simulation as
-fast as it can (the driver then publishes /clock and both nodes use it). Without ros2launch,
-``adaptive-gripper bringup`` does the same in one process.
+fast as it can (the driver then publishes /clock; every stamp is simulation time). Without
+ros2launch, ``adaptive-gripper bringup`` does the same in one process.
 """
 
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument
-from launch.substitutions import LaunchConfiguration, PathJoinSubstitution, PythonExpression
+from launch.substitutions import LaunchConfiguration, PathJoinSubstitution
 from launch_ros.actions import Node
 from launch_ros.substitutions import FindPackageShare
 
@@ -18,7 +18,6 @@ def generate_launch_description() -> LaunchDescription:
     config = PathJoinSubstitution([FindPackageShare('adaptive_gripper'), 'config'])
     namespace = LaunchConfiguration('namespace')
     real_time_factor = LaunchConfiguration('real_time_factor')
-    use_sim_time = PythonExpression(['float(', real_time_factor, ') == 0.0'])
     return LaunchDescription([
         DeclareLaunchArgument('namespace', default_value='gripper',
                               description='namespace of both nodes'),
@@ -30,6 +29,5 @@ def generate_launch_description() -> LaunchDescription:
                          {'sim.real_time_factor': real_time_factor}]),
         Node(package='adaptive_gripper', executable='locating_estimator',
              name='locating_estimator', namespace=namespace, output='screen',
-             parameters=[PathJoinSubstitution([config, 'locating_estimator.yaml']),
-                         {'use_sim_time': use_sim_time}]),
+             parameters=[PathJoinSubstitution([config, 'locating_estimator.yaml'])]),
     ])

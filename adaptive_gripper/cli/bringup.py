@@ -17,7 +17,8 @@ from adaptive_gripper.nodes.estimator import LocatingEstimator
 from adaptive_gripper.ros.config import node_parameter_args
 import rclpy
 from rclpy.context import Context
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import (Executor, ExternalShutdownException, MultiThreadedExecutor,
+                             SingleThreadedExecutor)
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 
@@ -55,6 +56,14 @@ def driver_overrides(args: argparse.Namespace) -> 'list[Parameter]':
     return overrides
 
 
+def _spin_until(executor: Executor, stop: threading.Event, context: Context) -> None:
+    try:
+        while not stop.is_set() and context.ok():
+            executor.spin_once(timeout_sec=0.1)
+    except ExternalShutdownException:
+        stop.set()
+
+
 def run(args: argparse.Namespace) -> int:
     """Run both nodes until SIGINT or SIGTERM."""
     overrides = driver_overrides(args)
@@ -68,20 +77,29 @@ def run(args: argparse.Namespace) -> int:
 
     previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     nodes: list = []
+    # The driver's action and locate callbacks wait for their grasp: it needs the threads of a
+    # MultiThreadedExecutor. The estimator gets its own single-threaded executor and thread, so
+    # that each executor scans only its own node's entities per callback (rclpy rebuilds the
+    # wait set every time): that halves the cost of each lock-step round trip.
     executor = MultiThreadedExecutor(num_threads=8, context=context)
+    estimator_executor = SingleThreadedExecutor(context=context)
+    estimator_thread = threading.Thread(target=_spin_until, name='locating_estimator',
+                                        args=(estimator_executor, stop, context), daemon=True)
     try:
         nodes.append(GripperDriver(context=context, parameter_overrides=overrides))
-        # On simulation time when the driver publishes /clock.
-        sim_time = [Parameter('use_sim_time', value=True)] if nodes[0].fast else []
-        nodes.append(LocatingEstimator(context=context, parameter_overrides=sim_time))
-        for node in nodes:
-            executor.add_node(node)
+        nodes.append(LocatingEstimator(context=context))
+        executor.add_node(nodes[0])
+        estimator_executor.add_node(nodes[1])
+        estimator_thread.start()
         nodes[0].get_logger().info('bring-up ready: gripper_driver and locating_estimator')
-        while not stop.is_set() and context.ok():
-            executor.spin_once(timeout_sec=0.1)
+        _spin_until(executor, stop, context)
     except ExternalShutdownException:
         pass
     finally:
+        stop.set()
+        if estimator_thread.is_alive():
+            estimator_thread.join(timeout=2.0)
+        estimator_executor.shutdown(timeout_sec=2.0)
         executor.shutdown(timeout_sec=2.0)
         for node in reversed(nodes):
             node.destroy_node()

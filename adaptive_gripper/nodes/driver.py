@@ -1,8 +1,8 @@
 """
 The ``gripper_driver`` node: the hardware backend, the grasp action and the services.
 
-Everything that touches the backend runs in the control callback group, one callback at a time:
-the control tick steps the backend, publishes ``joint_states``, ``motor_state`` and ``contacts``
+Everything that touches the backend runs in the control tick, one tick at a time (a lock):
+the tick steps the backend, publishes ``joint_states``, ``motor_state`` and ``contacts``
 (and ``/clock`` when the simulation runs as fast as it can), carries out queued commands (spawn,
 release, stop, reset) and drives the ONE grasp executor, :class:`adaptive_gripper.grasp.
 GraspController`, with the estimator's latest ``locating_state``. The action's execute callback
@@ -12,7 +12,9 @@ and the ``locate`` service only validate a goal, hand it to the control loop as 
 With ``sim.real_time_factor`` 0 the loop runs in lock-step with the estimator while the jaws
 move: it steps as soon as the ``locating_state`` of the last published contacts is back (or after
 ``estimator_timeout`` s of wall time), so every contacts sample gets its locating state and the
-grasp runs as fast as the machine allows. Otherwise a wall-clock timer paces it.
+grasp runs as fast as the machine allows. Every stamp is then simulation time, published on
+``/clock`` (neither node reads its own ROS clock, so neither needs to subscribe to it).
+Otherwise a wall-clock timer paces the loop and stamps are the node's clock.
 """
 
 from dataclasses import dataclass, field
@@ -39,7 +41,6 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallb
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock as ClockMessage
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
@@ -136,9 +137,6 @@ class GripperDriver(Node):
         self._frame = self._param('frame_id')
         self._prefix = self._param('joint_prefix')
         self._simulation = self._param('backend') == 'simulation'
-        if self.fast:
-            # The node publishes /clock itself; its own clock (diagnostics stamps) follows it.
-            self.set_parameters([Parameter('use_sim_time', value=True)])
 
         self.backend = create_backend(self._param('backend'), self._param('design'))
         self.controller = GraspController(self.backend, self._grasp_config())
@@ -156,21 +154,26 @@ class GripperDriver(Node):
         self._stall_since: 'float | None' = None
         self._ticks = 0
         self._overruns = 0
+        self._lockstep_timeouts = 0
         self._last_tick_wall: 'float | None' = None
         self._counts = {'grasps': 0, 'succeeded': 0, 'failed': 0, 'refused': 0}
         self._last_error = ''
 
-        control = MutuallyExclusiveCallbackGroup()
+        # The tick runs from the timer or, in lock-step, from the locating_state callback; a lock
+        # (not one callback group) keeps it single, so a busy group never makes the executor spin.
+        self._tick_lock = threading.Lock()
+        timer_group = MutuallyExclusiveCallbackGroup()
+        locating_group = MutuallyExclusiveCallbackGroup()
         requests = ReentrantCallbackGroup()
         self.joint_pub = self.create_publisher(JointState, 'joint_states', 10)
         self.motor_pub = self.create_publisher(MotorState, 'motor_state', 10)
-        self.contacts_pub = self.create_publisher(ContactArray, 'contacts', 50)
+        self.contacts_pub = self.create_publisher(ContactArray, 'contacts', 1000)
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.clock_pub = self.create_publisher(ClockMessage, '/clock', 10) if self.fast else None
         self.create_subscription(LocatingState, 'locating_state', self._on_locating, 50,
-                                 callback_group=control)
+                                 callback_group=locating_group)
         self.estimator = {phase: self.create_client(Trigger, f'locating/{phase}',
-                                                    callback_group=control)
+                                                    callback_group=locating_group)
                           for phase in ('start', 'fail', 'release', 'idle')}
 
         self.action_server = ActionServer(
@@ -187,10 +190,11 @@ class GripperDriver(Node):
 
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         period = self._period if self.fast else self._period / self.real_time_factor
-        self.control_timer = self.create_timer(period, self._on_timer, callback_group=control,
-                                               clock=steady)
+        self.control_timer = self.create_timer(period, self._on_timer,
+                                               callback_group=timer_group, clock=steady)
         self.diagnostics_timer = self.create_timer(1.0, self._publish_diagnostics,
-                                                   callback_group=control, clock=steady)
+                                                   callback_group=MutuallyExclusiveCallbackGroup(),
+                                                   clock=steady)
         self.get_logger().info(
             f'{self.backend.design} gripper on the {self._param("backend")} backend, '
             f'{1.0 / self._period:g} Hz control, real-time factor {self.real_time_factor:g}')
@@ -204,19 +208,34 @@ class GripperDriver(Node):
                            timeout=self._param('default_timeout'),
                            stall_time=self._param('stall_window'))
 
-    # -- control loop (control callback group) ----------------------------------------------
+    # -- control loop (one tick at a time, under the tick lock) -----------------------------
 
     def _on_timer(self) -> None:
-        if (self._awaiting is not None and time.monotonic() - self._awaiting_since
-                < self._param('estimator_timeout')):
-            return
-        self._tick()
+        if self._awaiting is not None:
+            if time.monotonic() - self._awaiting_since < self._param('estimator_timeout'):
+                return
+            self._lockstep_timeouts += 1
+        self._try_tick()
 
     def _on_locating(self, message: LocatingState) -> None:
         self._locating = message
-        stamp = message.header.stamp
-        if self._awaiting is not None and stamp.sec * 10**9 + stamp.nanosec == self._awaiting:
-            self._tick()
+        if self._answered():
+            self._try_tick()
+
+    def _answered(self) -> bool:
+        """Return whether the locating_state of the awaited contacts sample is in."""
+        stamp = self._locating.header.stamp
+        return self._awaiting == stamp.sec * 10**9 + stamp.nanosec
+
+    def _try_tick(self) -> None:
+        # Whoever holds the lock ticks again if the awaited answer came in during its tick.
+        while self._tick_lock.acquire(blocking=False):
+            try:
+                self._tick()
+            finally:
+                self._tick_lock.release()
+            if not self._answered():
+                return
 
     def _tick(self) -> None:
         """Step the backend one control period, publish, run commands and the grasp."""
@@ -235,6 +254,11 @@ class GripperDriver(Node):
         self._state = state
         self._ticks += 1
         header = Header(stamp=self._stamp(state), frame_id=self._frame)
+        if (self.fast and (self._job is not None or self._opening)
+                and self.estimator['start'].service_is_ready()):
+            # Set before the contacts go out: the answer may come back before this tick ends.
+            self._awaiting = header.stamp.sec * 10**9 + header.stamp.nanosec
+            self._awaiting_since = time.monotonic()
         if self.clock_pub is not None:
             self.clock_pub.publish(ClockMessage(clock=header.stamp))
         self.joint_pub.publish(conversions.joint_state_to_msg(state, header, self._prefix))
@@ -247,10 +271,6 @@ class GripperDriver(Node):
         if self._opening and jaws_open(state):
             self._opening = False
             self._call_estimator('idle')
-        if (self.fast and (self._job is not None or self._opening)
-                and self.estimator['start'].service_is_ready()):
-            self._awaiting = header.stamp.sec * 10**9 + header.stamp.nanosec
-            self._awaiting_since = time.monotonic()
 
     def _stamp(self, state: HardwareState) -> Any:
         if self.fast:
@@ -399,12 +419,13 @@ class GripperDriver(Node):
             'grasps_succeeded': counts['succeeded'], 'grasps_failed': counts['failed'],
             'goals_refused': counts['refused'], 'last_error': last_error or 'none',
             'control_overruns': self._overruns, 'control_ticks': self._ticks,
+            'lockstep_timeouts': self._lockstep_timeouts,
             'backend_time': state.stamp, 'real_time_factor': self.real_time_factor,
         }
         status.values = [KeyValue(key=key, value=f'{value:.6g}' if isinstance(value, float)
                                   else str(value)) for key, value in values.items()]
-        self.diagnostics_pub.publish(DiagnosticArray(
-            header=Header(stamp=self.get_clock().now().to_msg()), status=[status]))
+        self.diagnostics_pub.publish(DiagnosticArray(header=Header(stamp=self._stamp(state)),
+                                                     status=[status]))
 
     # -- requests (reentrant callback group) -------------------------------------------------
 

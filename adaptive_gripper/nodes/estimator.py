@@ -82,7 +82,7 @@ class LocatingEstimator(Node):
         self._locator = self._new_locator()
         self._phases: list[str] = []
         self.add_post_set_parameters_callback(self._on_parameters_set)
-        self.state_pub = self.create_publisher(LocatingState, 'locating_state', 50)
+        self.state_pub = self.create_publisher(LocatingState, 'locating_state', 1000)
         self.create_subscription(ContactArray, 'contacts', self._on_contacts, 50)
         for phase in ('start', 'fail', 'release', 'idle'):
             self.create_service(Trigger, f'locating/{phase}', self._phase_callback(phase))

@@ -1,0 +1,250 @@
+"""
+The ROS interface across two processes.
+
+``adaptive-gripper bringup`` runs in a child process (its own ROS_DOMAIN_ID, the simulation as
+fast as possible); this test is a client written from the contract.
+"""
+
+import math
+
+from adaptive_gripper.ros.client import client_session, make_goal, preset_part
+from adaptive_gripper.ros.process import BringupProcess
+from adaptive_gripper_interfaces.action import Grasp
+from adaptive_gripper_interfaces.msg import ContactArray, LocatingState, MotorState, Part
+from diagnostic_msgs.msg import DiagnosticArray
+import pytest
+from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+from rcl_interfaces.srv import SetParameters
+
+RESULT = Grasp.Result
+STAGE = LocatingState
+
+
+class Recorder:
+    """Collects what the driver and the estimator publish."""
+
+    def __init__(self, node):
+        """Subscribe to locating_state, contacts, motor_state and /diagnostics."""
+        self.states: list = []
+        self.contacts: list = []
+        self.motor: list = []
+        self.diagnostics: list = []
+        node.create_subscription(LocatingState, '/gripper/locating_state', self.states.append,
+                                 1000)
+        node.create_subscription(ContactArray, '/gripper/contacts', self.contacts.append, 1000)
+        node.create_subscription(MotorState, '/gripper/motor_state', self.motor.append, 1000)
+        node.create_subscription(DiagnosticArray, '/diagnostics', self.diagnostics.append, 10)
+
+    def clear(self):
+        """Forget everything received so far."""
+        for items in (self.states, self.contacts, self.motor):
+            items.clear()
+
+
+@pytest.fixture
+def gripper(ros_domain_id):
+    """Yield a client of a fresh bring-up; check that the bring-up stops cleanly after."""
+    bringup = BringupProcess(real_time_factor=0.0).start()
+    try:
+        with client_session('test_client') as client:
+            assert client.wait_for_driver(30.0), bringup.log()
+            client.recorder = Recorder(client.node)
+            yield client
+    finally:
+        code = bringup.stop()
+    assert code == 0, f'bring-up exited with {code}:\n{bringup.log()}'
+    assert not bringup.alive()
+
+
+def stamp_key(message):
+    return message.header.stamp.sec * 10**9 + message.header.stamp.nanosec
+
+
+def assert_motor_cut(recorder, before):
+    """
+    Check that the motor command went to 0 V one control tick after ``before`` (a stamp key).
+
+    The tick in flight when the request came may still show the old voltage. From the next tick
+    on, the applied voltage falls: with 0 V commanded, the driver's current limiter only lets
+    the spinning motor brake at the limit (the applied voltage follows the back-EMF down), so
+    it decays to 0 V and stays there; with any voltage still commanded it would not fall.
+    """
+    after = [message.voltage for message in sorted(recorder.motor, key=stamp_key)
+             if stamp_key(message) > before]
+    assert len(after) > 12
+    falling = after[1:12]
+    assert all(b <= a for a, b in zip(falling, falling[1:])), after[:12]
+    assert all(voltage == 0.0 for voltage in after[12:]), after[:16]
+
+
+def grasp_until_stage(client, goal, stage, timeout=20.0):
+    """Send a goal and spin until the feedback reports ``stage`` (or more); return the handle."""
+    seen = []
+    handle = client.send_grasp(goal, lambda feedback: seen.append(feedback.state.stage))
+    assert client.spin_until(lambda: seen and max(seen) >= stage, timeout), seen
+    return handle
+
+
+@pytest.mark.parametrize('part', ['T1', 'T2', 'C', 'P'])
+def test_grasp_each_preset_stages_and_ranks(gripper, part):
+    recorder = gripper.recorder
+    assert gripper.spawn(preset_part(part), 0.03).success
+    gripper.spin_until(lambda: False, 0.2)
+    recorder.clear()
+    feedback = []
+    result = gripper.grasp(make_goal(preset_part(part), 'basic', timeout=10.0), feedback.append,
+                           timeout=120)
+    gripper.spin_until(lambda: False, 0.3)
+    assert result.success, result.message
+    assert result.error_code == RESULT.ERROR_NONE
+    assert 0.0 < result.location_time <= result.total_time
+    assert result.final_state.stage in (STAGE.STAGE_LOCATED, STAGE.STAGE_CLAMPED)
+    assert feedback and all(item.elapsed >= 0.0 for item in feedback)
+
+    states = [state for state in recorder.states if state.stage != STAGE.STAGE_IDLE]
+    assert all(state.source == 'contacts' for state in states)
+    # a locating_state for every contacts sample of the grasp
+    # (the samples before the first recorded state may have been answered before clear())
+    first = min(stamp_key(state) for state in recorder.states)
+    grasp_contacts = {stamp_key(message) for message in recorder.contacts
+                      if stamp_key(message) >= first}
+    gripper.spin_until(
+        lambda: grasp_contacts <= {stamp_key(state) for state in recorder.states}, 3.0)
+    answered = {stamp_key(state) for state in recorder.states}
+    assert len(grasp_contacts) > 20 and grasp_contacts <= answered
+    # the stages in order, without going back
+    stages = [state.stage for state in states]
+    firsts = [stages.index(stage) for stage in sorted(set(stages))]
+    assert firsts == sorted(firsts), stages
+    assert STAGE.STAGE_APPROACH in stages and STAGE.STAGE_LOCATING in stages
+    # rank 5 while locating (a simulated contact may flicker for a sample: most are 5)
+    sliding = [state.rank for state in states
+               if state.stage == STAGE.STAGE_LOCATING and state.rank < 6]
+    assert sliding and sliding.count(5) >= 0.6 * len(sliding), sliding
+    # rank 6 once located (the hysteresis keeps LOCATED through a one-sample flicker)
+    located = [state.rank for state in states if state.stage >= STAGE.STAGE_LOCATED]
+    assert located and located[0] == 6 and located.count(6) >= 0.8 * len(located), located
+
+    released = gripper.trigger('release', timeout=30.0)
+    assert released.success, released.message
+    gripper.spin_until(lambda: False, 0.3)
+    assert abs(recorder.motor[-1].position) < 0.05
+    assert not any(contact.body == 'contact_link' for contact in recorder.contacts[-1].contacts)
+
+
+def test_locate_service_and_diagnostics(gripper):
+    assert gripper.spawn(preset_part('T1'), 0.03).success
+    response = gripper.locate(make_goal(preset_part('T1'), timeout=10.0), timeout=120.0)
+    assert response.success, response.message
+    assert response.error_code == RESULT.ERROR_NONE
+    assert 0.0 < response.location_time <= response.total_time
+    assert response.final_state.stage >= STAGE.STAGE_LOCATED
+    recorder = gripper.recorder
+
+    def values():
+        return {item.key: item.value for item in recorder.diagnostics[-1].status[0].values}
+    assert gripper.spin_until(lambda: recorder.diagnostics and int(values()['grasps']) >= 1,
+                              5.0)
+    status = recorder.diagnostics[-1].status[0]
+    assert status.name.endswith('gripper_driver')
+    for key in ('motor_current', 'motor_voltage', 'fault', 'grasps_succeeded',
+                'control_overruns'):
+        assert key in values()
+
+
+@pytest.mark.parametrize('goal, words', [
+    (make_goal(Part(preset='Q')), 'preset'),
+    (make_goal(Part(shape=Part.SHAPE_CYLINDER, radius=-0.01)), 'radius'),
+    (make_goal(Part(shape=Part.SHAPE_CYLINDER, radius=0.3)), 'stroke'),
+    (make_goal(Part(preset='C'), timeout=-1.0), 'timeout'),
+    (make_goal(Part(preset='C'), max_current=1e6), 'max_current'),
+    (Grasp.Goal(part=Part(preset='C'), scheme=7), 'scheme'),
+])
+def test_invalid_goals_are_aborted_with_a_reason(gripper, goal, words):
+    handle = gripper.send_grasp(goal)
+    result = gripper.grasp_result(handle, timeout=10.0)
+    assert not result.success
+    assert result.error_code == RESULT.ERROR_INVALID_GOAL
+    assert words in result.message
+    assert handle.status == 6  # GoalStatus.STATUS_ABORTED
+    # the node is still up and answers
+    assert gripper.trigger('reset').success
+
+
+def test_busy_then_cancel_cuts_the_motor(gripper):
+    recorder = gripper.recorder
+    assert gripper.spawn(preset_part('T1'), 0.04).success
+    first = grasp_until_stage(gripper, make_goal(preset_part('T1'), timeout=60.0),
+                              STAGE.STAGE_APPROACH)
+    second = gripper.grasp(make_goal(preset_part('T1')), timeout=10.0)
+    assert second.error_code == RESULT.ERROR_BUSY and 'already running' in second.message
+    assert recorder.motor[-1].voltage > 0.0
+    before = max(stamp_key(message) for message in recorder.motor)
+    assert gripper.cancel(first).return_code == 0
+    result = gripper.grasp_result(first, timeout=10.0)
+    assert result.error_code == RESULT.ERROR_CANCELED and not result.success
+    assert first.status == 5  # GoalStatus.STATUS_CANCELED
+    gripper.spin_until(lambda: False, 0.2)
+    assert_motor_cut(recorder, before)
+
+
+def test_stop_ends_the_grasp_and_cuts_the_motor(gripper):
+    recorder = gripper.recorder
+    assert gripper.spawn(preset_part('P'), 0.04).success
+    handle = grasp_until_stage(gripper, make_goal(preset_part('P'), timeout=60.0),
+                               STAGE.STAGE_APPROACH)
+    assert recorder.motor[-1].voltage > 0.0
+    before = max(stamp_key(message) for message in recorder.motor)
+    stopped = gripper.trigger('stop')
+    assert stopped.success and 'grasp aborted' in stopped.message
+    result = gripper.grasp_result(handle, timeout=10.0)
+    assert result.error_code == RESULT.ERROR_STOPPED and not result.success
+    gripper.spin_until(lambda: False, 0.2)
+    assert_motor_cut(recorder, before)
+
+
+def parameter(name, value):
+    if isinstance(value, str):
+        return Parameter(name=name, value=ParameterValue(type=ParameterType.PARAMETER_STRING,
+                                                         string_value=value))
+    return Parameter(name=name, value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
+                                                     double_value=value))
+
+
+def test_invalid_parameters_are_refused(gripper):
+    client = gripper.node.create_client(SetParameters, '/gripper/gripper_driver/set_parameters')
+    cases = [(parameter('goal_policy', 'sometimes'), 'goal_policy'),
+             (parameter('max_current', -1.0), ''),
+             (parameter('default_current', 50.0), 'exceeds'),
+             (parameter('feedback_rate', math.nan), ''),
+             (parameter('control_rate', 300.0), '')]
+    for item, words in cases:
+        response = gripper.call(client, SetParameters.Request(parameters=[item]))
+        (outcome,) = response.results
+        assert not outcome.successful, item.name
+        assert outcome.reason and words in outcome.reason
+    response = gripper.call(client, SetParameters.Request(
+        parameters=[parameter('goal_policy', 'preempt')]))
+    assert response.results[0].successful
+
+
+def test_rigid_design_refuses_parts_outside_the_adaptivity_area(ros_domain_id):
+    with BringupProcess(real_time_factor=0.0, ros_args=['-p', 'design:=rigid']) as bringup, \
+            client_session('test_rigid') as client:
+        assert client.wait_for_driver(30.0), bringup.log()
+        # R = 18 mm at a = 30 mm (the default offset) lies above the line (16) of Fig. 6
+        large = Part(shape=Part.SHAPE_CYLINDER, radius=0.018, length=0.038)
+        result = client.grasp(make_goal(large), timeout=10.0)
+        assert result.error_code == RESULT.ERROR_OUTSIDE_ADAPTIVITY_AREA, result.message
+        assert 'adaptivity area' in result.message
+        # ... and R = 18 mm at a = 0 lies inside it: the same part then gets past the check
+        assert client.spawn(large, 0.0).success
+        small = Part(shape=Part.SHAPE_CYLINDER, radius=0.008, length=0.038)
+        result = client.grasp(make_goal(small, 'joint_b_fixed'), timeout=10.0)
+        assert result.error_code == RESULT.ERROR_INVALID_GOAL and 'joint B' in result.message
+        handle = grasp_until_stage(client, make_goal(large, timeout=30.0),
+                                   STAGE.STAGE_APPROACH)
+        assert client.trigger('stop').success
+        result = client.grasp_result(handle, timeout=10.0)
+        assert result.error_code != RESULT.ERROR_OUTSIDE_ADAPTIVITY_AREA, result.message
+        assert not bringup.log().count('Traceback')
