@@ -23,7 +23,7 @@ from typing import Any, Optional, Union
 
 from adaptive_gripper.hardware.interface import (GripperHardware, HardwareError, HardwareState,
                                                  UnsupportedCommand)
-from adaptive_gripper.locating.stages import ADAPTING, CLAMPED, LOCATED
+from adaptive_gripper.locating.stages import ADAPTING, CLAMPED, has_elapsed, LOCATED
 
 SCHEME_BASIC = 0
 SCHEME_JOINT_B_FIXED = 1
@@ -72,12 +72,12 @@ class GraspConfig:
     """
 
     close_voltage: float = 12.0
-    current_limit: float = 0.3
+    current_limit: float = 0.25
     timeout: float = 10.0
     stall_speed: float = 0.02
     stall_time: float = 0.3
     lost_time: float = 0.2
-    settle_time: float = 0.15
+    settle_time: float = 0.1
 
     def __post_init__(self) -> None:
         """Validate: every value positive and finite."""
@@ -218,7 +218,7 @@ class GraspController:
         if stage >= LOCATED:
             if self._located_since is None:
                 self._located_since = stamp
-            if stage == CLAMPED or stamp - self._located_since >= config.settle_time:
+            if stage == CLAMPED or has_elapsed(self._located_since, stamp, config.settle_time):
                 location_time = self._located_since - self._contact_time
                 self.status = replace(
                     self.status, active=False, done=True, success=True,
@@ -234,7 +234,8 @@ class GraspController:
             self._stalled_since = None
         elif self._stalled_since is None:
             self._stalled_since = stamp
-        if self._stalled_since is not None and stamp - self._stalled_since >= config.stall_time:
+        if self._stalled_since is not None and has_elapsed(self._stalled_since, stamp,
+                                                           config.stall_time):
             if self._contact_time is None:
                 self._fail(stamp, ERROR_OUTSIDE_ADAPTIVITY_AREA, 'no_contact',
                            'no contact within reach: the jaw closed to its end stop without '
@@ -249,14 +250,14 @@ class GraspController:
             tipped = not lost and int(locating.rank) < _RESTING_RANK
             if lost or tipped:
                 self._lost_since = self._lost_since if self._lost_since is not None else stamp
-                if stamp - self._lost_since >= config.lost_time:
+                if has_elapsed(self._lost_since, stamp, config.lost_time):
                     self._fail(stamp, ERROR_PART_LOST, 'part_lost' if lost else 'tipped',
                                'part lost: no contact with the part any more' if lost else
                                'part tipped: it no longer rests on a face of the guide')
                     return self.status
             else:
                 self._lost_since = None
-        if stamp - self._start >= self._timeout:
+        if has_elapsed(self._start, stamp, self._timeout):
             self._fail(stamp, ERROR_TIMEOUT, 'timeout',
                        f'timeout: not located within {self._timeout:g} s; raise the timeout or '
                        'check the part and the current limit')

@@ -13,6 +13,7 @@ design: adaptive
 simulation:
   time_step: 0.001            # s, fixed physics step (1 kHz)
   solver_iterations: 60
+  solver_residual: 0.0001      # the solver stops iterating below this residual
   gravity: 9.81               # m/s^2
   tilt: 0.35                  # rad: the gripper is turned about X so the part's weight presses its
                               # end face on the wall (back plate): the 3-2-1 scheme's loading
@@ -46,15 +47,16 @@ linkage:
     G: [0.0796, 0.0852]
     H: [0.0796, 0.0602]
   pad: [[0.052, 0.058], [0.106, 0.042]]   # m, ends of the rubber plate's lower face
-  bar: [0.008, 0.006]          # m, bar section (Z thickness, Y width) of the plastic links
+  bar: [0.010, 0.008]          # m, bar section (Z thickness, Y width) of the links
   plate: [0.004, 0.036]        # m, rubber plate (thickness, width along Y)
   plate_y: 0.021               # m, plate centre along Y (a preset part spans 0 to 0.038)
-  density: 1050.0              # kg/m^3, plastic links
+  density: 7800.0              # kg/m^3: steel links (plastic ones are so light that the
+                               # solver cannot hold the loops under the contact loads)
   link_6_mass: 0.02            # kg: contact link 6 with its rubber pad
   motor_range: [-0.05, 1.20]   # rad, end stops of the motor joint O (0: open)
   springs:                     # torsion spring-dampers (torque 0 at rest), end stops at range
     joint_b: {stiffness: 0.5, damping: 0.005, rest: 0.0, range: [-0.3, 0.05]}
-    joint_f: {stiffness: 2.0, damping: 0.005, rest: 0.0, range: [-0.9, 0.0]}
+    joint_f: {stiffness: 1.0, damping: 0.005, rest: 0.0, range: [-0.9, 0.0]}
   joint_range: [-1.2, 1.2]     # rad, limits of the other joints (free pins)
   end_stop_stiffness: 0.0      # N m/rad: rubber end stops beyond the range (0: hard limits)
-  lock_force: 500.0            # N (m): strength of the lock of joint B
+  lock_force: 5.0              # N m: holding torque of joint B's brake (the lock)

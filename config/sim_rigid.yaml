@@ -9,6 +9,7 @@ design_file: ''               # '' for the packaged rigid_jaw_example.yaml
 simulation:
   time_step: 0.001
   solver_iterations: 60
+  solver_residual: 0.0001
   gravity: 9.81
   tilt: 0.35                  # rad about X: the weight presses the part on wall 8 (y = -b)
   settle_time: 0.15

@@ -25,39 +25,39 @@
   <joint name="stop_mount" type="fixed"><parent link="jaw_1"/><child link="stop"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>
   <material name="link_3"><color rgba="0.85 0.45 0.1 1"/></material>
   <link name="link_3">
-    <inertial><origin xyz="0.0173 0.046 -0.0344" rpy="0 0 0"/><mass value="0.00388132"/><inertia ixx="1.54682e-06" ixy="0" ixz="7.61642e-07" iyy="1.93892e-06" iyz="0" izz="4.1538e-07"/></inertial>
-    <visual><origin xyz="0.0173 0.046 -0.0344" rpy="0 1.10483 0"/><geometry><box size="0.0770104 0.006 0.008"/></geometry><material name="link_3"/></visual>
+    <inertial><origin xyz="0.0173 0.046 -0.0344" rpy="0 0 0"/><mass value="0.0480545"/><inertia ixx="1.92924e-05" ixy="0" ixz="9.37199e-06" iyy="2.41498e-05" iyz="0" izz="5.36998e-06"/></inertial>
+    <visual><origin xyz="0.0173 0.046 -0.0344" rpy="0 1.10483 0"/><geometry><box size="0.0770104 0.008 0.01"/></geometry><material name="link_3"/></visual>
   </link>
   <material name="spring"><color rgba="0.2 0.6 0.2 1"/></material>
   <link name="link_9">
-    <inertial><origin xyz="0.0175 0.04 0" rpy="0 0 0"/><mass value="0.001764"/><inertia ixx="1.47e-08" ixy="0" ixz="0" iyy="1.89483e-07" iyz="0" izz="1.85367e-07"/></inertial>
-    <visual><origin xyz="0.0175 0.04 0" rpy="0 -0 0"/><geometry><box size="0.035 0.006 0.008"/></geometry><material name="spring"/></visual>
+    <inertial><origin xyz="0.0175 0.04 0" rpy="0 0 0"/><mass value="0.02184"/><inertia ixx="2.9848e-07" ixy="0" ixz="0" iyy="2.4115e-06" iyz="0" izz="2.34598e-06"/></inertial>
+    <visual><origin xyz="0.0175 0.04 0" rpy="0 -0 0"/><geometry><box size="0.035 0.008 0.01"/></geometry><material name="spring"/></visual>
   </link>
   <link name="link_8">
-    <inertial><origin xyz="0.0348 0.046 -0.0344" rpy="0 0 0"/><mass value="0.00493241"/><inertia ixx="1.97371e-06" ixy="0" ixz="1.95508e-06" iyy="3.96302e-06" iyz="0" izz="2.01891e-06"/></inertial>
-    <visual><origin xyz="0.0348 0.046 -0.0344" rpy="0 0.779618 0"/><geometry><box size="0.0978652 0.006 0.008"/></geometry><material name="spring"/></visual>
+    <inertial><origin xyz="0.0348 0.046 -0.0344" rpy="0 0 0"/><mass value="0.0610679"/><inertia ixx="2.46715e-05" ixy="0" ixz="2.41141e-05" iyy="4.92492e-05" iyz="0" izz="2.52291e-05"/></inertial>
+    <visual><origin xyz="0.0348 0.046 -0.0344" rpy="0 0.779618 0"/><geometry><box size="0.0978652 0.008 0.01"/></geometry><material name="spring"/></visual>
   </link>
   <material name="group"><color rgba="0.2 0.4 0.85 1"/></material>
   <link name="link_5">
-    <inertial><origin xyz="0 0.04 -0.0125" rpy="0 0 0"/><mass value="0.00126"/><inertia ixx="6.9405e-08" ixy="0" ixz="3.60689e-24" iyy="7.2345e-08" iyz="0" izz="1.05e-08"/></inertial>
-    <visual><origin xyz="0 0.04 -0.0125" rpy="0 1.5708 0"/><geometry><box size="0.025 0.006 0.008"/></geometry><material name="group"/></visual>
+    <inertial><origin xyz="0 0.04 -0.0125" rpy="0 0 0"/><mass value="0.0156"/><inertia ixx="8.957e-07" ixy="0" ixz="4.17911e-23" iyy="9.425e-07" iyz="0" izz="2.132e-07"/></inertial>
+    <visual><origin xyz="0 0.04 -0.0125" rpy="0 1.5708 0"/><geometry><box size="0.025 0.008 0.01"/></geometry><material name="group"/></visual>
   </link>
   <link name="link_4">
-    <inertial><origin xyz="0.015 0.034 0" rpy="0 0 0"/><mass value="0.001512"/><inertia ixx="1.26e-08" ixy="0" ixz="0" iyy="1.21464e-07" iyz="0" izz="1.17936e-07"/></inertial>
-    <visual><origin xyz="0.015 0.034 0" rpy="0 -0 0"/><geometry><box size="0.03 0.006 0.008"/></geometry><material name="group"/></visual>
+    <inertial><origin xyz="0.015 0.034 0" rpy="0 0 0"/><mass value="0.01872"/><inertia ixx="2.5584e-07" ixy="0" ixz="0" iyy="1.56e-06" iyz="0" izz="1.50384e-06"/></inertial>
+    <visual><origin xyz="0.015 0.034 0" rpy="0 -0 0"/><geometry><box size="0.03 0.008 0.01"/></geometry><material name="group"/></visual>
   </link>
   <link name="link_7">
-    <inertial><origin xyz="0.015 0.034 0" rpy="0 0 0"/><mass value="0.001512"/><inertia ixx="1.26e-08" ixy="0" ixz="0" iyy="1.21464e-07" iyz="0" izz="1.17936e-07"/></inertial>
-    <visual><origin xyz="0.015 0.034 0" rpy="0 -0 0"/><geometry><box size="0.03 0.006 0.008"/></geometry><material name="group"/></visual>
+    <inertial><origin xyz="0.015 0.034 0" rpy="0 0 0"/><mass value="0.01872"/><inertia ixx="2.5584e-07" ixy="0" ixz="0" iyy="1.56e-06" iyz="0" izz="1.50384e-06"/></inertial>
+    <visual><origin xyz="0.015 0.034 0" rpy="0 -0 0"/><geometry><box size="0.03 0.008 0.01"/></geometry><material name="group"/></visual>
   </link>
   <material name="contact"><color rgba="0.6 0.15 0.6 1"/></material>
   <material name="rubber"><color rgba="0.1 0.1 0.1 1"/></material>
   <link name="link_6">
-    <inertial><origin xyz="-1.8288e-05 0.021 -0.0305265" rpy="0 0 0"/><mass value="0.02"/><inertia ixx="3.28624e-06" ixy="0" ixz="1.2063e-06" iyy="5.57242e-06" iyz="0" izz="5.9482e-06"/></inertial>
-    <visual><origin xyz="0 0.021 -0.0125" rpy="0 1.5708 0"/><geometry><box size="0.025 0.006 0.008"/></geometry><material name="contact"/></visual>
+    <inertial><origin xyz="-1.13977e-05 0.021 -0.0291236" rpy="0 0 0"/><mass value="0.02"/><inertia ixx="3.52425e-06" ixy="0" ixz="1.09136e-06" iyy="5.60181e-06" iyz="1.08733e-37" izz="5.42668e-06"/></inertial>
+    <visual><origin xyz="0 0.021 -0.0125" rpy="0 1.5708 0"/><geometry><box size="0.025 0.008 0.01"/></geometry><material name="contact"/></visual>
     <visual><origin xyz="-3.18233e-05 0.021 -0.0332824" rpy="0 0.288055 0"/><geometry><box size="0.0563205 0.036 0.004"/></geometry><material name="rubber"/></visual>
     <collision><origin xyz="-3.18233e-05 0.021 -0.0332824" rpy="0 0.288055 0"/><geometry><box size="0.0563205 0.036 0.004"/></geometry></collision>
-    <visual><origin xyz="0.000268177 0.021 -0.0281824" rpy="0 1.48673 0"/><geometry><box size="0.00638737 0.006 0.008"/></geometry><material name="contact"/></visual>
+    <visual><origin xyz="0.000268177 0.021 -0.0281824" rpy="0 1.48673 0"/><geometry><box size="0.00638737 0.008 0.01"/></geometry><material name="contact"/></visual>
   </link>
   <joint name="joint_o" type="revolute"><parent link="jaw_1"/><child link="link_3"/><origin xyz="-0.02 0 0.154" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-0.05" upper="1.2" effort="1000" velocity="100"/></joint>
   <joint name="joint_b" type="revolute"><parent link="link_3"/><child link="link_9"/><origin xyz="0.0346 0 -0.0688" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-0.3" upper="0.05" effort="1000" velocity="100"/></joint>

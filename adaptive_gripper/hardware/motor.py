@@ -138,6 +138,7 @@ class DCMotor:
         self.voltage_command = 0.0
         self.voltage = 0.0
         self.current = 0.0
+        self.velocity = 0.0
         self.limiting = False
 
     @property
@@ -164,9 +165,29 @@ class DCMotor:
         self.voltage_command = min(max(voltage, -supply), supply)
 
     def reset(self) -> None:
-        """Return to rest: no voltage, no current."""
-        self.voltage_command = self.voltage = self.current = 0.0
+        """Return to rest: no voltage, no current, no speed."""
+        self.voltage_command = self.voltage = self.current = self.velocity = 0.0
         self.limiting = False
+
+    def advance(self, dt: float, load_torque: float, load_inertia: float = 0.0) -> float:
+        """
+        Advance current and output speed by ``dt`` s against a load torque; return the speed.
+
+        The rotor and gearbox inertia J N^2 (plus ``load_inertia``) is integrated here, by
+        semi-implicit Euler, so a physics engine can drive the output joint as a speed source
+        with this speed: the usual coupling of a stiff gearmotor, which keeps the engine's
+        constraint solver away from a rotor inertia many orders above the linkage's.
+
+        :param dt: step in s
+        :param load_torque: torque the load takes at the output over the step, N m (positive
+            opposes closing)
+        :param load_inertia: extra inertia at the output, kg m^2
+        :return: the output speed in rad/s at the end of the step
+        """
+        torque = self.step(dt, self.velocity)
+        inertia = self.params.reflected_inertia + load_inertia
+        self.velocity += dt * (torque - load_torque) / inertia
+        return self.velocity
 
     def step(self, dt: float, output_velocity: float) -> float:
         """
@@ -201,7 +222,8 @@ def run_with_inertia(motor: DCMotor, voltage: float, duration: float, dt: float 
     """
     Drive a motor against a pure inertia and a constant load torque (no physics engine).
 
-    Semi-implicit Euler on the output speed; used to characterise the model (tests, bench).
+    Semi-implicit Euler on the output speed (:meth:`DCMotor.advance`); used to characterise
+    the model (tests, bench).
 
     :param motor: the motor; its current evolves
     :param voltage: commanded voltage in V
@@ -211,13 +233,10 @@ def run_with_inertia(motor: DCMotor, voltage: float, duration: float, dt: float 
     :param load_torque: constant load torque opposing positive motion, N m at the output
     :return: (output speed in rad/s, current in A) at the end
     """
-    inertia = motor.params.reflected_inertia + load_inertia
-    velocity = 0.0
     motor.set_voltage(voltage)
     for _ in range(int(round(duration / dt))):
-        torque = motor.step(dt, velocity)
-        velocity += dt * (torque - load_torque) / inertia
-    return velocity, motor.current
+        motor.advance(dt, load_torque, load_inertia)
+    return motor.velocity, motor.current
 
 
 def steady_speed(params: MotorParams, voltage: float, current: float) -> float:

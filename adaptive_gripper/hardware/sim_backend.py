@@ -72,6 +72,16 @@ with _quiet_output():
 # linkage passes beside jaw 1 (a planar model of links in planes of their own).
 _PART_GROUP, _SURFACE_GROUP, _CLAMP_GROUP = 1, 2, 4
 
+# The engine may apply up to this multiple of the gearmotor's torque at its current limit to
+# hold the motor joint at the motor model's speed (the rest is the gear train's give).
+_DRIVE_MARGIN = 1.5
+
+# A cylinder is simulated as a prism of this many sides lying on a flat: its line contacts become
+# narrow faces. With 12 sides (flats 0.27 R wide) the supports of a cylinder on the stop keep
+# the support matrix's smallest singular value above the observer's rank tolerance; with many
+# more sides the turn about the cylinder's own axis (a symmetry) would count as free.
+_CYLINDER_SIDES = 12
+
 # Opening: voltage per rad of remaining travel, and the angle (rad) counted as open.
 _OPEN_GAIN = 40.0
 _OPEN_TOLERANCE = 0.01
@@ -92,11 +102,18 @@ class SimulatedGripper(GripperHardware):
         self._client = client
         self.model = model
         self.motor = DCMotor(motor_params or load_motor_params())
+        self._steps = 0
+        self._build()
+
+    def _build(self) -> None:
+        """(Re)load everything into the client, in one fixed order (same ids, same results)."""
+        client, model = self._client, self.model
         settings = model.settings
         self._dt = settings.time_step
         pybullet.resetSimulation(physicsClientId=client)
         pybullet.setPhysicsEngineParameter(
             fixedTimeStep=self._dt, numSolverIterations=settings.solver_iterations,
+            solverResidualThreshold=settings.solver_residual,
             numSubSteps=0, deterministicOverlappingPairs=1, physicsClientId=client)
         pybullet.setGravity(*settings.gravity_vector, physicsClientId=client)
         self.body = self._load_urdf(model.urdf)
@@ -135,21 +152,20 @@ class SimulatedGripper(GripperHardware):
             pybullet.changeDynamics(static, -1, lateralFriction=model.friction[link],
                                     physicsClientId=client)
             self._surface_of[(static, -1)] = model.surfaces[link]
-        self._add_motor_inertia()
         self._carried = [self._carry(link) for link in model.carried_shapes]
         self._closures = [self._pin(a, b, point) for a, b, point in model.closures]
         self._motor_id = self.joints[model.motor_joint]
+        info = pybullet.getJointInfo(self.body, self._motor_id, physicsClientId=client)
+        self._motor_range = (info[8], info[9])
         self._spring_ids = {self.joints[name]: gains for name, gains in model.springs.items()}
-        self._lock: Optional[int] = None
+        self._lock: Optional[float] = None
         self._opening = False
         self._faults: list[str] = []
-        self._time = 0.0
         self._part: Optional[int] = None
         self._part_spec: Optional[PartSpec] = None
         self._part_vertices = np.zeros((0, 3))
         self._part_mass = 0.0
         self._inertial_offset = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
-        self._initial = pybullet.saveState(physicsClientId=client)
         self._state = self._read_state()
 
     # --- construction -------------------------------------------------------------------------
@@ -165,16 +181,6 @@ class SimulatedGripper(GripperHardware):
                                          physicsClientId=self._client)
         finally:
             os.unlink(path)
-
-    def _add_motor_inertia(self) -> None:
-        """Add the rotor inertia reflected through the gearbox, J N^2, to the motor's link."""
-        link = self.joints[self.model.motor_joint]
-        info = pybullet.getDynamicsInfo(self.body, link, physicsClientId=self._client)
-        inertia = list(info[2])
-        # The link's inertial frame is parallel to the joint frame (axis +Y = the motor axis).
-        inertia[1] += self.motor.params.reflected_inertia
-        pybullet.changeDynamics(self.body, link, localInertiaDiagonal=inertia,
-                                physicsClientId=self._client)
 
     def _com_frame(self, link: int) -> tuple:
         state = pybullet.getLinkState(self.body, link, physicsClientId=self._client)
@@ -262,30 +268,27 @@ class SimulatedGripper(GripperHardware):
         self.motor.set_current_limit(current)
 
     def set_joint_b_locked(self, locked: bool) -> None:
-        """Lock joint B at its present angle, or free it (adaptive design only)."""
+        """
+        Lock joint B at its present angle, or free it (adaptive design only).
+
+        The lock is the joint's own constraint row in the solver (a position servo of the
+        configured strength, as a brake on the pin): one row, so it cannot fight the joint.
+        """
         name = self.model.lockable_joint
         if not name:
             raise UnsupportedCommand(f'the {self.design} design has no joint B')
+        joint = self.joints[name]
+        client = self._client
         if locked and self._lock is None:
-            parent = self.links['link_3']
-            child = self.links['link_9']
-            joint_point = pybullet.getLinkState(self.body, child,
-                                                physicsClientId=self._client)[4]
-            world = (joint_point, (0, 0, 0, 1))
-            frames = []
-            for link in (parent, child):
-                position, orientation = self._com_frame(link)
-                inverse = pybullet.invertTransform(position, orientation)
-                frames.append(pybullet.multiplyTransforms(inverse[0], inverse[1], *world))
-            self._lock = pybullet.createConstraint(
-                self.body, parent, self.body, child, pybullet.JOINT_FIXED, (0, 0, 0),
-                frames[0][0], frames[1][0], frames[0][1], frames[1][1],
-                physicsClientId=self._client)
-            pybullet.changeConstraint(self._lock, maxForce=self.model.lock_force,
-                                      physicsClientId=self._client)
+            self._lock = pybullet.getJointState(self.body, joint, physicsClientId=client)[0]
+            pybullet.setJointMotorControl2(self.body, joint, pybullet.POSITION_CONTROL,
+                                           targetPosition=self._lock, targetVelocity=0.0,
+                                           force=self.model.lock_force, positionGain=0.2,
+                                           velocityGain=1.0, physicsClientId=client)
         elif not locked and self._lock is not None:
-            pybullet.removeConstraint(self._lock, physicsClientId=self._client)
             self._lock = None
+            pybullet.setJointMotorControl2(self.body, joint, pybullet.VELOCITY_CONTROL,
+                                           force=0.0, physicsClientId=client)
         self._state = self._read_state()
 
     @property
@@ -314,8 +317,11 @@ class SimulatedGripper(GripperHardware):
         steps = max(1, int(round(duration / self._dt)))
         client, body, motor = self._client, self.body, self.motor
         ids = [self._motor_id] + list(self._spring_ids)
+        spring_ids = ids[1:]
         gains = list(self._spring_ids.values())
         locked_b = self.joints.get(self.model.lockable_joint) if self._lock is not None else None
+        free_ids = [joint for joint in spring_ids if joint != locked_b]
+        drive_force = _DRIVE_MARGIN * motor.params.output_torque(motor.current_limit)
         for _ in range(steps):
             states = pybullet.getJointStates(body, ids, physicsClientId=client)
             if self._opening:
@@ -325,14 +331,25 @@ class SimulatedGripper(GripperHardware):
                     motor.set_voltage(0.0)
                 else:
                     motor.set_voltage(-min(motor.params.supply_voltage, _OPEN_GAIN * remaining))
-            torques = [motor.step(self._dt, states[0][1])]
-            for (angle, velocity, _, _), spring, joint in zip(states[1:], gains, ids[1:]):
-                torques.append(0.0 if joint == locked_b else _spring_torque(spring, angle,
-                                                                            velocity))
-            pybullet.setJointMotorControlArray(body, ids, pybullet.TORQUE_CONTROL,
-                                               forces=torques, physicsClientId=client)
+            # The gearmotor is a speed source for the engine: the torque its velocity motor
+            # needed last step is the load the motor model's rotor feels (see DCMotor.advance).
+            speed = motor.advance(self._dt, states[0][3])
+            # The jaw's end stops are rigid: the rotor stops there (its momentum is lost).
+            angle = states[0][0]
+            if (angle >= self._motor_range[1] and speed > 0) or (
+                    angle <= self._motor_range[0] and speed < 0):
+                speed = motor.velocity = 0.0
+            pybullet.setJointMotorControl2(body, self._motor_id, pybullet.VELOCITY_CONTROL,
+                                           targetVelocity=speed, force=drive_force,
+                                           physicsClientId=client)
+            torques = [_spring_torque(spring, angle, velocity)
+                       for (angle, velocity, _, _), spring in zip(states[1:], gains)]
+            pybullet.setJointMotorControlArray(body, free_ids, pybullet.TORQUE_CONTROL,
+                                               forces=[t for t, joint in zip(torques, spring_ids)
+                                                       if joint != locked_b],
+                                               physicsClientId=client)
             pybullet.stepSimulation(physicsClientId=client)
-        self._time += steps * self._dt
+        self._steps += steps
         self._state = self._read_state()
         return self._state
 
@@ -348,10 +365,10 @@ class SimulatedGripper(GripperHardware):
         motor_state = states[self.joint_names.index(self.model.motor_joint)]
         motor = self.motor
         reading = MotorReading(voltage=motor.voltage, current=motor.current,
-                               velocity=motor_state[1], position=motor_state[0],
+                               velocity=motor.velocity, position=motor_state[0],
                                current_limit=motor.current_limit, limiting=motor.limiting)
         return HardwareState(
-            stamp=self._time, motor=reading, joint_names=self.joint_names,
+            stamp=self._steps * self._dt, motor=reading, joint_names=self.joint_names,
             joint_positions=tuple(s[0] for s in states),
             joint_velocities=tuple(s[1] for s in states),
             joint_b_locked=self._lock is not None, contacts=self._contacts(),
@@ -402,7 +419,7 @@ class SimulatedGripper(GripperHardware):
         self.remove_part()
         self.motor.set_voltage(0.0)
         self._opening = False
-        polygon = part.polygon(24)
+        polygon = part.polygon(_CYLINDER_SIDES)
         centroid = polygon_centroid(polygon)
         section = polygon - centroid
         half = part.length / 2
@@ -445,17 +462,13 @@ class SimulatedGripper(GripperHardware):
         """
         Return to the state after construction: no part, joint B free, open, motor off (sim-only).
 
-        The clock keeps running (stamps stay monotonic); everything else, including the
-        solver's warm-start caches, is as in a new simulation, so repeated grasps in one
-        gripper give the results of fresh ones.
+        The clock keeps running (stamps stay monotonic); everything else is rebuilt as in a
+        new simulation (restoring a saved state is not enough: a new part body would get a new
+        id and so another place in the solver's order), so repeated grasps in one gripper give
+        the results of fresh ones.
         """
-        self.remove_part()
-        self.set_joint_b_locked(False)
-        pybullet.restoreState(self._initial, physicsClientId=self._client)
         self.motor.reset()
-        self._opening = False
-        self._faults.clear()
-        self._state = self._read_state()
+        self._build()
 
     def remove_part(self) -> None:
         """Take the part out of the simulation (no-op without one)."""
@@ -486,6 +499,14 @@ class SimulatedGripper(GripperHardware):
         position, orientation = self.part_pose()
         rotation = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
         return self._part_vertices @ rotation.T + position
+
+    def part_symmetry(self) -> 'tuple[NDArray[np.float64], NDArray[np.float64]] | None':
+        """Return a cylinder's axis (a point in m, a unit direction) in the gripper frame."""
+        if self._part_spec is None or self._part_spec.shape != 'cylinder':
+            return None
+        position, orientation = self.part_pose()
+        rotation = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+        return position, rotation[:, 1]
 
     def part_gap(self) -> float:
         """Return a, the gap between the part's nearest point and the stop face x = 0, m."""

@@ -1,6 +1,17 @@
-"""The observer and the stage machine together: contacts in, a LocatingState-like record out."""
+"""
+The observer and the stage machine together: contacts in, a LocatingState-like record out.
 
+A physics engine (and a tactile sensor) reports a face contact as a few points that come and
+go from one sample to the next (pybullet keeps at most four per pair of bodies, and a part
+rocking under the clamp shows only an edge for a while). The locator therefore keeps the
+contacts of the last ``memory`` seconds for as long as the part has not moved (its gap to the
+stop unchanged within ``memory_distance``) and analyses their union: a support the part rests
+on stays a support while it is still there.
+"""
+
+from collections import deque
 from dataclasses import dataclass
+import math
 from typing import Optional, Sequence
 
 from adaptive_gripper.hardware.interface import Contact
@@ -51,20 +62,58 @@ class ContactLocator:
     """Follow the locating process of one grasp from the part's contacts."""
 
     def __init__(self, observer_config: 'ObserverConfig | None' = None,
-                 stage_config: 'StageConfig | None' = None) -> None:
-        """Create the observer and the stage machine (None: their defaults)."""
+                 stage_config: 'StageConfig | None' = None, memory: float = 0.2,
+                 memory_distance: float = 0.0003) -> None:
+        """
+        Create the observer and the stage machine (None: their defaults).
+
+        :param memory: how long contacts of a part at rest are kept, s (0: not at all)
+        :param memory_distance: the part counts as at rest while its gap to the stop changes
+            by less than this, m
+        """
+        if not (math.isfinite(memory) and memory >= 0):
+            raise ValueError(f'memory must be a non-negative time in s, got {memory}')
+        if not (math.isfinite(memory_distance) and memory_distance > 0):
+            raise ValueError(f'memory_distance must be positive, got {memory_distance}')
         self.observer = ContactObserver(observer_config)
         self.machine = StageMachine(stage_config)
+        self.memory = memory
+        self.memory_distance = memory_distance
+        self._recent: deque = deque()
 
     def start(self, stamp: float) -> None:
         """Begin following a grasp at ``stamp`` (s): the machine goes to APPROACH."""
         self.machine.start(stamp)
+        self._recent.clear()
+
+    def _remembered(self, stamp: float, contacts: Sequence[Contact],
+                    gap: 'float | None') -> list[Contact]:
+        """Return the contacts now plus those of the recent past while the part has not moved."""
+        if gap is None:
+            gap = self.observer.observe(stamp, contacts).distance_to_stop
+        recent = self._recent
+        while recent and recent[0][0] < stamp - self.memory:
+            recent.popleft()
+        if recent and not (math.isfinite(gap) and math.isfinite(recent[-1][1])
+                           and abs(recent[-1][1] - gap) <= self.memory_distance):
+            recent.clear()
+        recent.append((stamp, gap, tuple(contacts)))
+        present = {c.body for c in contacts}
+        union = list(contacts)
+        for _, _, earlier in list(recent)[:-1]:
+            # A surface the part has left is not remembered.
+            union.extend(c for c in earlier if c.body in present)
+        return union
 
     def update(self, stamp: float, contacts: Sequence[Contact],
                distance_to_stop: 'float | None' = None,
-               external_wrench: 'NDArray[np.float64] | None' = None) -> LocatingSnapshot:
+               external_wrench: 'NDArray[np.float64] | None' = None,
+               symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
+               ) -> LocatingSnapshot:
         """Observe the contacts (see :meth:`ContactObserver.observe`) and advance the stages."""
-        observation = self.observer.observe(stamp, contacts, distance_to_stop, external_wrench)
+        remembered = self._remembered(stamp, contacts, distance_to_stop)
+        observation = self.observer.observe(stamp, remembered, distance_to_stop,
+                                            external_wrench, symmetry)
         stage = self.machine.update(stamp, observation)
         reactions = (observation.reactions if observation.reactions is not None
                      else np.zeros(0))

@@ -80,6 +80,8 @@ class Observation:
     :param clamp_wrench: the clamping wrench [Fx, Fy, Fz, Mx, My, Mz] (N, N m about S)
     :param touching: the clamping surfaces that touch the part
     :param on_stop: whether the part touches the stop S
+    :param symmetric_free: the supports' only free motion is the part's own symmetry (a
+        cylinder turning about its axis), which leaves the part where it is
     """
 
     stamp: float
@@ -98,6 +100,7 @@ class Observation:
     clamp_wrench: NDArray[np.float64]
     touching: tuple[str, ...] = field(default=())
     on_stop: bool = False
+    symmetric_free: bool = False
 
     @property
     def clamp_touching(self) -> bool:
@@ -106,8 +109,13 @@ class Observation:
 
     @property
     def located(self) -> bool:
-        """Whether the supports leave no free motion (rank 6, eq. 8)."""
-        return self.rank == 6
+        """
+        Whether the supports fix the part.
+
+        Rank 6 (eq. 8), or rank 5 on the stop with the one free motion the part's own symmetry
+        (a cylinder's turn about its axis, which leaves it where it is).
+        """
+        return self.rank == 6 or (self.on_stop and self.symmetric_free)
 
 
 def merge_contacts(contacts: Iterable[Contact], distance: float = 0.003,
@@ -160,7 +168,9 @@ class ContactObserver:
 
     def observe(self, stamp: float, contacts: Sequence[Contact],
                 distance_to_stop: 'float | None' = None,
-                external_wrench: 'NDArray[np.float64] | None' = None) -> Observation:
+                external_wrench: 'NDArray[np.float64] | None' = None,
+                symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
+                ) -> Observation:
         """
         Analyse the supports of the part.
 
@@ -171,6 +181,8 @@ class ContactObserver:
             on the stop, else the smallest x of the supports (an upper bound of the gap)
         :param external_wrench: a known load on the part besides the contacts (its weight),
             [Fx, Fy, Fz, Mx, My, Mz] in N, N m about S, added to the clamping wrench; None: 0
+        :param symmetry: the part's axis of rotational symmetry, (a point [x, y, z] in m, a
+            direction [x, y, z]), for a cylinder; None for a part without one
         :return: the observation
         """
         config = self.config
@@ -194,6 +206,8 @@ class ContactObserver:
             distance_to_stop = (0.0 if on_stop else
                                 float(points[:, 0].min()) if len(points) else float('nan'))
         touching = tuple(sorted({c.body for c in clamps}))
+        symmetric = (symmetry is not None and analysis.dof == 1
+                     and _is_symmetry(analysis.free_motions[0], symmetry))
         return Observation(
             stamp=float(stamp), rank=analysis.rank, dof=analysis.dof,
             determinant=analysis.determinant, condition_number=analysis.condition_number,
@@ -202,4 +216,14 @@ class ContactObserver:
             distance_to_stop=float(distance_to_stop), contact_count=len(merged),
             support_bodies=tuple(c.body for c in supports), support_points=points,
             support_directions=directions, clamp_wrench=wrench, touching=touching,
-            on_stop=on_stop)
+            on_stop=on_stop, symmetric_free=symmetric)
+
+
+def _is_symmetry(motion: NDArray[np.float64],
+                 symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]]') -> bool:
+    """Whether a unit free motion [v, w] is (nearly) the turn about the symmetry axis."""
+    point, axis = (np.asarray(v, dtype=float) for v in symmetry)
+    axis = axis / np.linalg.norm(axis)
+    twist = np.concatenate([np.cross(point, axis), axis])
+    twist /= np.linalg.norm(twist)
+    return abs(float(np.dot(motion, twist))) > 0.95

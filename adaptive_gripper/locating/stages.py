@@ -9,7 +9,8 @@ condition has held for ``confirm_time``; once located, the machine only falls ba
 when the full rank has been lost for ``drop_time`` (a short bounce off the stop is ignored).
 
 The machine reads the few attributes it needs from an observation (duck-typed): ``clamp_touching``,
-``rank``, ``reactions_positive`` and ``distance_to_stop``, whatever computes them: the
+``rank`` (and ``located`` when present), ``reactions_positive`` and ``distance_to_stop``,
+whatever computes them: the
 :class:`~adaptive_gripper.locating.observer.ContactObserver` from contacts, or a model.
 """
 
@@ -28,6 +29,16 @@ FAILED = 7
 
 STAGE_NAMES = {IDLE: 'IDLE', APPROACH: 'APPROACH', ADAPTING: 'ADAPTING', LOCATING: 'LOCATING',
                LOCATED: 'LOCATED', CLAMPED: 'CLAMPED', RELEASING: 'RELEASING', FAILED: 'FAILED'}
+
+
+# Stamps are sums of fixed steps: compare durations with a tolerance far below one step, so
+# that a run gives the same stages whatever the absolute time it starts at.
+_TIME_EPSILON = 1e-9
+
+
+def has_elapsed(since: float, stamp: float, duration: float) -> bool:
+    """Whether ``duration`` s have passed from ``since`` to ``stamp``."""
+    return stamp - since >= duration - _TIME_EPSILON
 
 
 def stage_name(stage: int) -> str:
@@ -128,11 +139,12 @@ class StageMachine:
         if not math.isfinite(gap):
             return
         self._gaps.append((stamp, gap))
-        while len(self._gaps) > 2 and stamp - self._gaps[1][0] >= self.config.speed_window:
+        window = self.config.speed_window
+        while len(self._gaps) > 2 and has_elapsed(self._gaps[1][0], stamp, window):
             self._gaps.pop(0)
 
     def _candidate(self, observation: Any) -> int:
-        if observation.rank >= 6:
+        if observation.rank >= 6 or getattr(observation, 'located', False):
             return CLAMPED if observation.reactions_positive else LOCATED
         if not observation.clamp_touching:
             return APPROACH
@@ -154,7 +166,7 @@ class StageMachine:
         candidate = self._candidate(observation)
         if self.stage >= LOCATED and candidate < LOCATED:
             self._lost_since = stamp if self._lost_since is None else self._lost_since
-            if stamp - self._lost_since >= self.config.drop_time:
+            if has_elapsed(self._lost_since, stamp, self.config.drop_time):
                 self.located_time = None
                 self._lost_since = None
                 self._onsets.clear()
@@ -169,7 +181,7 @@ class StageMachine:
             self._onsets.setdefault(level, stamp)
         for level in range(self.stage + 1, candidate + 1):
             onset = self._onsets[level]
-            if stamp - onset < self.config.confirm_time:
+            if not has_elapsed(onset, stamp, self.config.confirm_time):
                 break
             if level >= LOCATED and self.located_time is None:
                 self.located_time = onset

@@ -50,6 +50,7 @@ class SimSettings:
 
     time_step: float
     solver_iterations: int
+    solver_residual: float
     gravity: float
     tilt: float
     settle_time: float
@@ -146,6 +147,7 @@ def _settings(data: dict, where: str) -> SimSettings:
     settings = SimSettings(
         time_step=_number(sim, 'time_step', where),
         solver_iterations=int(_number(sim, 'solver_iterations', where)),
+        solver_residual=_number(sim, 'solver_residual', where),
         gravity=_number(sim, 'gravity', where), tilt=_number(sim, 'tilt', where),
         settle_time=_number(sim, 'settle_time', where),
         contact_tolerance=_number(sim, 'contact_tolerance', where),

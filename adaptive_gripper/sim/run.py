@@ -107,7 +107,7 @@ def run_grasp(gripper: SimulatedGripper, part: PartSpec, scheme: Union[str, int]
         state = gripper.step(CONTROL_PERIOD)
         gap = gripper.part_gap()
         snapshot = locator.update(state.stamp, state.contacts, gap,
-                                  gripper.part_weight_wrench())
+                                  gripper.part_weight_wrench(), gripper.part_symmetry())
         status = controller.tick(state, snapshot)
         gaps.append((state.stamp - start, gap))
         if on_frame is not None:
