@@ -72,15 +72,15 @@ with _quiet_output():
 # linkage passes beside jaw 1 (a planar model of links in planes of their own).
 _PART_GROUP, _SURFACE_GROUP, _CLAMP_GROUP = 1, 2, 4
 
-# The engine may apply up to this multiple of the gearmotor's torque at its current limit to
-# hold the motor joint at the motor model's speed (the rest is the gear train's give).
-_DRIVE_MARGIN = 1.5
-
 # A cylinder is simulated as a prism of this many sides lying on a flat: its line contacts become
 # narrow faces. With 12 sides (flats 0.27 R wide) the supports of a cylinder on the stop keep
 # the support matrix's smallest singular value above the observer's rank tolerance; with many
 # more sides the turn about the cylinder's own axis (a symmetry) would count as free.
 _CYLINDER_SIDES = 12
+
+# The engine may apply up to this multiple of the gearmotor's torque at its current limit to
+# hold the motor joint at the motor model's speed (beyond it, the gear train gives).
+_DRIVE_MARGIN = 1.5
 
 # Opening: voltage per rad of remaining travel, and the angle (rad) counted as open.
 _OPEN_GAIN = 40.0
@@ -153,6 +153,11 @@ class SimulatedGripper(GripperHardware):
                                     physicsClientId=client)
             self._surface_of[(static, -1)] = model.surfaces[link]
         self._carried = [self._carry(link) for link in model.carried_shapes]
+        for link, surface in model.surfaces.items():
+            if link not in model.surface_boxes and link not in model.carried_shapes:
+                # A clamping link of the multibody itself (the rigid design's link 7).
+                pybullet.setCollisionFilterGroupMask(self.body, self.links[link], _CLAMP_GROUP,
+                                                     _PART_GROUP, physicsClientId=client)
         self._closures = [self._pin(a, b, point) for a, b, point in model.closures]
         self._motor_id = self.joints[model.motor_joint]
         info = pybullet.getJointInfo(self.body, self._motor_id, physicsClientId=client)
@@ -332,10 +337,14 @@ class SimulatedGripper(GripperHardware):
                 else:
                     motor.set_voltage(-min(motor.params.supply_voltage, _OPEN_GAIN * remaining))
             # The gearmotor is a speed source for the engine: the torque its velocity motor
-            # needed last step is the load the motor model's rotor feels (see DCMotor.advance).
-            speed = motor.advance(self._dt, states[0][3])
+            # needed last step is the load the motor model's rotor feels (DCMotor.advance). A
+            # load beyond the drive's strength stops the joint, and the rotor with it (they
+            # are geared together): the model then takes the joint's speed.
+            angle, joint_speed, _, load = states[0]
+            if abs(load) >= 0.999 * drive_force:
+                motor.velocity = joint_speed
+            speed = motor.advance(self._dt, load)
             # The jaw's end stops are rigid: the rotor stops there (its momentum is lost).
-            angle = states[0][0]
             if (angle >= self._motor_range[1] and speed > 0) or (
                     angle <= self._motor_range[0] and speed < 0):
                 speed = motor.velocity = 0.0
