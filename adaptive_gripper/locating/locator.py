@@ -4,9 +4,10 @@ The observer and the stage machine together: contacts in, a LocatingState-like r
 A physics engine (and a tactile sensor) reports a face contact as a few points that come and
 go from one sample to the next (pybullet keeps at most four per pair of bodies, and a part
 rocking under the clamp shows only an edge for a while). The locator therefore keeps the
-contacts of the last ``memory`` seconds for as long as the part has not moved (its gap to the
-stop unchanged within ``memory_distance``) and analyses their union: a support the part rests
-on stays a support while it is still there.
+contacts of the last ``memory`` seconds and analyses their union, each earlier contact moved
+along the guide (X) by as much as the part has moved since (the change of its gap to the stop):
+a support the part rests on stays a support while it is still there. A surface that no longer
+touches the part at all is forgotten at once.
 """
 
 from collections import deque
@@ -63,13 +64,13 @@ class ContactLocator:
 
     def __init__(self, observer_config: 'ObserverConfig | None' = None,
                  stage_config: 'StageConfig | None' = None, memory: float = 0.2,
-                 memory_distance: float = 0.0003) -> None:
+                 memory_distance: float = 0.003) -> None:
         """
         Create the observer and the stage machine (None: their defaults).
 
-        :param memory: how long contacts of a part at rest are kept, s (0: not at all)
-        :param memory_distance: the part counts as at rest while its gap to the stop changes
-            by less than this, m
+        :param memory: how long contacts are kept, s (0: not at all)
+        :param memory_distance: contacts are forgotten when the part's gap to the stop jumps
+            by more than this between two samples (a knock, not a slide), m
         """
         if not (math.isfinite(memory) and memory >= 0):
             raise ValueError(f'memory must be a non-negative time in s, got {memory}')
@@ -88,7 +89,7 @@ class ContactLocator:
 
     def _remembered(self, stamp: float, contacts: Sequence[Contact],
                     gap: 'float | None') -> list[Contact]:
-        """Return the contacts now plus those of the recent past while the part has not moved."""
+        """Return the contacts now plus those of the recent past, moved with the part."""
         if gap is None:
             gap = self.observer.observe(stamp, contacts).distance_to_stop
         recent = self._recent
@@ -100,9 +101,10 @@ class ContactLocator:
         recent.append((stamp, gap, tuple(contacts)))
         present = {c.body for c in contacts}
         union = list(contacts)
-        for _, _, earlier in list(recent)[:-1]:
-            # A surface the part has left is not remembered.
-            union.extend(c for c in earlier if c.body in present)
+        for _, then, earlier in list(recent)[:-1]:
+            shift = np.array([gap - then, 0.0, 0.0])
+            union.extend(Contact(c.body, c.position + shift, c.normal, c.normal_force)
+                         for c in earlier if c.body in present)
         return union
 
     def update(self, stamp: float, contacts: Sequence[Contact],
