@@ -107,8 +107,9 @@ class GraspJob:
 
     ``stop`` holds (error code, message) once a cancel, stop, preemption or release asks the loop
     to end the grasp; the loop cuts the motor at its next tick. ``result`` is filled and ``done``
-    set when the grasp has ended. ``phase``: 'opening' (jaws opening before a new part is
-    placed), 'activating' (waiting for the estimator's reset), 'running'.
+    set when the grasp has ended. ``phase``: 'new', 'placing' (simulation: the goal's part is
+    spawned unless it is in the gripper), 'activating' (waiting for the estimator's reset),
+    'running'.
     """
 
     goal: ValidGoal
@@ -269,6 +270,8 @@ class GripperDriver(Node):
         if job is not None:
             self._advance(job, state, motor)
         if self._opening and jaws_open(state):
+            # Open enough: stop driving the motor (it would creep on against its friction).
+            self.backend.set_voltage(0.0)
             self._opening = False
             self._call_estimator('idle')
 
@@ -332,11 +335,6 @@ class GripperDriver(Node):
             job.phase = 'placing'
         if job.phase == 'placing':
             if self._simulation and not self._part_in_gripper(job.goal.part):
-                if not jaws_open(state):
-                    if not self._opening:
-                        self.backend.open()
-                        self._opening = True
-                    return
                 self._spawn(job.goal.part, self._param('sim.default_offset'),
                             self._param('sim.default_yaw'))
             job.activation = self._call_estimator('start')
@@ -364,6 +362,9 @@ class GripperDriver(Node):
         return self._spawned is not None and conversions.same_part(self._spawned[0], part)
 
     def _spawn(self, part: PartSpec, offset: float, yaw: float) -> None:
+        # A fresh mechanism (open, joint B free, no part): repeated grasps repeat fresh ones.
+        self.backend.reset()
+        self._opening = False
         self.backend.spawn_part(part, offset, yaw)
         self._spawned = (part, offset)
 

@@ -9,10 +9,11 @@ import math
 from adaptive_gripper.hardware.interface import GripperHardware, HardwareState
 from adaptive_gripper.ros.goals import GoalLimits
 
-#: Motor angle (rad) within which the jaws count as open (0 is the open pose) ...
-OPEN_ANGLE = 0.02
-#: ... once the motor has (nearly) stopped, rad/s.
-OPEN_SPEED = 0.05
+#: Motor angle (rad) within which the jaws count as open (0 is the open pose, 0.05 rad ~ 3 deg:
+#: the simulated motor creeps the last hundredths of a radian against its friction) ...
+OPEN_ANGLE = 0.05
+#: ... while the motor is slow, rad/s.
+OPEN_SPEED = 0.1
 
 BACKENDS = ('simulation',)
 
