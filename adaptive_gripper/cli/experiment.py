@@ -49,8 +49,9 @@ def add_experiment_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options shared with ``demo``."""
     parser.add_argument('--offset', type=float, default=0.03, metavar='A',
                         help='initial distance of each part from the stop S, m (default 0.03)')
-    parser.add_argument('--timeout', type=float, default=0.0, metavar='S',
-                        help='per-grasp timeout, s of simulation time (0: the driver default)')
+    parser.add_argument('--timeout', type=float, default=10.0, metavar='S',
+                        help='per-grasp timeout, s of simulation time (default 10; 0: the '
+                             'driver default)')
     parser.add_argument('--attach', action='store_true',
                         help='use the driver already running (same ROS_DOMAIN_ID) instead of '
                              'starting a private bring-up')
