@@ -29,7 +29,8 @@ jaw1:
 reach:                        # what fits in the open jaw, checked when a part is spawned
   max_height: 0.052           # m, tallest section under the open contact link
   max_width: 0.070            # m, widest section
-  max_offset: 0.045           # m, largest gap a to the stop S
+  max_offset: 0.120           # m, largest gap a the guide holds (beyond about 0.1 m a part is
+                              # out of the contact link's reach: no contact)
 friction:                     # Coulomb factors; pybullet multiplies the two bodies' values, so the
   part: 1.0                   # part has 1 and each gripper surface the pair's factor
   guide: 0.25                 # plastic on plastic

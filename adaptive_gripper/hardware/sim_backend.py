@@ -82,6 +82,9 @@ _CYLINDER_SIDES = 12
 # hold the motor joint at the motor model's speed (beyond it, the gear train gives).
 _DRIVE_MARGIN = 1.5
 
+# Within this angle (rad) of a motor end stop the jaw counts as on it.
+_END_STOP_BAND = 1e-3
+
 # Opening: voltage per rad of remaining travel, and the angle (rad) counted as open.
 _OPEN_GAIN = 40.0
 _OPEN_TOLERANCE = 0.01
@@ -345,8 +348,8 @@ class SimulatedGripper(GripperHardware):
                 motor.velocity = joint_speed
             speed = motor.advance(self._dt, load)
             # The jaw's end stops are rigid: the rotor stops there (its momentum is lost).
-            if (angle >= self._motor_range[1] and speed > 0) or (
-                    angle <= self._motor_range[0] and speed < 0):
+            if (angle >= self._motor_range[1] - _END_STOP_BAND and speed > 0) or (
+                    angle <= self._motor_range[0] + _END_STOP_BAND and speed < 0):
                 speed = motor.velocity = 0.0
             pybullet.setJointMotorControl2(body, self._motor_id, pybullet.VELOCITY_CONTROL,
                                            targetVelocity=speed, force=drive_force,
@@ -374,7 +377,7 @@ class SimulatedGripper(GripperHardware):
         motor_state = states[self.joint_names.index(self.model.motor_joint)]
         motor = self.motor
         reading = MotorReading(voltage=motor.voltage, current=motor.current,
-                               velocity=motor.velocity, position=motor_state[0],
+                               velocity=motor_state[1], position=motor_state[0],
                                current_limit=motor.current_limit, limiting=motor.limiting)
         return HardwareState(
             stamp=self._steps * self._dt, motor=reading, joint_names=self.joint_names,

@@ -1,0 +1,163 @@
+"""The grasp executor on a scripted hardware backend: success, each named failure, bad goals."""
+
+from dataclasses import dataclass, field
+
+from adaptive_gripper.grasp import (ERROR_CANCELED, ERROR_HARDWARE,
+                                    ERROR_OUTSIDE_ADAPTIVITY_AREA, ERROR_PART_LOST,
+                                    ERROR_STALLED, ERROR_TIMEOUT, GraspConfig, GraspController)
+from adaptive_gripper.hardware.interface import (GripperHardware, HardwareState, MotorReading,
+                                                 UnsupportedCommand)
+from adaptive_gripper.locating.stages import ADAPTING, APPROACH, CLAMPED, LOCATED, LOCATING
+import pytest
+
+
+class ScriptedHardware(GripperHardware):
+    """A backend whose motor reading the test sets; it records what it was commanded."""
+
+    def __init__(self, joint_b: bool = True) -> None:
+        self.stamp = 0.0
+        self.voltage = 0.0
+        self.limit = 10.0
+        self.locked = False
+        self.joint_b = joint_b
+        self.velocity = 1.0
+        self.limiting = False
+        self.faults: tuple = ()
+
+    design = 'scripted'
+    time_step = 0.01
+
+    def set_voltage(self, voltage: float) -> None:
+        self.voltage = voltage
+
+    def set_current_limit(self, current: float) -> None:
+        if current > 10.0:
+            raise ValueError('above the driver maximum')
+        self.limit = current
+
+    def set_joint_b_locked(self, locked: bool) -> None:
+        if not self.joint_b:
+            raise UnsupportedCommand('no joint B')
+        self.locked = locked
+
+    def open(self) -> None:  # noqa: A003
+        self.voltage = -1.0
+
+    def step(self, duration: float) -> HardwareState:
+        self.stamp += duration
+        return self.read()
+
+    def read(self) -> HardwareState:
+        motor = MotorReading(self.voltage, 0.2, self.velocity, 0.0, self.limit, self.limiting)
+        return HardwareState(self.stamp, motor, ('joint_o',), (0.0,), (self.velocity,),
+                             self.locked, (), self.faults)
+
+    def clear_faults(self) -> None:
+        self.faults = ()
+
+
+@dataclass
+class Locating:
+    stage: int = APPROACH
+    rank: int = 5
+    contact_count: int = 3
+
+
+@dataclass
+class Run:
+    hardware: ScriptedHardware = field(default_factory=ScriptedHardware)
+    config: GraspConfig = field(default_factory=lambda: GraspConfig(timeout=2.0))
+
+    def __post_init__(self) -> None:
+        self.controller = GraspController(self.hardware, self.config)
+
+    def ticks(self, count: int, locating: Locating):
+        status = None
+        for _ in range(count):
+            status = self.controller.tick(self.hardware.step(0.01), locating)
+        return status
+
+
+def test_success_once_clamped_with_the_location_time() -> None:
+    run = Run()
+    run.controller.start('joint_b_fixed', max_current=1.5)
+    assert run.hardware.locked and run.hardware.limit == 1.5 and run.hardware.voltage == 12.0
+    run.ticks(20, Locating(APPROACH))
+    run.ticks(30, Locating(ADAPTING))
+    run.ticks(40, Locating(LOCATING))
+    status = run.ticks(1, Locating(LOCATED, 6))
+    assert status.active
+    status = run.ticks(1, Locating(CLAMPED, 6))
+    assert status.done and status.success and status.error == ''
+    assert status.location_time == pytest.approx(0.70)
+    assert run.hardware.voltage == 12.0  # keeps clamping
+
+
+def test_located_and_held_is_done_without_clamped() -> None:
+    run = Run()
+    run.controller.start()
+    assert not run.hardware.locked
+    run.ticks(5, Locating(ADAPTING))
+    status = run.ticks(int(run.config.settle_time / 0.01) + 1, Locating(LOCATED, 6))
+    assert status.success
+
+
+def test_stall_at_the_end_stop_without_contact_is_no_contact_within_reach() -> None:
+    run = Run()
+    run.controller.start()
+    run.hardware.velocity, run.hardware.limiting = 0.0, True
+    status = run.ticks(40, Locating(APPROACH))
+    assert status.done and status.error == 'no_contact'
+    assert status.error_code == ERROR_OUTSIDE_ADAPTIVITY_AREA and run.hardware.voltage == 0.0
+
+
+def test_stall_in_contact_before_the_stop_is_stalled() -> None:
+    run = Run()
+    run.controller.start()
+    run.ticks(5, Locating(ADAPTING))
+    run.hardware.velocity, run.hardware.limiting = 0.0, True
+    status = run.ticks(40, Locating(LOCATING))
+    assert status.error == 'stalled' and status.error_code == ERROR_STALLED
+
+
+@pytest.mark.parametrize('locating, error', [(Locating(LOCATING, 0, 0), 'part_lost'),
+                                             (Locating(LOCATING, 2, 2), 'tipped')])
+def test_part_lost_or_tipped(locating: Locating, error: str) -> None:
+    run = Run()
+    run.controller.start()
+    run.ticks(5, Locating(ADAPTING))
+    status = run.ticks(30, locating)
+    assert status.error == error and status.error_code == ERROR_PART_LOST
+
+
+def test_timeout_bounds_every_grasp() -> None:
+    run = Run()
+    run.controller.start(timeout=0.5)
+    status = run.ticks(60, Locating(LOCATING))
+    assert status.error == 'timeout' and status.error_code == ERROR_TIMEOUT
+    assert status.elapsed == pytest.approx(0.5, abs=0.011)
+
+
+def test_hardware_fault_and_cancel() -> None:
+    run = Run()
+    run.controller.start()
+    run.hardware.faults = ('overtemperature',)
+    assert run.ticks(1, Locating()).error_code == ERROR_HARDWARE
+    run.hardware.faults = ()
+    run.controller.start()
+    status = run.controller.cancel(run.hardware.stamp)
+    assert status.error_code == ERROR_CANCELED and not status.active
+
+
+def test_bad_goals_change_nothing() -> None:
+    run = Run(ScriptedHardware(joint_b=False))
+    with pytest.raises(ValueError, match='joint B'):
+        run.controller.start('joint_b_fixed')
+    with pytest.raises(ValueError, match='scheme'):
+        run.controller.start('sideways')
+    with pytest.raises(ValueError, match='max_current'):
+        run.controller.start('basic', max_current=20.0)
+    assert run.hardware.voltage == 0.0 and not run.controller.active
+    run.controller.start('basic')
+    with pytest.raises(ValueError, match='already running'):
+        run.controller.start('basic')

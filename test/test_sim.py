@@ -1,0 +1,172 @@
+"""
+The pybullet simulation: Table I's effect, determinism, contacts, mobility, failures, CLI.
+
+The eight preset grasps run once per test session (about 8 s of simulated time).
+"""
+
+import json
+import math
+
+from adaptive_gripper.cli.main import main
+from adaptive_gripper.hardware.config import share_path
+from adaptive_gripper.hardware.sim_backend import create_simulation
+from adaptive_gripper.locating.stages import STAGE_NAMES
+from adaptive_gripper.parts import make_part, preset
+from adaptive_gripper.sim.model import build_model
+from adaptive_gripper.sim.run import run_grasp
+import numpy as np
+import pytest
+
+PARTS = ('T1', 'T2', 'C', 'P')
+SCHEMES = ('basic', 'joint_b_fixed')
+ORDER = {name: code for code, name in STAGE_NAMES.items()}
+
+
+@pytest.fixture(scope='module')
+def gripper():
+    sim = create_simulation('adaptive')
+    yield sim
+    sim.close()
+
+
+@pytest.fixture(scope='module')
+def table(gripper) -> dict:
+    """Each preset in each scheme, with the locating states seen at every control period."""
+    runs = {}
+    for part in PARTS:
+        for scheme in SCHEMES:
+            seen = []
+            run = run_grasp(gripper, preset(part), scheme, 0.03,
+                            on_progress=lambda wall, state, snap: seen.append(snap))
+            runs[part, scheme] = (run, seen)
+    return runs
+
+
+@pytest.mark.parametrize('part', PARTS)
+@pytest.mark.parametrize('scheme', SCHEMES)
+def test_every_preset_is_located_in_both_schemes(table, part: str, scheme: str) -> None:
+    run, seen = table[part, scheme]
+    assert run.success, run.message
+    assert run.error == '' and 0 < run.location_time < run.sim_time
+    assert seen[-1].stage >= ORDER['LOCATED']
+
+
+@pytest.mark.parametrize('part', PARTS)
+def test_joint_b_fixed_locates_faster_table_one(table, part: str) -> None:
+    basic = table[part, 'basic'][0].location_time
+    fixed = table[part, 'joint_b_fixed'][0].location_time
+    assert fixed < basic
+
+
+@pytest.mark.parametrize('part', PARTS)
+def test_stages_in_order(table, part: str) -> None:
+    for scheme in SCHEMES:
+        stages = table[part, scheme][0].stages
+        codes = [ORDER[name] for _, name in stages]
+        assert codes[0] == ORDER['APPROACH'] and codes[-1] >= ORDER['LOCATED']
+        assert codes == sorted(codes), stages
+        times = [t for t, _ in stages]
+        assert times == sorted(times)
+
+
+@pytest.mark.parametrize('part', ('T1', 'T2'))
+def test_sliding_part_has_rank_five_and_the_free_motion_along_the_guide(table, part) -> None:
+    for scheme in SCHEMES:
+        sliding = [s for s in table[part, scheme][1] if s.stage_name == 'LOCATING']
+        ranks = [s.rank for s in sliding]
+        assert ranks.count(5) >= 0.8 * len(ranks)
+        for snap in sliding:
+            if snap.rank == 5:
+                assert abs(snap.free_motions[0][0]) > 0.9
+
+
+def test_two_runs_give_the_same_location_time() -> None:
+    results = []
+    for _ in range(2):
+        sim = create_simulation('adaptive')
+        try:
+            run = run_grasp(sim, preset('T2'), 'joint_b_fixed', 0.03)
+            results.append((run.location_time, run.gaps[-1], sim.part_pose()[0].tolist()))
+        finally:
+            sim.close()
+    assert results[0] == results[1]
+
+
+def test_contact_normals_are_unit_and_point_into_the_part(gripper) -> None:
+    checked = []
+
+    def check(wall, state, snap) -> None:
+        centre = gripper.part_pose()[0]
+        for contact in state.contacts:
+            assert np.linalg.norm(contact.normal) == pytest.approx(1.0, abs=1e-9)
+            assert np.dot(centre - contact.position, contact.normal) > 0, contact
+            assert contact.normal_force >= 0.0
+            checked.append(contact.body)
+
+    run_grasp(gripper, preset('P'), 'basic', 0.02, on_progress=check)
+    assert {'guide', 'wall', 'stop', 'contact_link'} <= set(checked)
+
+
+def test_locking_joint_b_removes_one_degree_of_freedom(gripper) -> None:
+    gripper.reset()
+    assert gripper.mechanism_dof() == 3  # the paper's mobility with the contact replaced
+    gripper.set_joint_b_locked(True)
+    assert gripper.mechanism_dof() == 2
+    gripper.set_joint_b_locked(False)
+    assert gripper.mechanism_dof() == 3
+
+
+def test_part_out_of_reach_fails_with_its_reason_in_bounded_time(gripper) -> None:
+    run = run_grasp(gripper, make_part('C', radius=0.008), 'basic', 0.11, timeout=5.0)
+    assert not run.success and run.error == 'no_contact'
+    assert 'no contact within reach' in run.message
+    assert run.sim_time < 5.0
+    assert run.stages[-1][1] == 'FAILED'
+
+
+def test_bad_placement_is_refused(gripper) -> None:
+    with pytest.raises(ValueError, match='offset'):
+        gripper.spawn_part(preset('T1'), -0.01)
+    with pytest.raises(ValueError, match='height'):
+        gripper.spawn_part(make_part('C', radius=0.03), 0.01)
+
+
+def test_rigid_design_has_no_joint_b_and_locates_a_small_cylinder() -> None:
+    sim = create_simulation('rigid')
+    try:
+        assert sim.mechanism_dof() == 1
+        with pytest.raises(Exception, match='joint B'):
+            sim.set_joint_b_locked(True)
+        run = run_grasp(sim, make_part('C', radius=0.012), 'basic', 0.01)
+        assert run.success, run.message
+    finally:
+        sim.close()
+
+
+@pytest.mark.parametrize('design', ('adaptive', 'rigid'))
+def test_the_installed_urdf_is_the_generated_one(design: str) -> None:
+    text = share_path('urdf', f'{design}_gripper.urdf').read_text()
+    assert text == build_model(design=design).urdf
+    joints = {'adaptive': ('joint_o', 'joint_b', 'joint_f'), 'rigid': ('joint_n',)}[design]
+    for name in joints:
+        assert f'<joint name="{name}" type="revolute">' in text
+
+
+def test_simulate_command_answers_as_the_contract_says(capsys, tmp_path) -> None:
+    assert main(['simulate', '--part', 'T2', '--scheme', 'joint_b_fixed', '--json',
+                 '--render', str(tmp_path)]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert {'success', 'location_time', 'sim_time', 'wall_time', 'stages', 'error'} <= set(result)
+    assert result['success'] and result['error'] == ''
+    assert math.isfinite(result['location_time']) and result['stages'][0] == [0.0, 'APPROACH']
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['first_contact.png', 'mid_location.png',
+                                                          'on_stop.png']
+
+
+def test_simulate_bad_input_is_one_line_and_status_two(capsys) -> None:
+    assert main(['simulate', '--part', 'T1', '--offset', 'nan']) == 2
+    err = capsys.readouterr().err
+    assert err.count('\n') == 1 and 'offset' in err
+    assert main(['simulate', '--part', 'T1', '--offset', '0.2']) == 2
+    assert main(['simulate', '--part', 'T1', '--design', 'rigid',
+                 '--scheme', 'joint_b_fixed']) == 2
