@@ -36,33 +36,42 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def plot_table(data: dict, path: Path) -> Path:
-    """Draw simulated and paper location times per part and scheme as grouped bars (PNG)."""
+    """Draw the location times per part and scheme as grouped bars: simulation beside paper (PNG).
+
+    Two panels, each on its own scale (the simulated mechanism is not the plastic prototype):
+    what compares is the pattern across parts and the reduction with joint B fixed.
+    """
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
 
     times = {(row['part'], row['scheme']): row['location_time'] for row in data['rows']}
-    series = [('simulated, basic', [times.get((p, 'basic')) for p in PARTS], '#1f77b4', ''),
-              ('simulated, joint B fixed', [times.get((p, 'joint_b_fixed')) for p in PARTS],
-               '#ff7f0e', ''),
-              ('paper, basic', [PAPER_TABLE['basic'][p] for p in PARTS], '#aec7e8', '//'),
-              ('paper, joint B fixed', [PAPER_TABLE['joint_b_fixed'][p] for p in PARTS],
-               '#ffbb78', '//')]
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    width = 0.2
-    for index, (label, values, colour, hatch) in enumerate(series):
-        positions = [part + (index - 1.5) * width for part in range(len(PARTS))]
-        ax.bar(positions, [value if value is not None else 0.0 for value in values], width,
-               label=label, color=colour, hatch=hatch, edgecolor='black', linewidth=0.5)
-    ax.set_xticks(range(len(PARTS)), PARTS)
-    ax.set_xlabel('part')
-    ax.set_ylabel('location time (s)')
+    simulated = {scheme: [times.get((part, scheme)) for part in PARTS] for scheme in PAPER_TABLE}
+    paper = {scheme: [PAPER_TABLE[scheme][part] for part in PARTS] for scheme in PAPER_TABLE}
     reduction = data['mean_reduction']
-    ax.set_title('Table I: location time, simulation through ROS vs the paper\n'
-                 f'mean reduction with joint B fixed: simulated '
-                 f'{"n/a" if reduction is None else f"{reduction * 100:.0f} %"}, paper 34 %')
-    ax.legend(fontsize=8)
-    ax.grid(axis='y', alpha=0.3)
+    panels = ((f'simulation through ROS (mean reduction '
+               f'{"n/a" if reduction is None else f"{reduction * 100:.0f} %"})', simulated),
+              ("the paper's Table I (mean reduction 34 %)", paper))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    width = 0.38
+    for ax, (title, values) in zip(axes, panels):
+        for index, (scheme, colour) in enumerate((('basic', '#1f77b4'),
+                                                  ('joint_b_fixed', '#ff7f0e'))):
+            positions = [part + (index - 0.5) * width for part in range(len(PARTS))]
+            heights = [value if value is not None else 0.0 for value in values[scheme]]
+            ax.bar(positions, heights, width, color=colour, edgecolor='black', linewidth=0.5,
+                   label='basic scheme' if scheme == 'basic' else 'joint B fixed')
+            for position, value in zip(positions, values[scheme]):
+                if value is None:
+                    ax.annotate('failed', (position, 0.0), ha='center', va='bottom',
+                                rotation=90, fontsize=8)
+        ax.set_xticks(range(len(PARTS)), PARTS)
+        ax.set_xlabel('part')
+        ax.set_ylabel('location time (s)')
+        ax.set_title(title, fontsize=10)
+        ax.grid(axis='y', alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle('Table I: location time of each part under both schemes')
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
