@@ -4,19 +4,20 @@ The observer and the stage machine together: contacts in, a LocatingState-like r
 A physics engine (and a tactile sensor) reports a face contact as a few points that come and
 go from one sample to the next (pybullet keeps at most four per pair of bodies, and a part
 rocking under the clamp shows only an edge for a while). The locator therefore keeps the
-contacts of the last ``memory`` seconds and analyses their union, each earlier contact moved
-along the guide (X) by as much as the part has moved since (the change of its gap to the stop):
-a support the part rests on stays a support while it is still there. A surface that no longer
-touches the part at all is forgotten at once.
+supports of the last ``memory`` seconds and analyses them with the new ones, each earlier
+support moved along the guide (X) by as much as the part has moved since (the change of its gap
+to the stop): a support the part rests on stays a support while it is still there. A surface
+that no longer touches the part at all is forgotten at once, and the clamping contacts are
+always the present ones (their forces make the clamping wrench).
 """
 
-from collections import deque
 from dataclasses import dataclass
 import math
 from typing import Optional, Sequence
 
 from adaptive_gripper.hardware.interface import Contact
-from adaptive_gripper.locating.observer import ContactObserver, Observation, ObserverConfig
+from adaptive_gripper.locating.observer import (cluster_contacts, ContactObserver, Observation,
+                                                ObserverConfig)
 from adaptive_gripper.locating.stages import stage_name, StageConfig, StageMachine
 import numpy as np
 from numpy.typing import NDArray
@@ -80,32 +81,38 @@ class ContactLocator:
         self.machine = StageMachine(stage_config)
         self.memory = memory
         self.memory_distance = memory_distance
-        self._recent: deque = deque()
+        self._recent: list[tuple[float, Contact]] = []
+        self._recent_gap = math.nan
 
     def start(self, stamp: float) -> None:
         """Begin following a grasp at ``stamp`` (s): the machine goes to APPROACH."""
         self.machine.start(stamp)
-        self._recent.clear()
+        self._recent = []
+        self._recent_gap = math.nan
 
     def _remembered(self, stamp: float, contacts: Sequence[Contact],
                     gap: 'float | None') -> list[Contact]:
-        """Return the contacts now plus those of the recent past, moved with the part."""
+        """Return the contacts now plus the supports of the recent past, moved with the part."""
         if gap is None:
             gap = self.observer.observe(stamp, contacts).distance_to_stop
-        recent = self._recent
-        while recent and recent[0][0] < stamp - self.memory:
-            recent.popleft()
-        if recent and not (math.isfinite(gap) and math.isfinite(recent[-1][1])
-                           and abs(recent[-1][1] - gap) <= self.memory_distance):
-            recent.clear()
-        recent.append((stamp, gap, tuple(contacts)))
-        present = {c.body for c in contacts}
-        union = list(contacts)
-        for _, then, earlier in list(recent)[:-1]:
-            shift = np.array([gap - then, 0.0, 0.0])
-            union.extend(Contact(c.body, c.position + shift, c.normal, c.normal_force)
-                         for c in earlier if c.body in present)
-        return union
+        config = self.observer.config
+        supports = [c for c in contacts if c.body in config.support_bodies]
+        present = {c.body for c in supports}
+        last_gap, kept = self._recent_gap, self._recent
+        if not (math.isfinite(gap) and math.isfinite(last_gap)
+                and abs(gap - last_gap) <= self.memory_distance):
+            kept = []
+        shift = np.array([gap - last_gap, 0.0, 0.0]) if kept else np.zeros(3)
+        old = [(t, Contact(c.body, c.position + shift, c.normal, c.normal_force))
+               for t, c in kept if t >= stamp - self.memory and c.body in present]
+        # The newest first: a cluster takes the time of its newest member, its seed.
+        old.sort(key=lambda entry: -entry[0])
+        stamps = [stamp] * len(supports) + [t for t, _ in old]
+        merged, seeds = cluster_contacts(supports + [c for _, c in old],
+                                         config.cluster_distance, config.cluster_angle)
+        self._recent = [(stamps[seed], c) for c, seed in zip(merged, seeds)]
+        self._recent_gap = gap
+        return [c for c in contacts if c.body not in config.support_bodies] + merged
 
     def update(self, stamp: float, contacts: Sequence[Contact],
                distance_to_stop: 'float | None' = None,

@@ -123,40 +123,52 @@ def merge_contacts(contacts: Iterable[Contact], distance: float = 0.003,
     """
     Merge near-duplicate contacts: same surface, points within ``distance``, normals alike.
 
-    Greedy clustering in input order; a cluster's point is the force-weighted mean of its points
+    Greedy clustering in input order: the first contact not yet taken seeds a cluster of every
+    later untaken contact on the same surface within ``distance`` of it and with a normal
+    within ``angle`` of its normal. A cluster's point is the force-weighted mean of its points
     (the plain mean when all forces are zero), its normal the normalised force-weighted sum of
     its unit normals, its force the sum of its forces.
 
     :param contacts: contacts in the gripper frame
     :param distance: merge radius in m
     :param angle: largest angle between merged normals in rad
-    :return: the merged contacts, one per cluster
+    :return: the merged contacts, one per cluster, in the order of their seeds
     """
-    cos_limit = float(np.cos(angle))
-    clusters: list[list[Contact]] = []
-    for contact in contacts:
-        for cluster in clusters:
-            first = cluster[0]
-            if (first.body == contact.body
-                    and np.linalg.norm(first.position - contact.position) < distance
-                    and float(np.dot(first.normal, contact.normal)) > cos_limit):
-                cluster.append(contact)
-                break
-        else:
-            clusters.append([contact])
-    return [_merge(cluster) for cluster in clusters]
+    return cluster_contacts(contacts, distance, angle)[0]
 
 
-def _merge(cluster: list[Contact]) -> Contact:
-    if len(cluster) == 1:
-        return cluster[0]
-    forces = np.array([c.normal_force for c in cluster])
-    weights = forces if forces.sum() > 0 else np.ones(len(cluster))
-    points = np.array([c.position for c in cluster])
-    normals = np.array([c.normal for c in cluster])
-    normal = (weights[:, None] * normals).sum(axis=0)
-    return Contact(cluster[0].body, (weights[:, None] * points).sum(axis=0) / weights.sum(),
-                   normal / np.linalg.norm(normal), float(forces.sum()))
+def cluster_contacts(contacts: Iterable[Contact], distance: float = 0.003,
+                     angle: float = 0.35) -> tuple[list[Contact], list[int]]:
+    """
+    Merge near-duplicate contacts as :func:`merge_contacts` does; also return each cluster's seed.
+
+    :return: (merged contacts, index in ``contacts`` of each one's seed)
+    """
+    contacts = list(contacts)
+    if len(contacts) < 2:
+        return contacts, list(range(len(contacts)))
+    points = np.array([c.position for c in contacts])
+    normals = np.array([c.normal for c in contacts])
+    bodies = np.array([c.body for c in contacts])
+    near = ((np.linalg.norm(points[:, None, :] - points[None, :, :], axis=2) < distance)
+            & (normals @ normals.T > np.cos(angle)) & (bodies[:, None] == bodies[None, :]))
+    labels = np.full(len(contacts), -1)
+    seeds = []
+    for seed in range(len(contacts)):
+        if labels[seed] < 0:
+            labels[near[seed] & (labels < 0)] = len(seeds)
+            seeds.append(seed)
+    forces = np.array([c.normal_force for c in contacts])
+    totals = np.bincount(labels, weights=forces, minlength=len(seeds))
+    # Force-weighted means; the plain mean for a cluster without load.
+    weights = np.where(totals[labels] > 0, forces, 1.0)
+    sums = np.zeros((len(seeds), 7))
+    np.add.at(sums, labels, np.column_stack([weights[:, None] * points,
+                                             weights[:, None] * normals, weights]))
+    centres = sums[:, :3] / sums[:, 6:7]
+    directions = sums[:, 3:6] / np.linalg.norm(sums[:, 3:6], axis=1)[:, None]
+    return [Contact(contacts[seed].body, centres[k], directions[k], float(totals[k]))
+            for k, seed in enumerate(seeds)], seeds
 
 
 class ContactObserver:
