@@ -1,0 +1,102 @@
+"""The command-line clients against a bring-up in a child process: grasp, monitor, experiment."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+
+from adaptive_gripper.cli.experiment import PARTS
+from adaptive_gripper.ros.process import BringupProcess
+import pytest
+
+CLI = [sys.executable, '-m', 'adaptive_gripper.cli.main']
+
+
+@pytest.fixture
+def bringup(ros_domain_id):
+    """Yield a bring-up (simulation as fast as possible) on the test's ROS_DOMAIN_ID."""
+    process = BringupProcess(real_time_factor=0.0).start()
+    yield process
+    assert process.stop() == 0, process.log()
+
+
+def cli(*args, timeout=120.0):
+    return subprocess.run([*CLI, *args], capture_output=True, text=True, timeout=timeout,
+                          env=dict(os.environ))
+
+
+def test_grasp_command_succeeds_with_progress(bringup):
+    done = cli('grasp', '--part', 'T1', '--offset', '0.03', '--timeout', '10', '--wait', '30')
+    assert done.returncode == 0, done.stdout + done.stderr
+    lines = done.stdout.strip().splitlines()
+    # without a terminal: one progress line per stage change, then the result
+    assert lines[0].split()[0] in ('APPROACH', 'ADAPTING', 'LOCATING')
+    assert 'rank' in lines[0] and 'current' in lines[0]
+    assert any(line.startswith('LOCATING') for line in lines)
+    assert lines[-1].startswith('located T1 (basic): location time')
+
+
+def test_grasp_command_refusals(bringup):
+    bad = cli('grasp', '--part', 'C', '--offset', '-1')
+    assert bad.returncode == 2 and bad.stderr.count('\n') == 1 and '--offset' in bad.stderr
+    refused = cli('grasp', '--part', 'C', '--max-current', '500', '--wait', '30')
+    assert refused.returncode == 1
+    assert 'ERROR_INVALID_GOAL' in refused.stdout and 'max_current' in refused.stdout
+
+
+def test_grasp_command_without_driver(ros_domain_id):
+    done = cli('grasp', '--part', 'C', '--wait', '1')
+    assert done.returncode == 2 and 'no gripper_driver' in done.stderr
+    assert 'Traceback' not in done.stderr
+
+
+def test_grasp_command_ctrl_c_cancels(bringup):
+    process = subprocess.Popen([*CLI, 'grasp', '--part', 'P', '--offset', '0.04', '--timeout',
+                                '60', '--wait', '30'], stdout=subprocess.PIPE, text=True)
+    try:
+        first = process.stdout.readline()
+        assert 'rank' in first, first
+        process.send_signal(signal.SIGINT)
+        out, _ = process.communicate(timeout=30)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    assert process.returncode == 130
+    assert 'canceled' in out
+
+
+def test_monitor_prints_stage_changes(bringup):
+    monitor = subprocess.Popen([*CLI, 'monitor', '--changes', '4', '--duration', '60'],
+                               stdout=subprocess.PIPE, text=True)
+    try:
+        assert monitor.stdout.readline().startswith('watching /gripper/locating_state')
+        assert cli('grasp', '--part', 'T2', '--offset', '0.03', '--timeout', '10').returncode \
+            in (0, 1)
+        out, _ = monitor.communicate(timeout=60)
+    finally:
+        if monitor.poll() is None:
+            monitor.kill()
+            monitor.wait()
+    assert monitor.returncode == 0
+    lines = out.strip().splitlines()
+    assert len(lines) == 4
+    names = [line.split()[2] for line in lines]
+    assert 'APPROACH' in names and all('rank' in line and 'free motions' in line
+                                       for line in lines)
+
+
+def test_experiment_json_through_the_action(bringup):
+    done = cli('experiment', '--json', '--attach', '--timeout', '10', timeout=600)
+    assert done.returncode in (0, 1), done.stderr
+    data = json.loads(done.stdout)
+    rows = data['rows']
+    assert [(row['part'], row['scheme']) for row in rows] == [
+        (part, scheme) for part in PARTS for scheme in ('basic', 'joint_b_fixed')]
+    for row in rows:
+        assert set(row) >= {'part', 'scheme', 'success', 'location_time'}
+        assert (row['location_time'] is not None and row['location_time'] > 0) == row['success']
+    assert 'mean_reduction' in data
+    assert done.returncode == (0 if all(row['success'] for row in rows) else 1)
+    assert '[8/8]' in done.stderr
