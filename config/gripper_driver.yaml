@@ -7,11 +7,11 @@ gripper_driver:
     design: adaptive           # adaptive (Section 3.2) or rigid (Section 3.1) (read-only)
     control_rate: 250.0        # Hz, >= 200: backend steps per second of backend time (read-only)
     supply_voltage: 12.0       # V ("a DC motor (10A, 12V)")
-    default_current: 5.0       # A, the current limit of a goal asking for 0
+    default_current: 2.0       # A, the current limit of a goal asking for 0
     max_current: 10.0          # A, the largest a goal may ask for
-    default_timeout: 60.0      # s of backend time, for a goal asking for 0
+    default_timeout: 30.0      # s of backend time, for a goal asking for 0
     goal_policy: reject        # reject (ERROR_BUSY) or preempt (cancel the active grasp)
-    stall_window: 1.0          # s at the current limit without progress before ERROR_STALLED
+    stall_window: 0.3          # s at the current limit without progress before ERROR_STALLED
     feedback_rate: 25.0        # Hz of grasp action feedback (>= 20)
     estimator_timeout: 0.05    # s of wall time to wait for a locating_state (real_time_factor 0)
     frame_id: gripper          # frame of contacts and locating states (read-only)

@@ -236,6 +236,15 @@ def test_invalid_parameters_are_refused(gripper):
         parameters=[parameter('goal_policy', 'preempt')]))
     assert response.results[0].successful
 
+    # goal_policy preempt: a new goal cancels the active grasp instead of being refused
+    assert gripper.spawn(preset_part('P'), 0.04).success
+    first = grasp_until_stage(gripper, make_goal(preset_part('P'), timeout=60.0),
+                              STAGE.STAGE_APPROACH)
+    second = gripper.send_grasp(make_goal(preset_part('P'), timeout=0.5))
+    preempted = gripper.grasp_result(first, timeout=10.0)
+    assert preempted.error_code == RESULT.ERROR_CANCELED and 'preempted' in preempted.message
+    assert gripper.grasp_result(second, timeout=30.0).error_code != RESULT.ERROR_BUSY
+
 
 def test_rigid_design_refuses_parts_outside_the_adaptivity_area(ros_domain_id):
     with BringupProcess(real_time_factor=0.0, ros_args=['-p', 'design:=rigid']) as bringup, \
