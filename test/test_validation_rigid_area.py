@@ -12,7 +12,8 @@ import math
 from adaptive_gripper.hardware.sim_backend import create_simulation
 from adaptive_gripper.theory.rigid_jaw import adaptivity_polygon, inside, load_params
 from adaptive_gripper.validation.rigid_area import (grid_axes, LEFT_EDGE, NEGATIVE_GAP,
-                                                    plot_agreement, signed_distance,
+                                                    plot_agreement, plot_location_times,
+                                                    signed_distance,
                                                     simulate_point, STROKE, sweep,
                                                     TOP_LINE, violated_conditions)
 import numpy as np
@@ -127,8 +128,11 @@ def test_sweep_summary_and_figure(rigid, tmp_path) -> None:
     assert summary['agreement'] == pytest.approx(agree / 4)
     assert summary['disagreements'] == 4 - agree
     assert summary['wall_time_per_point'] > 0
-    png = plot_agreement(result, tmp_path / 'agreement.png')
-    assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+    # Face friction 0.2 x part 1.0 (pybullet multiplies them), f2 = 0.2: 2 atan(0.2).
+    assert summary['locking_angle_deg'] == pytest.approx(22.62, abs=0.01)
+    for png in (plot_agreement(result, tmp_path / 'agreement.png'),
+                plot_location_times(result, tmp_path / 'times.png')):
+        assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
 
 
 def test_sweep_rejects_a_grid_the_jaw_cannot_take(rigid) -> None:

@@ -37,6 +37,8 @@ import matplotlib.pyplot as plt  # noqa: E402, I100, I202  (after choosing the b
 MM = 1000.0
 #: File name of the overlay figure.
 AGREEMENT_FILE = 'rigid_area_agreement.png'
+#: File name of the location-time figure.
+TIMES_FILE = 'rigid_area_location_time.png'
 #: A disagreement this many grid steps or fewer from the boundary counts as near it.
 NEAR_STEPS = 1.5
 
@@ -111,6 +113,9 @@ class SweepResult:
     :param gaps: the grid's gaps a, m, shape (NA,)
     :param params: the rigid-jaw design the prediction uses (the simulation's own)
     :param points: one :class:`PointResult` per grid point, radius-major
+    :param face_friction: the simulation's friction factor between link 7 and the part (the
+        product pybullet applies), None when unknown
+    :param solver_iterations: the physics solver's iterations per step (0: unknown)
     """
 
     length: float
@@ -119,6 +124,8 @@ class SweepResult:
     gaps: NDArray[np.float64]
     params: RigidJawParams
     points: list[PointResult] = field(default_factory=list)
+    face_friction: Optional[float] = None
+    solver_iterations: int = 0
 
     @property
     def agreement(self) -> float:
@@ -129,6 +136,20 @@ class SweepResult:
     def disagreements(self) -> list[PointResult]:
         """Return the points where simulation and prediction differ."""
         return [p for p in self.points if not p.agree]
+
+    @property
+    def locking_angle(self) -> Optional[float]:
+        """
+        Return the contact angle of link 7 below which the cylinder can self-lock, rad.
+
+        A cylinder held only by the guide (friction f2) and link 7's face (friction mu7) is a
+        two-force body in a jam: both forces lie on the line from its base contact to the face
+        contact, at alpha / 2 from each normal; static friction can hold that while
+        ``tan(alpha / 2) <= min(f2, mu7)``. None when mu7 is unknown or zero (it rolls).
+        """
+        if not self.face_friction:
+            return None
+        return 2.0 * math.atan(min(self.params.f2, self.face_friction))
 
     def far_disagreements(self, steps: float = NEAR_STEPS) -> list[PointResult]:
         """Return the disagreements more than ``steps`` grid steps from the boundary."""
@@ -159,8 +180,14 @@ class SweepResult:
         cpus = np.array([p.cpu_time for p in points])
         sims = np.array([p.sim_time for p in points])
         critical = simulated_alpha_min(self)
+        locking = self.locking_angle
+        below, above = [], []
+        for point in points:
+            if point.success and point.location_time is not None and locking is not None:
+                (below if point.alpha_start < locking else above).append(point.location_time)
         return {
             'length': self.length, 'yaw': self.yaw, 'points': len(points),
+            'solver_iterations': self.solver_iterations, 'face_friction': self.face_friction,
             'R_grid': [float(self.radii[0]), float(self.radii[-1]), len(self.radii)],
             'a_grid': [float(self.gaps[0]), float(self.gaps[-1]), len(self.gaps)],
             'predicted_inside': sum(p.predicted for p in points),
@@ -176,6 +203,12 @@ class SweepResult:
             'alpha_friction_deg': math.degrees(math.atan(self.params.f2)),
             'simulated_alpha_min_deg': (math.degrees(float(np.median(critical)))
                                         if len(critical) else None),
+            'locking_angle_deg': math.degrees(locking) if locking is not None else None,
+            'located_below_locking': len(below),
+            'median_location_time_below_locking': (float(np.median(below)) if below
+                                                   else None),
+            'median_location_time_above_locking': (float(np.median(above)) if above
+                                                   else None),
             'wall_time_per_point': float(walls.mean()) if len(walls) else math.nan,
             'cpu_time_per_point': float(cpus.mean()) if len(cpus) else math.nan,
             'sim_time_per_point': float(sims.mean()) if len(sims) else math.nan,
@@ -369,8 +402,12 @@ def sweep(radii: ArrayLike, gaps: ArrayLike, length: float, yaw: float = 0.0,
         check_grid(radii, gaps, length, sim)
         params = sim.model.extra['params']
         scale = (_spacing(radii), _spacing(gaps))
+        friction = sim.model.friction
         result = SweepResult(length=float(length), yaw=float(yaw), radii=radii, gaps=gaps,
-                             params=params)
+                             params=params,
+                             # pybullet multiplies the two bodies' friction factors.
+                             face_friction=friction['link_7'] * friction['part'],
+                             solver_iterations=sim.model.settings.solver_iterations)
         total = len(radii) * len(gaps)
         for radius in radii:
             for gap in gaps:
@@ -467,13 +504,57 @@ def plot_agreement(result: SweepResult, path: 'str | Path') -> Path:
                 + 0.04 * span_a + 1.0)
     ax.set_xlabel('R, cylinder radius (mm)')
     ax.set_ylabel('a, initial gap to the stop S (mm)')
-    ax.set_title(f'Rigid jaw: simulation vs analytic adaptivity area '
-                 f'(l = {result.length * MM:g} mm, psi = {math.degrees(result.yaw):g} deg)\n'
+    ax.set_title(f'Rigid jaw: simulation vs analytic adaptivity area (l = '
+                 f'{result.length * MM:g} mm, psi = {math.degrees(result.yaw):g} deg, '
+                 f'{result.solver_iterations} solver iterations)\n'
                  f'{result.agreement * 100:.1f} % of {len(result.points)} points agree, '
                  f'{len(result.far_disagreements())} disagreements more than '
                  f'{NEAR_STEPS:g} grid steps from the boundary', fontsize=10)
     ax.grid(True, color='0.9', lw=0.6)
     ax.legend(loc='upper right', fontsize=7.5, framealpha=0.92)
+    fig.tight_layout()
+    target = Path(path)
+    fig.savefig(target)
+    plt.close(fig)
+    return target
+
+
+def plot_location_times(result: SweepResult, path: 'str | Path') -> Path:
+    """
+    Draw each located point's location time against link 7's angle at first contact; a PNG.
+
+    Shows how the simulated grasp slows down as the contact angle approaches the top edge: the
+    analytic ``arctan(k_f f2)`` and the self-locking angle ``2 arctan(min(f2, mu7))`` of a
+    cylinder between guide and face (when the simulation's face friction ``mu7`` is known) are
+    marked. Points are coloured by R.
+
+    :param result: the sweep
+    :param path: PNG file to write (its folder must exist)
+    :return: the path written
+    """
+    located = [p for p in result.points if p.success and p.location_time is not None
+               and math.isfinite(p.alpha_start)]
+    fig, ax = plt.subplots(figsize=(8.0, 4.8), dpi=110)
+    if located:
+        angles = np.degrees([p.alpha_start for p in located])
+        times = np.array([p.location_time for p in located])
+        radii = np.array([p.R for p in located]) * MM
+        scatter = ax.scatter(angles, times, c=radii, cmap='viridis', s=16, zorder=3)
+        fig.colorbar(scatter, ax=ax, label='R (mm)')
+    ax.axvline(math.degrees(alpha_bounds(result.params)[0]), color='#1f5fa8', lw=1.2,
+               label=f'arctan(k_f f2) = {math.degrees(alpha_bounds(result.params)[0]):.1f} deg'
+                     ' (line 16)')
+    locking = result.locking_angle
+    if locking is not None:
+        ax.axvline(math.degrees(locking), color='#d62728', lw=1.2, linestyle='--',
+                   label=f'2 arctan(min(f2, mu7)) = {math.degrees(locking):.1f} deg '
+                         '(cylinder self-locks below)')
+    ax.set_xlabel('angle of link 7 at first contact, eq. 15 (deg)')
+    ax.set_ylabel('simulated location time (s)')
+    ax.set_title(f'Rigid jaw, located points of the sweep (l = {result.length * MM:g} mm, '
+                 f'solver iterations {result.solver_iterations})', fontsize=10)
+    ax.grid(True, color='0.9', lw=0.6)
+    ax.legend(loc='upper right', fontsize=8)
     fig.tight_layout()
     target = Path(path)
     fig.savefig(target)
