@@ -1,4 +1,5 @@
-"""How much faster than real time a whole simulated grasp runs, per part and scheme.
+"""
+How much faster than real time a whole simulated grasp runs, per part and scheme.
 
 Run: ``.venv/bin/python bench/bench_sim.py [--repeat N]``. Prints, for each preset and scheme,
 the simulated time of the grasp (start of closing until located), the wall time it took and

@@ -578,7 +578,8 @@ class SimulatedGripper(GripperHardware):
         rank = np.linalg.matrix_rank(jacobian, tol=1e-6) if len(base) else 0
         return len(angles) - int(rank)
 
-    def render(self, width: int = 0, height: int = 0) -> NDArray[np.uint8]:
+    def render(self, width: int = 0, height: int = 0,
+               distance: float = 0.0) -> NDArray[np.uint8]:
         """
         Render the scene with pybullet's TinyRenderer, seen from -Y (X right, Z up).
 
@@ -586,7 +587,7 @@ class SimulatedGripper(GripperHardware):
         """
         width = width or self.model.settings.render_size[0]
         height = height or self.model.settings.render_size[1]
-        view, projection = self.camera(width, height)
+        view, projection = self.camera(width, height, distance)
         # The camera looks through the wall in front of the linkage (at y < 0).
         for link in ('wall', 'wall_8'):
             if link in self.links:
@@ -597,10 +598,14 @@ class SimulatedGripper(GripperHardware):
                                         physicsClientId=self._client)
         return np.reshape(np.asarray(image[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
 
-    def camera(self, width: int, height: int) -> tuple[list, list]:
-        """Return the view and projection matrices of :meth:`render` (pybullet's layout)."""
-        target = (0.06, 0.0, 0.07) if self.design == 'adaptive' else (0.04, 0.0, 0.035)
-        distance = 0.45 if self.design == 'adaptive' else 0.3
+    def camera(self, width: int, height: int, distance: float = 0.0) -> tuple[list, list]:
+        """
+        Return the view and projection matrices of :meth:`render` (pybullet's layout).
+
+        :param distance: camera distance from the target in m (0: the design's default)
+        """
+        target = (0.05, 0.0, 0.07) if self.design == 'adaptive' else (0.04, 0.0, 0.035)
+        distance = distance or (0.45 if self.design == 'adaptive' else 0.3)
         view = pybullet.computeViewMatrix((target[0], target[1] - distance, target[2]), target,
                                           (0, 0, 1))
         projection = pybullet.computeProjectionMatrixFOV(40, width / height, 0.01, 2.0)
