@@ -27,7 +27,8 @@ def key(message) -> int:
 
 
 def core_grasp(part: str, scheme: str) -> tuple[float, float, int]:
-    """Run the driver's loop in-process (physics, contact locator, controller), no ROS.
+    """
+    Run the driver's loop in-process (physics, contact locator, controller), no ROS.
 
     :return: wall time s, simulated time s, control ticks
     """

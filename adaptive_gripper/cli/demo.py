@@ -36,7 +36,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def plot_table(data: dict, path: Path) -> Path:
-    """Draw the location times per part and scheme as grouped bars: simulation beside paper (PNG).
+    """
+    Draw the location times per part and scheme as grouped bars: simulation beside paper (PNG).
 
     Two panels, each on its own scale (the simulated mechanism is not the plastic prototype):
     what compares is the pattern across parts and the reduction with joint B fixed.
