@@ -8,9 +8,8 @@ ratios; and the same for the rigid design on a cylinder inside its adaptivity ar
 is shared: the CPU-time ratio is what the code achieves, the wall-clock one what the load left.
 """
 
-import os
-
 import argparse
+import os
 import statistics
 import time
 
