@@ -407,10 +407,11 @@ class SimulatedGripper(GripperHardware):
         """
         Place a part on the guide and let it settle (sim-only).
 
-        The part lies with its axis along +Y, its end face on the wall (y = 0; the rigid design:
-        wall 8 at y = -b), its nearest point at ``offset`` from the stop S, turned by ``yaw``
-        (psi) about +Z. The motor is switched off and the physics runs for the configured settle
-        time.
+        The scene starts afresh (see :meth:`reset`: jaws open, joint B free, motor off, the
+        previous part gone), so a grasp of a spawned part gives the same result whatever ran
+        before. The part lies with its axis along +Y, its end face on the wall (y = 0; the rigid
+        design: wall 8 at y = -b), its nearest point at ``offset`` from the stop S, turned by
+        ``yaw`` (psi) about +Z; the physics then runs for the configured settle time.
 
         :param part: the part (see :mod:`adaptive_gripper.parts`)
         :param offset: a, the gap between the part and the stop S, m (>= 0)
@@ -428,9 +429,7 @@ class SimulatedGripper(GripperHardware):
         if part.length > reach.max_length:
             raise ValueError(f'part length {part.length:.4f} m exceeds the '
                              f'{reach.max_length:.4f} m between the walls')
-        self.remove_part()
-        self.motor.set_voltage(0.0)
-        self._opening = False
+        self.reset()
         polygon = part.polygon(_CYLINDER_SIDES)
         centroid = polygon_centroid(polygon)
         section = polygon - centroid

@@ -78,7 +78,7 @@ def run_grasp(gripper: SimulatedGripper, part: PartSpec, scheme: Union[str, int]
     """
     Spawn ``part`` and grasp it once; return the outcome.
 
-    :param gripper: the simulated gripper (reset first: its previous part is removed)
+    :param gripper: the simulated gripper (spawning the part resets it)
     :param part: the part
     :param scheme: 'basic' or 'joint_b_fixed' (the rigid design: basic only)
     :param offset: a, the part's initial gap to the stop S, m
@@ -92,7 +92,6 @@ def run_grasp(gripper: SimulatedGripper, part: PartSpec, scheme: Union[str, int]
     :raises ValueError: a bad part placement or goal (nothing is run then)
     """
     controller = GraspController(gripper, config)
-    gripper.reset()
     gripper.spawn_part(part, offset, yaw)
     locator = ContactLocator()
     start = gripper.read().stamp
