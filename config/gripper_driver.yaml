@@ -13,7 +13,7 @@ gripper_driver:
     goal_policy: reject        # reject (ERROR_BUSY) or preempt (cancel the active grasp)
     stall_window: 0.3          # s at the current limit without progress before ERROR_STALLED
     feedback_rate: 25.0        # Hz of grasp action feedback (>= 20)
-    estimator_timeout: 0.05    # s of wall time to wait for a locating_state (real_time_factor 0)
+    estimator_timeout: 1.0     # s of wall time to wait for a locating_state (real_time_factor 0)
     frame_id: gripper          # frame of contacts and locating states (read-only)
     joint_prefix: ''           # prefix of the names on joint_states (read-only)
     rigid:

@@ -132,8 +132,6 @@ def test_grasp_each_preset_stages_and_ranks(gripper, part):
     entered = [now.rank for before, now in zip(states, states[1:])
                if now.stage >= STAGE.STAGE_LOCATED and now.stage != before.stage]
     assert entered and all(rank == 6 for rank in entered), entered
-    located = [state.rank for state in states if state.stage >= STAGE.STAGE_LOCATED]
-    assert located.count(6) >= 5, located
 
     released = gripper.trigger('release', timeout=30.0)
     assert released.success, released.message

@@ -51,6 +51,9 @@ NAMESPACE = '/gripper'
 ERROR = Grasp.Result
 # What the controller sees until the estimator's first state of the grasp arrives.
 APPROACHING = LocatingState(stage=LocatingState.STAGE_APPROACH, stage_name='APPROACH')
+# An opening motor slower than this (rad/s) for this long (s) short of open is blocked.
+OPEN_BLOCKED_SPEED = 0.01
+OPEN_BLOCKED_TIME = 0.5
 
 PARAMETERS = [
     ParameterSpec('backend', 'simulation', 'hardware backend', choices=('simulation',),
@@ -74,9 +77,10 @@ PARAMETERS = [
                   'this long, s', minimum=0.01, maximum=60.0),
     ParameterSpec('feedback_rate', 25.0, 'grasp action feedback rate, Hz (at least 20)',
                   minimum=20.0, maximum=1000.0),
-    ParameterSpec('estimator_timeout', 0.05, 'sim.real_time_factor 0: wall time to wait for the '
-                  'locating_state of a contacts sample before stepping on, s', minimum=0.001,
-                  maximum=5.0),
+    ParameterSpec('estimator_timeout', 1.0, 'sim.real_time_factor 0: wall time to wait for the '
+                  'locating_state of a contacts sample before stepping on (a guard against a '
+                  'stalled estimator: waiting keeps runs the same whatever the load), s',
+                  minimum=0.001, maximum=10.0),
     ParameterSpec('frame_id', 'gripper', 'frame of contacts and locating states (the gripper '
                   'frame: origin at the basing stop S)', read_only=True),
     ParameterSpec('joint_prefix', '', 'prefix of the joint names on joint_states',
@@ -152,6 +156,8 @@ class GripperDriver(Node):
         self._awaiting_since = 0.0
         self._spawned: 'tuple[PartSpec, float] | None' = None
         self._opening = False
+        self._open_blocked_since: 'float | None' = None
+        self._open_result = ''
         self._stall_since: 'float | None' = None
         self._ticks = 0
         self._overruns = 0
@@ -269,11 +275,27 @@ class GripperDriver(Node):
         job = self._job
         if job is not None:
             self._advance(job, state, motor)
-        if self._opening and jaws_open(state):
-            # Open enough: stop driving the motor (it would creep on against its friction).
-            self.backend.set_voltage(0.0)
-            self._opening = False
-            self._call_estimator('idle')
+        if self._opening:
+            self._follow_opening(state)
+
+    def _follow_opening(self, state: HardwareState) -> None:
+        """End an opening when the jaws are open, or when the motor has stopped short of it."""
+        blocked = abs(state.motor.velocity) < OPEN_BLOCKED_SPEED
+        if not blocked:
+            self._open_blocked_since = None
+        elif self._open_blocked_since is None:
+            self._open_blocked_since = state.stamp
+        if jaws_open(state):
+            self._open_result = 'jaws open'
+        elif blocked and state.stamp - self._open_blocked_since >= OPEN_BLOCKED_TIME:
+            self._open_result = (f'the jaws stopped {state.motor.position:.3f} rad short of open: '
+                                 'something blocks them; call release again or reset')
+        else:
+            return
+        # Stop driving the motor (it would creep on against its friction, or push on).
+        self.backend.set_voltage(0.0)
+        self._opening = False
+        self._call_estimator('idle')
 
     def _stamp(self, state: HardwareState) -> Any:
         if self.fast:
@@ -563,16 +585,20 @@ class GripperDriver(Node):
         def release() -> str:
             self.backend.open()
             self._opening = True
+            self._open_blocked_since = None
+            self._open_result = ''
             self._call_estimator('release')
             return 'opening'
         self._trigger(response, release)
         if not response.success:
             return response
-        deadline = time.monotonic() + 30.0
+        deadline = time.monotonic() + 20.0
         while self._opening and time.monotonic() < deadline:
             time.sleep(self._period)
-        response.success = not self._opening
-        response.message = 'jaws open' if response.success else 'the jaws did not open in 30 s'
+        response.success = self._open_result == 'jaws open'
+        response.message = self._open_result or (
+            'the jaws did not open within 20 s' if self._opening
+            else 'the opening was interrupted by stop, reset or a new grasp')
         return response
 
     def _on_reset(self, request: Trigger.Request, response: Trigger.Response) -> Any:
