@@ -15,6 +15,8 @@ from diagnostic_msgs.msg import DiagnosticArray
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
 
 RESULT = Grasp.Result
 STAGE = LocatingState
@@ -29,11 +31,15 @@ class Recorder:
         self.contacts: list = []
         self.motor: list = []
         self.diagnostics: list = []
+        self.clock: list = []
+        self.joints: list = []
         node.create_subscription(LocatingState, '/gripper/locating_state', self.states.append,
                                  1000)
         node.create_subscription(ContactArray, '/gripper/contacts', self.contacts.append, 1000)
         node.create_subscription(MotorState, '/gripper/motor_state', self.motor.append, 1000)
         node.create_subscription(DiagnosticArray, '/diagnostics', self.diagnostics.append, 10)
+        node.create_subscription(Clock, '/clock', self.clock.append, 1000)
+        node.create_subscription(JointState, '/gripper/joint_states', self.joints.append, 1000)
 
     def clear(self):
         """Forget everything received so far."""
@@ -154,6 +160,12 @@ def test_locate_service_and_diagnostics(gripper):
                               5.0)
     status = recorder.diagnostics[-1].status[0]
     assert status.name.endswith('gripper_driver')
+    # simulation as fast as possible: /clock is published and the stamps follow it
+    clock = [message.clock.sec * 10**9 + message.clock.nanosec for message in recorder.clock]
+    assert len(clock) > 10 and clock == sorted(clock)
+    assert stamp_key(recorder.motor[-1]) <= clock[-1] + 10**9
+    joints = recorder.joints[-1]
+    assert 'joint_b' in joints.name and len(joints.position) == len(joints.name)
     for key in ('motor_current', 'motor_voltage', 'fault', 'grasps_succeeded',
                 'control_overruns'):
         assert key in values()
