@@ -50,7 +50,8 @@ from std_srvs.srv import Trigger
 NAMESPACE = '/gripper'
 ERROR = Grasp.Result
 # What the controller sees until the estimator's first state of the grasp arrives.
-APPROACHING = LocatingState(stage=LocatingState.STAGE_APPROACH, stage_name='APPROACH')
+APPROACHING = LocatingState(stage=LocatingState.STAGE_APPROACH, stage_name='APPROACH',
+                            distance_to_stop=math.nan, source='contacts')
 # An opening motor slower than this (rad/s) for this long (s) short of open is blocked.
 OPEN_BLOCKED_SPEED = 0.01
 OPEN_BLOCKED_TIME = 0.5
