@@ -142,7 +142,7 @@ def test_grasp_each_preset_stages_and_ranks(gripper, part):
     released = gripper.trigger('release', timeout=30.0)
     assert released.success, released.message
     gripper.spin_until(lambda: False, 0.3)
-    assert abs(recorder.motor[-1].position) < 0.1 and recorder.motor[-1].voltage == 0.0
+    assert abs(recorder.motor[-1].position) < 0.15 and recorder.motor[-1].voltage == 0.0
 
 
 def test_locate_service_and_diagnostics(gripper):

@@ -9,12 +9,13 @@ GraspController`, with the estimator's latest ``locating_state``. The action's e
 and the ``locate`` service only validate a goal, hand it to the control loop as a
 :class:`GraspJob` and wait for its result.
 
-With ``sim.real_time_factor`` 0 the loop runs in lock-step with the estimator while the jaws
-move: it steps as soon as the ``locating_state`` of the last published contacts is back (or after
+With ``sim.real_time_factor`` 0 the loop runs in lock-step with the estimator during a grasp:
+it steps as soon as the ``locating_state`` of the last published contacts is back (or after
 ``estimator_timeout`` s of wall time), so every contacts sample gets its locating state and the
 grasp runs as fast as the machine allows. Every stamp is then simulation time, published on
 ``/clock`` (neither node reads its own ROS clock, so neither needs to subscribe to it).
-Otherwise a wall-clock timer paces the loop and stamps are the node's clock.
+Otherwise, and between grasps (opening the jaws included), a wall-clock timer paces the loop;
+with a real-time factor other than 0 the stamps are the node's clock.
 """
 
 from dataclasses import dataclass, field
@@ -262,8 +263,7 @@ class GripperDriver(Node):
         self._state = state
         self._ticks += 1
         header = Header(stamp=self._stamp(state), frame_id=self._frame)
-        if (self.fast and (self._job is not None or self._opening)
-                and self.estimator['start'].service_is_ready()):
+        if self.fast and self._job is not None and self.estimator['start'].service_is_ready():
             # Set before the contacts go out: the answer may come back before this tick ends.
             self._awaiting = header.stamp.sec * 10**9 + header.stamp.nanosec
             self._awaiting_since = time.monotonic()

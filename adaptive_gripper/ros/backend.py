@@ -9,11 +9,11 @@ import math
 from adaptive_gripper.hardware.interface import GripperHardware, HardwareState
 from adaptive_gripper.ros.goals import GoalLimits
 
-#: Motor angle (rad) within which the jaws count as open (0 is the open pose, 0.05 rad ~ 3 deg:
-#: the simulated motor creeps the last hundredths of a radian against its friction) ...
-OPEN_ANGLE = 0.05
-#: ... while the motor is slow, rad/s.
-OPEN_SPEED = 0.1
+#: Motor angle (rad) within which the jaws count as open (0 is the open pose; 0.1 rad ~ 6 deg of
+#: a ~1.2 rad stroke: the simulated drive creeps the last tenth of a radian in against friction).
+OPEN_ANGLE = 0.1
+#: ... while the motor is no faster than this, rad/s.
+OPEN_SPEED = 0.5
 
 BACKENDS = ('simulation',)
 
