@@ -324,12 +324,16 @@ class SimulatedGripper(GripperHardware):
             raise ValueError(f'duration must be a non-negative number of s, got {duration}')
         steps = max(1, int(round(duration / self._dt)))
         client, body, motor = self._client, self.body, self.motor
-        ids = [self._motor_id] + list(self._spring_ids)
-        spring_ids = ids[1:]
-        gains = list(self._spring_ids.values())
         locked_b = self.joints.get(self.model.lockable_joint) if self._lock is not None else None
-        free_ids = [joint for joint in spring_ids if joint != locked_b]
+        # The springs of the free joints (a locked joint B is held by its brake alone), looked up
+        # once: the loop below runs at the physics rate.
+        free = [(joint, gains) for joint, gains in self._spring_ids.items() if joint != locked_b]
+        free_ids = [joint for joint, _ in free]
+        free_gains = [gains for _, gains in free]
+        ids = [self._motor_id] + free_ids
         drive_force = _DRIVE_MARGIN * motor.params.output_torque(motor.current_limit)
+        upper, lower = (self._motor_range[1] - _END_STOP_BAND,
+                        self._motor_range[0] + _END_STOP_BAND)
         for _ in range(steps):
             states = pybullet.getJointStates(body, ids, physicsClientId=client)
             if self._opening:
@@ -348,18 +352,16 @@ class SimulatedGripper(GripperHardware):
                 motor.velocity = joint_speed
             speed = motor.advance(self._dt, load)
             # The jaw's end stops are rigid: the rotor stops there (its momentum is lost).
-            if (angle >= self._motor_range[1] - _END_STOP_BAND and speed > 0) or (
-                    angle <= self._motor_range[0] + _END_STOP_BAND and speed < 0):
+            if (angle >= upper and speed > 0) or (angle <= lower and speed < 0):
                 speed = motor.velocity = 0.0
             pybullet.setJointMotorControl2(body, self._motor_id, pybullet.VELOCITY_CONTROL,
                                            targetVelocity=speed, force=drive_force,
                                            physicsClientId=client)
-            torques = [_spring_torque(spring, angle, velocity)
-                       for (angle, velocity, _, _), spring in zip(states[1:], gains)]
-            pybullet.setJointMotorControlArray(body, free_ids, pybullet.TORQUE_CONTROL,
-                                               forces=[t for t, joint in zip(torques, spring_ids)
-                                                       if joint != locked_b],
-                                               physicsClientId=client)
+            pybullet.setJointMotorControlArray(
+                body, free_ids, pybullet.TORQUE_CONTROL,
+                forces=[_spring_torque(spring, state[0], state[1])
+                        for state, spring in zip(states[1:], free_gains)],
+                physicsClientId=client)
             pybullet.stepSimulation(physicsClientId=client)
         self._steps += steps
         self._state = self._read_state()

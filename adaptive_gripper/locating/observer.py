@@ -10,6 +10,7 @@ that the supports' reactions must balance.
 """
 
 from dataclasses import dataclass, field
+import math
 from typing import Iterable, Optional, Sequence
 
 from adaptive_gripper.hardware.interface import Contact
@@ -145,30 +146,59 @@ def cluster_contacts(contacts: Iterable[Contact], distance: float = 0.003,
     :return: (merged contacts, index in ``contacts`` of each one's seed)
     """
     contacts = list(contacts)
-    if len(contacts) < 2:
-        return contacts, list(range(len(contacts)))
-    points = np.array([c.position for c in contacts])
-    normals = np.array([c.normal for c in contacts])
-    bodies = np.array([c.body for c in contacts])
-    near = ((np.linalg.norm(points[:, None, :] - points[None, :, :], axis=2) < distance)
-            & (normals @ normals.T > np.cos(angle)) & (bodies[:, None] == bodies[None, :]))
-    labels = np.full(len(contacts), -1)
-    seeds = []
-    for seed in range(len(contacts)):
-        if labels[seed] < 0:
-            labels[near[seed] & (labels < 0)] = len(seeds)
-            seeds.append(seed)
-    forces = np.array([c.normal_force for c in contacts])
-    totals = np.bincount(labels, weights=forces, minlength=len(seeds))
+    count = len(contacts)
+    if count < 2:
+        return contacts, list(range(count))
+    # Plain floats: an instant has a few dozen contacts at most, where numpy's overhead per call
+    # (about 1 us) costs more than the arithmetic (this runs three times per control period).
+    points = np.array([c.position for c in contacts], dtype=float).tolist()
+    normals = np.array([c.normal for c in contacts], dtype=float).tolist()
+    bodies = [c.body for c in contacts]
+    limit = distance * distance
+    cosine = math.cos(angle)
+    members: dict[str, list[int]] = {}
+    for index, body in enumerate(bodies):
+        members.setdefault(body, []).append(index)
+    labels = [-1] * count
+    seeds: list[int] = []
+    for seed in range(count):
+        if labels[seed] >= 0:
+            continue
+        label = len(seeds)
+        labels[seed] = label
+        seeds.append(seed)
+        (px, py, pz), (nx, ny, nz) = points[seed], normals[seed]
+        for other in members[bodies[seed]]:
+            if other > seed and labels[other] < 0:
+                qx, qy, qz = points[other]
+                mx, my, mz = normals[other]
+                if ((qx - px) ** 2 + (qy - py) ** 2 + (qz - pz) ** 2 < limit
+                        and nx * mx + ny * my + nz * mz > cosine):
+                    labels[other] = label
+    forces = [float(c.normal_force) for c in contacts]
+    totals = [0.0] * len(seeds)
+    for label, force in zip(labels, forces):
+        totals[label] += force
     # Force-weighted means; the plain mean for a cluster without load.
-    weights = np.where(totals[labels] > 0, forces, 1.0)
-    sums = np.zeros((len(seeds), 7))
-    np.add.at(sums, labels, np.column_stack([weights[:, None] * points,
-                                             weights[:, None] * normals, weights]))
-    centres = sums[:, :3] / sums[:, 6:7]
-    directions = sums[:, 3:6] / np.linalg.norm(sums[:, 3:6], axis=1)[:, None]
-    return [Contact(contacts[seed].body, centres[k], directions[k], float(totals[k]))
-            for k, seed in enumerate(seeds)], seeds
+    sums = [[0.0] * 7 for _ in seeds]
+    for index, label in enumerate(labels):
+        weight = forces[index] if totals[label] > 0 else 1.0
+        row = sums[label]
+        (px, py, pz), (nx, ny, nz) = points[index], normals[index]
+        row[0] += weight * px
+        row[1] += weight * py
+        row[2] += weight * pz
+        row[3] += weight * nx
+        row[4] += weight * ny
+        row[5] += weight * nz
+        row[6] += weight
+    # One array for all clusters; each contact gets a row of it (numpy per row costs more).
+    table = np.array(sums)
+    centres = table[:, :3] / table[:, 6:7]
+    directions = table[:, 3:6] / np.sqrt((table[:, 3:6] ** 2).sum(axis=1))[:, None]
+    merged = [Contact(bodies[seed], centres[label], directions[label], totals[label])
+              for label, seed in enumerate(seeds)]
+    return merged, seeds
 
 
 class ContactObserver:
@@ -204,9 +234,14 @@ class ContactObserver:
         supports = [c for c in merged if c.body in config.support_bodies]
         clamps = [c for c in merged if c.body in config.clamp_bodies]
         wrench = np.zeros(6)
-        for contact in clamps:
-            force = contact.normal_force * contact.normal
-            wrench += np.concatenate([force, np.cross(contact.position, force)])
+        if clamps:
+            positions = np.array([c.position for c in clamps])
+            forces = np.array([c.normal_force * c.normal for c in clamps])
+            # r x F of every contact at once (np.cross costs ~15 us a call on short arrays).
+            moments = (positions[:, [1, 2, 0]] * forces[:, [2, 0, 1]]
+                       - positions[:, [2, 0, 1]] * forces[:, [1, 2, 0]])
+            wrench[:3] = forces.sum(axis=0)
+            wrench[3:] = moments.sum(axis=0)
         if external_wrench is not None:
             wrench = wrench + np.asarray(external_wrench, dtype=float)
         points = np.array([c.position for c in supports]).reshape(-1, 3)

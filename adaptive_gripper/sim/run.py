@@ -44,6 +44,7 @@ class GraspRun:
     :param error_code: the contract's error code
     :param gaps: (time since the start, gap to the stop in m) at every control period
     :param adaptation_time: time spent in ADAPTING (Stage 1), s
+    :param cpu_time: CPU time of this process while the grasp was simulated, s
     """
 
     success: bool
@@ -56,6 +57,7 @@ class GraspRun:
     error_code: int
     gaps: list[tuple[float, float]] = field(default_factory=list)
     adaptation_time: float = 0.0
+    cpu_time: float = 0.0
 
     def as_dict(self) -> dict:
         """Return the contract's JSON keys of ``simulate`` plus the extras."""
@@ -98,6 +100,7 @@ def run_grasp(gripper: SimulatedGripper, part: PartSpec, scheme: Union[str, int]
     status = controller.start(scheme, max_current, timeout, start)
     locator.start(start)
     wall_start = time.perf_counter()
+    cpu_start = time.process_time()
     frames: set[str] = set()
     gaps: list[tuple[float, float]] = []
     contact_gap = math.nan
@@ -116,10 +119,13 @@ def run_grasp(gripper: SimulatedGripper, part: PartSpec, scheme: Union[str, int]
         if state.stamp - start > limit and not status.done:
             status = controller.cancel(state.stamp, 'the simulation loop overran the timeout')
     wall = time.perf_counter() - wall_start
+    cpu = time.process_time() - cpu_start
     machine = locator.machine
     if not status.success:
         machine.fail(gripper.read().stamp, status.error)
-    return _outcome(status, machine.history, start, gripper.read().stamp - start, wall, gaps)
+    run = _outcome(status, machine.history, start, gripper.read().stamp - start, wall, gaps)
+    run.cpu_time = cpu
+    return run
 
 
 def _frames(on_frame: FrameCallback, gripper: SimulatedGripper, snapshot: LocatingSnapshot,
