@@ -153,51 +153,53 @@ def cluster_contacts(contacts: Iterable[Contact], distance: float = 0.003,
     # (about 1 us) costs more than the arithmetic (this runs three times per control period).
     points = np.array([c.position for c in contacts], dtype=float).tolist()
     normals = np.array([c.normal for c in contacts], dtype=float).tolist()
-    bodies = [c.body for c in contacts]
+    forces = [float(c.normal_force) for c in contacts]
     limit = distance * distance
     cosine = math.cos(angle)
-    members: dict[str, list[int]] = {}
-    for index, body in enumerate(bodies):
-        members.setdefault(body, []).append(index)
-    labels = [-1] * count
-    seeds: list[int] = []
-    for seed in range(count):
-        if labels[seed] >= 0:
-            continue
-        label = len(seeds)
-        labels[seed] = label
-        seeds.append(seed)
-        (px, py, pz), (nx, ny, nz) = points[seed], normals[seed]
-        for other in members[bodies[seed]]:
-            if other > seed and labels[other] < 0:
-                qx, qy, qz = points[other]
-                mx, my, mz = normals[other]
+    # Clusters never span two surfaces: the greedy pass runs on each surface's contacts alone,
+    # and the clusters are put back in the order of their seeds.
+    queues: dict[str, list[int]] = {}
+    for index, contact in enumerate(contacts):
+        queues.setdefault(contact.body, []).append(index)
+    clusters = []
+    for queue in queues.values():
+        while queue:
+            seed, members, rest = queue[0], [queue[0]], []
+            (px, py, pz), (nx, ny, nz) = points[seed], normals[seed]
+            for other in queue[1:]:
+                (qx, qy, qz), (mx, my, mz) = points[other], normals[other]
                 if ((qx - px) ** 2 + (qy - py) ** 2 + (qz - pz) ** 2 < limit
                         and nx * mx + ny * my + nz * mz > cosine):
-                    labels[other] = label
-    forces = [float(c.normal_force) for c in contacts]
-    totals = [0.0] * len(seeds)
-    for label, force in zip(labels, forces):
-        totals[label] += force
+                    members.append(other)
+                else:
+                    rest.append(other)
+            clusters.append((seed, members))
+            queue = rest
+    clusters.sort()
     # Force-weighted means; the plain mean for a cluster without load.
-    sums = [[0.0] * 7 for _ in seeds]
-    for index, label in enumerate(labels):
-        weight = forces[index] if totals[label] > 0 else 1.0
-        row = sums[label]
-        (px, py, pz), (nx, ny, nz) = points[index], normals[index]
-        row[0] += weight * px
-        row[1] += weight * py
-        row[2] += weight * pz
-        row[3] += weight * nx
-        row[4] += weight * ny
-        row[5] += weight * nz
-        row[6] += weight
+    sums, totals = [], []
+    for _, members in clusters:
+        total = sum(forces[index] for index in members)
+        row = [0.0] * 7
+        for index in members:
+            weight = forces[index] if total > 0 else 1.0
+            (px, py, pz), (nx, ny, nz) = points[index], normals[index]
+            row[0] += weight * px
+            row[1] += weight * py
+            row[2] += weight * pz
+            row[3] += weight * nx
+            row[4] += weight * ny
+            row[5] += weight * nz
+            row[6] += weight
+        sums.append(row)
+        totals.append(total)
     # One array for all clusters; each contact gets a row of it (numpy per row costs more).
     table = np.array(sums)
     centres = table[:, :3] / table[:, 6:7]
     directions = table[:, 3:6] / np.sqrt((table[:, 3:6] ** 2).sum(axis=1))[:, None]
-    merged = [Contact(bodies[seed], centres[label], directions[label], totals[label])
-              for label, seed in enumerate(seeds)]
+    seeds = [seed for seed, _ in clusters]
+    merged = [Contact(contacts[seed].body, centres[k], directions[k], totals[k])
+              for k, seed in enumerate(seeds)]
     return merged, seeds
 
 
