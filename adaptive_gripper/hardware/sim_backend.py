@@ -174,6 +174,7 @@ class SimulatedGripper(GripperHardware):
         self._part_vertices = np.zeros((0, 3))
         self._part_mass = 0.0
         self._inertial_offset = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+        self._frame: 'tuple[tuple, tuple, NDArray[np.float64]] | None' = None
         self._state = self._read_state()
 
     # --- construction -------------------------------------------------------------------------
@@ -375,6 +376,7 @@ class SimulatedGripper(GripperHardware):
     # --- state --------------------------------------------------------------------------------
 
     def _read_state(self) -> HardwareState:
+        self._frame = None
         states = pybullet.getJointStates(self.body, self._joint_ids, physicsClientId=self._client)
         motor_state = states[self.joint_names.index(self.model.motor_joint)]
         motor = self.motor
@@ -496,40 +498,53 @@ class SimulatedGripper(GripperHardware):
         """Return the part in the gripper, or None."""
         return self._part_spec
 
-    def part_pose(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Return the part's centre of mass [x, y, z] (m) and its orientation [x, y, z, w]."""
+    def _part_frame(self) -> tuple[tuple, tuple, NDArray[np.float64]]:
+        """
+        Return the part's frame: position (m), quaternion [x, y, z, w], rotation matrix (3, 3).
+
+        Kept until the state changes (every change ends in :meth:`_read_state`): a control
+        period asks for the gap, the weight and the axis of one pose.
+        """
         if self._part is None:
             raise HardwareError('no part in the gripper')
-        position, orientation = pybullet.getBasePositionAndOrientation(
-            self._part, physicsClientId=self._client)
-        # pybullet reports the inertial frame; undo its rotation to get the part's frame.
-        inverse = pybullet.invertTransform(*self._inertial_offset)
-        frame = pybullet.multiplyTransforms(position, orientation, *inverse)
-        return np.array(frame[0]), np.array(frame[1])
+        if self._frame is None:
+            position, orientation = pybullet.getBasePositionAndOrientation(
+                self._part, physicsClientId=self._client)
+            # pybullet reports the inertial frame; undo its rotation to get the part's frame.
+            inverse = pybullet.invertTransform(*self._inertial_offset)
+            position, orientation = pybullet.multiplyTransforms(position, orientation, *inverse)
+            rotation = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+            self._frame = (position, orientation, rotation)
+        return self._frame
+
+    def part_pose(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Return the part's centre of mass [x, y, z] (m) and its orientation [x, y, z, w]."""
+        position, orientation, _ = self._part_frame()
+        return np.array(position), np.array(orientation)
 
     def part_vertices(self) -> NDArray[np.float64]:
         """Return the part's hull vertices in the gripper frame, m, shape (V, 3)."""
-        position, orientation = self.part_pose()
-        rotation = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+        position, _, rotation = self._part_frame()
         return self._part_vertices @ rotation.T + position
 
     def part_symmetry(self) -> 'tuple[NDArray[np.float64], NDArray[np.float64]] | None':
         """Return a cylinder's axis (a point in m, a unit direction) in the gripper frame."""
         if self._part_spec is None or self._part_spec.shape != 'cylinder':
             return None
-        position, orientation = self.part_pose()
-        rotation = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
-        return position, rotation[:, 1]
+        position, _, rotation = self._part_frame()
+        return np.array(position), rotation[:, 1].copy()
 
     def part_gap(self) -> float:
         """Return a, the gap between the part's nearest point and the stop face x = 0, m."""
-        return float(self.part_vertices()[:, 0].min())
+        position, _, rotation = self._part_frame()
+        # Only the vertices' x is needed: the first row of the rotation.
+        return float((self._part_vertices @ rotation[0]).min() + position[0])
 
     def part_weight_wrench(self) -> NDArray[np.float64]:
         """Return the part's weight as a wrench [F, r x F] about S (N, N m), shape (6,)."""
-        position, _ = self.part_pose()
-        force = self._part_mass * self.model.settings.gravity_vector
-        return np.concatenate([force, np.cross(position, force)])
+        (x, y, z), _, _ = self._part_frame()
+        fx, fy, fz = (self._part_mass * self.model.settings.gravity_vector).tolist()
+        return np.array([fx, fy, fz, y * fz - z * fy, z * fx - x * fz, x * fy - y * fx])
 
     def part_speed(self) -> float:
         """Return the speed of the part's centre of mass, m/s."""
