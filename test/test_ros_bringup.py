@@ -100,7 +100,6 @@ def test_grasp_each_preset_stages_and_ranks(gripper, part):
     feedback = []
     result = gripper.grasp(make_goal(preset_part(part), 'basic', timeout=10.0), feedback.append,
                            timeout=120)
-    during = list(recorder.contacts)
     gripper.spin_until(lambda: False, 0.3)
     assert result.success, result.message
     assert result.error_code == RESULT.ERROR_NONE
@@ -108,15 +107,16 @@ def test_grasp_each_preset_stages_and_ranks(gripper, part):
     assert result.final_state.stage in (STAGE.STAGE_LOCATED, STAGE.STAGE_CLAMPED)
     assert feedback and all(item.elapsed >= 0.0 for item in feedback)
 
-    # the grasp's states: from its start until the result came back (the clamp then holds)
-    end = max(stamp_key(message) for message in during)
+    # the grasp's states: from its start to the state it ended on (the clamp then holds)
+    end = stamp_key(result.final_state)
     states = [state for state in recorder.states
               if state.stage != STAGE.STAGE_IDLE and stamp_key(state) <= end]
     assert all(state.source == 'contacts' for state in states)
     # a locating_state for every contacts sample of the grasp
     # (the samples before the first recorded state may have been answered before clear())
     first = min(stamp_key(state) for state in recorder.states)
-    grasp_contacts = {stamp_key(message) for message in during if stamp_key(message) >= first}
+    grasp_contacts = {stamp_key(message) for message in recorder.contacts
+                      if first <= stamp_key(message) <= end}
     gripper.spin_until(
         lambda: grasp_contacts <= {stamp_key(state) for state in recorder.states}, 3.0)
     answered = {stamp_key(state) for state in recorder.states}
