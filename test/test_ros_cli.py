@@ -100,3 +100,10 @@ def test_experiment_json_through_the_action(bringup):
     assert 'mean_reduction' in data
     assert done.returncode == (0 if all(row['success'] for row in rows) else 1)
     assert '[8/8]' in done.stderr
+
+
+def test_bringup_refuses_a_bad_parameter_in_one_line(ros_domain_id):
+    done = cli('bringup', '--ros-args', '-p', 'goal_policy:=maybe', timeout=60)
+    assert done.returncode == 2
+    error = [line for line in done.stderr.splitlines() if 'error' in line]
+    assert len(error) == 1 and 'goal_policy' in error[0] and 'Traceback' not in done.stderr

@@ -12,11 +12,13 @@ import signal
 import threading
 from typing import Any
 
+from adaptive_gripper.cli.common import CliError
 from adaptive_gripper.nodes.driver import GripperDriver
 from adaptive_gripper.nodes.estimator import LocatingEstimator
 from adaptive_gripper.ros.config import node_parameter_args
 import rclpy
 from rclpy.context import Context
+from rclpy.exceptions import ParameterException
 from rclpy.executors import (Executor, ExternalShutdownException, MultiThreadedExecutor,
                              SingleThreadedExecutor)
 from rclpy.parameter import Parameter
@@ -95,6 +97,9 @@ def run(args: argparse.Namespace) -> int:
         _spin_until(executor, stop, context)
     except ExternalShutdownException:
         pass
+    except ParameterException as error:
+        # a bad value in a parameter file or on the command line: one line, exit status 2
+        raise CliError(' '.join(str(error).split())) from None
     finally:
         stop.set()
         if estimator_thread.is_alive():
