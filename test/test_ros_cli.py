@@ -1,5 +1,6 @@
 """The command-line clients against a bring-up in a child process: grasp, monitor, experiment."""
 
+import contextlib
 import json
 import os
 import signal
@@ -51,34 +52,35 @@ def test_grasp_command_without_driver(ros_domain_id):
     assert 'Traceback' not in done.stderr
 
 
-def test_grasp_command_ctrl_c_cancels(bringup):
-    process = subprocess.Popen([*CLI, 'grasp', '--part', 'P', '--offset', '0.04', '--timeout',
-                                '60', '--wait', '30'], stdout=subprocess.PIPE, text=True)
+@contextlib.contextmanager
+def running(*args):
+    """Run the command line in a child process; kill it if the test leaves it running."""
+    process = subprocess.Popen([*CLI, *args], stdout=subprocess.PIPE, text=True)
     try:
-        first = process.stdout.readline()
-        assert 'rank' in first, first
-        process.send_signal(signal.SIGINT)
-        out, _ = process.communicate(timeout=30)
+        yield process
     finally:
         if process.poll() is None:
             process.kill()
             process.wait()
+
+
+def test_grasp_command_ctrl_c_cancels(bringup):
+    with running('grasp', '--part', 'P', '--offset', '0.04', '--timeout', '60', '--wait',
+                 '30') as process:
+        first = process.stdout.readline()
+        assert 'rank' in first, first
+        process.send_signal(signal.SIGINT)
+        out, _ = process.communicate(timeout=30)
     assert process.returncode == 130
     assert 'canceled' in out
 
 
 def test_monitor_prints_stage_changes(bringup):
-    monitor = subprocess.Popen([*CLI, 'monitor', '--changes', '4', '--duration', '60'],
-                               stdout=subprocess.PIPE, text=True)
-    try:
+    with running('monitor', '--changes', '4', '--duration', '60') as monitor:
         assert monitor.stdout.readline().startswith('watching /gripper/locating_state')
         assert cli('grasp', '--part', 'T2', '--offset', '0.03', '--timeout', '10').returncode \
             in (0, 1)
         out, _ = monitor.communicate(timeout=60)
-    finally:
-        if monitor.poll() is None:
-            monitor.kill()
-            monitor.wait()
     assert monitor.returncode == 0
     lines = out.strip().splitlines()
     assert len(lines) == 4
