@@ -142,3 +142,5 @@ def test_sweep_rejects_a_grid_the_jaw_cannot_take(rigid) -> None:
         sweep([0.010], [0.5], LENGTH, gripper=rigid)
     with pytest.raises(ValueError, match='at least one radius'):
         sweep([], [0.01], LENGTH, gripper=rigid)
+    with pytest.raises(ValueError, match='yaw'):
+        sweep([0.010], [0.01], LENGTH, yaw=1.0, gripper=rigid)

@@ -25,8 +25,8 @@ from adaptive_gripper.hardware.sim_backend import create_simulation, SimulatedGr
 from adaptive_gripper.parts import make_part
 from adaptive_gripper.sim.run import run_grasp
 from adaptive_gripper.theory.rigid_jaw import (a_line, adaptivity_polygon, alpha_bounds,
-                                               alpha_cur, inside,
-                                               long_position_ok, radius_min, RigidJawParams)
+                                               alpha_cur, inside, long_position_ok, radius_min,
+                                               RigidJawParams)
 import matplotlib
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -353,12 +353,15 @@ def simulate_point(gripper: SimulatedGripper, R: float, a: float, length: float,
 
 
 def check_grid(radii: NDArray[np.float64], gaps: NDArray[np.float64], length: float,
-               gripper: SimulatedGripper) -> None:
+               gripper: SimulatedGripper, yaw: float = 0.0) -> None:
     """
     Check that every grid point fits the simulated jaw before anything is run.
 
-    :raises ValueError: naming the largest radius, gap or the length the jaw cannot take
+    :raises ValueError: naming the largest radius, gap, the length or the yaw the jaw cannot
+        take
     """
+    if not (math.isfinite(yaw) and abs(yaw) < math.pi / 4):
+        raise ValueError(f'yaw {yaw} rad: parts are spawned with |psi| < pi/4')
     reach = gripper.reach
     if 2.0 * float(np.max(radii)) > reach.max_height:
         raise ValueError(f'R up to {np.max(radii) * MM:.1f} mm: the open jaw clears cylinders '
@@ -399,7 +402,7 @@ def sweep(radii: ArrayLike, gaps: ArrayLike, length: float, yaw: float = 0.0,
     try:
         if sim.design != 'rigid':
             raise ValueError(f'the sweep needs the rigid design, got {sim.design!r}')
-        check_grid(radii, gaps, length, sim)
+        check_grid(radii, gaps, length, sim, yaw)
         params = sim.model.extra['params']
         scale = (_spacing(radii), _spacing(gaps))
         friction = sim.model.friction
