@@ -66,7 +66,7 @@ def stamp_key(message):
     return message.header.stamp.sec * 10**9 + message.header.stamp.nanosec
 
 
-def assert_motor_cut(recorder, before):
+def assert_motor_cut(client, before):
     """
     Check that the motor command went to 0 V one control tick after ``before`` (a stamp key).
 
@@ -75,11 +75,15 @@ def assert_motor_cut(recorder, before):
     the spinning motor brake at the limit (the applied voltage follows the back-EMF down), so
     it decays to 0 V and stays there; with any voltage still commanded it would not fall.
     """
-    after = [message.voltage for message in sorted(recorder.motor, key=stamp_key)
-             if stamp_key(message) > before]
-    assert len(after) > 12
+    recorder = client.recorder
+
+    def after_request():
+        return [message.voltage for message in sorted(recorder.motor, key=stamp_key)
+                if stamp_key(message) > before]
+    assert client.spin_until(lambda: len(after_request()) > 16, 10.0)
+    after = after_request()
     falling = after[1:12]
-    assert all(b <= a for a, b in zip(falling, falling[1:])), after[:12]
+    assert all(b <= a + 1e-9 for a, b in zip(falling, falling[1:])), after[:12]
     assert all(voltage == 0.0 for voltage in after[12:]), after[:16]
 
 
@@ -203,8 +207,7 @@ def test_busy_then_cancel_cuts_the_motor(gripper):
     result = gripper.grasp_result(first, timeout=10.0)
     assert result.error_code == RESULT.ERROR_CANCELED and not result.success
     assert first.status == 5  # GoalStatus.STATUS_CANCELED
-    gripper.spin_until(lambda: False, 0.2)
-    assert_motor_cut(recorder, before)
+    assert_motor_cut(gripper, before)
 
 
 def test_stop_ends_the_grasp_and_cuts_the_motor(gripper):
@@ -218,8 +221,7 @@ def test_stop_ends_the_grasp_and_cuts_the_motor(gripper):
     assert stopped.success and 'grasp aborted' in stopped.message
     result = gripper.grasp_result(handle, timeout=10.0)
     assert result.error_code == RESULT.ERROR_STOPPED and not result.success
-    gripper.spin_until(lambda: False, 0.2)
-    assert_motor_cut(recorder, before)
+    assert_motor_cut(gripper, before)
 
 
 def parameter(name, value):

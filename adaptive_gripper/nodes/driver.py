@@ -55,7 +55,7 @@ APPROACHING = LocatingState(stage=LocatingState.STAGE_APPROACH, stage_name='APPR
                             distance_to_stop=math.nan, source='contacts')
 # An opening motor slower than this (rad/s) for this long (s) short of open is blocked.
 OPEN_BLOCKED_SPEED = 0.01
-OPEN_BLOCKED_TIME = 0.5
+OPEN_BLOCKED_TIME = 1.5
 
 PARAMETERS = [
     ParameterSpec('backend', 'simulation', 'hardware backend', choices=('simulation',),
@@ -584,6 +584,8 @@ class GripperDriver(Node):
             job.done.wait(5.0)
 
         def release() -> str:
+            # Open with the driver's full current: a grasp's own limit may not break a clamp.
+            self.backend.set_current_limit(self._param('max_current'))
             self.backend.open()
             self._opening = True
             self._open_blocked_since = None
