@@ -16,6 +16,7 @@ from adaptive_gripper.cli.common import CliError
 from adaptive_gripper.nodes.driver import GripperDriver
 from adaptive_gripper.nodes.estimator import LocatingEstimator
 from adaptive_gripper.ros.config import node_parameter_args
+from adaptive_gripper.ros.spin import prefer_udp_transport
 import rclpy
 from rclpy.context import Context
 from rclpy.exceptions import ParameterException
@@ -69,6 +70,7 @@ def _spin_until(executor: Executor, stop: threading.Event, context: Context) -> 
 def run(args: argparse.Namespace) -> int:
     """Run both nodes until SIGINT or SIGTERM."""
     overrides = driver_overrides(args)
+    prefer_udp_transport()
     context = Context()
     rclpy.init(args=['adaptive-gripper', *ros_arguments(args)], context=context,
                signal_handler_options=SignalHandlerOptions.NO)

@@ -13,6 +13,7 @@ import time
 from typing import Any, Callable, Iterator
 
 from adaptive_gripper.ros.action_client import SafeActionClient
+from adaptive_gripper.ros.spin import prefer_udp_transport
 from adaptive_gripper_interfaces.action import Grasp
 from adaptive_gripper_interfaces.msg import Part
 from adaptive_gripper_interfaces.srv import Locate, SpawnPart
@@ -189,6 +190,7 @@ def client_session(name: str, namespace: str = '/gripper',
     :param namespace: the driver's namespace
     :param domain_id: ROS domain to join (None: ROS_DOMAIN_ID of the environment)
     """
+    prefer_udp_transport()
     context = Context()
     rclpy.init(args=[], context=context, domain_id=domain_id,
                signal_handler_options=SignalHandlerOptions.NO)

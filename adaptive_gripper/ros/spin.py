@@ -1,5 +1,6 @@
-"""The Jazzy ``main()`` idiom shared by the node executables (``ros2 run adaptive_gripper``)."""
+"""The Jazzy ``main()`` idiom of the node executables, and the DDS transport they prefer."""
 
+import os
 from typing import Callable
 
 import rclpy
@@ -16,6 +17,7 @@ def spin_node(factory: Callable[[], Node], executor: Callable[[], Executor],
     :param executor: makes the executor to spin it on
     :param args: command line arguments (None: sys.argv)
     """
+    prefer_udp_transport()
     rclpy.init(args=args)
     node = None
     try:
@@ -29,3 +31,16 @@ def spin_node(factory: Callable[[], Node], executor: Callable[[], Executor],
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+
+
+def prefer_udp_transport() -> None:
+    """
+    Use Fast DDS over UDP loopback unless the user chose its transports.
+
+    A process killed without cleanup leaves Fast DDS shared-memory ports behind in /dev/shm, and
+    later participants on the machine then stall on them (eProsima/Fast-DDS#1144): measured here,
+    a lock-step tick took ~100 ms instead of ~2 ms. UDP loopback does not depend on that state.
+    Setting ``FASTDDS_BUILTIN_TRANSPORTS`` (e.g. to ``DEFAULT``) overrides this. Call it before
+    ``rclpy.init``: Fast DDS reads the variable when a participant is created.
+    """
+    os.environ.setdefault('FASTDDS_BUILTIN_TRANSPORTS', 'UDPv4')
