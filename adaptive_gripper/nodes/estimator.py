@@ -1,5 +1,5 @@
 """
-The ``locating_estimator`` node: ``contacts`` in, ``locating_state`` out, one for each sample.
+The ``locating_estimator`` node: ``contacts`` in, ``locating_state`` out for each grasp sample.
 
 The work is the pure :class:`adaptive_gripper.locating.locator.ContactLocator`: the part's
 contacts with the rigid jaw's surfaces are its supports, clustered; the contact link's contacts
@@ -25,6 +25,9 @@ from std_srvs.srv import Trigger
 
 
 NAMESPACE = '/gripper'
+# Between grasps every IDLE_EVERY-th sample (and every stage change) is published: nothing waits
+# on those states, and the driver's executor then has the cycles for its control tick.
+IDLE_EVERY = 10
 
 OBSERVER_PARAMETERS = {'cluster_distance': 'cluster_distance', 'cluster_angle': 'cluster_angle',
                        'rank_tolerance': 'rtol', 'min_force': 'min_force'}
@@ -71,7 +74,11 @@ def _check_configs(settings: dict) -> 'str | None':
 
 
 class LocatingEstimator(Node):
-    """Publishes ``locating_state`` for every ``contacts`` message (source 'contacts')."""
+    """
+    Publishes ``locating_state`` for every ``contacts`` message of a grasp (source 'contacts').
+
+    Between grasps it publishes every stage change and every IDLE_EVERY-th sample.
+    """
 
     def __init__(self, **kwargs: Any) -> None:
         """Declare parameters, create the locator, the subscription and the phase services."""
@@ -81,6 +88,9 @@ class LocatingEstimator(Node):
         self._lock = threading.Lock()
         self._locator = self._new_locator()
         self._phases: list[str] = []
+        self._active = False
+        self._samples = 0
+        self._stage = -1
         self.add_post_set_parameters_callback(self._on_parameters_set)
         self.state_pub = self.create_publisher(LocatingState, 'locating_state', 1000)
         self.create_subscription(ContactArray, 'contacts', self._on_contacts, 50)
@@ -113,9 +123,14 @@ class LocatingEstimator(Node):
             for phase in phases:
                 self._apply(phase, stamp)
             snapshot = self._locator.update(stamp, contacts)
-        self.state_pub.publish(conversions.locating_to_msg(snapshot, message.header))
+        self._samples += 1
+        changed, self._stage = snapshot.stage != self._stage, snapshot.stage
+        if self._active or changed or self._samples % IDLE_EVERY == 0:
+            self.state_pub.publish(conversions.locating_to_msg(snapshot, message.header))
 
     def _apply(self, phase: str, stamp: float) -> None:
+        # A grasp runs from 'start' until the driver reports its end (fail) or opens the jaws.
+        self._active = phase == 'start'
         if phase == 'start':
             self._locator = self._new_locator()
             self._locator.start(stamp)
