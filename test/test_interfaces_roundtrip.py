@@ -90,7 +90,10 @@ def test_spawn_part_service(peer, client_node):
     assert not bad.result().success and 'offset' in bad.result().message
 
 
-def _send_goal(node, executor, client, feedback):
+def _send_goal(node, executor, feedback):
+    """Send a Grasp goal once the server is up; return the accepted goal handle."""
+    client = ActionClient(node, Grasp, 'grasp')
+    assert spin_until(executor, client.server_is_ready)
     goal = Grasp.Goal(part=Part(preset='T1'), scheme=Grasp.Goal.SCHEME_JOINT_B_FIXED)
     future = client.send_goal_async(goal, feedback_callback=feedback.append)
     assert spin_until(executor, future.done)
@@ -101,10 +104,8 @@ def _send_goal(node, executor, client, feedback):
 
 def test_grasp_action_feedback_and_result(peer, client_node):
     node, executor = client_node
-    client = ActionClient(node, Grasp, 'grasp')
-    assert spin_until(executor, client.server_is_ready)
     feedback = []
-    handle = _send_goal(node, executor, client, feedback)
+    handle = _send_goal(node, executor, feedback)
     result_future = handle.get_result_async()
     assert spin_until(executor, result_future.done)
     result = result_future.result().result
@@ -115,10 +116,8 @@ def test_grasp_action_feedback_and_result(peer, client_node):
 
 def test_grasp_action_cancel(peer, client_node):
     node, executor = client_node
-    client = ActionClient(node, Grasp, 'grasp')
-    assert spin_until(executor, client.server_is_ready)
     feedback = []
-    handle = _send_goal(node, executor, client, feedback)
+    handle = _send_goal(node, executor, feedback)
     assert spin_until(executor, lambda: len(feedback) >= 2)
     cancel = handle.cancel_goal_async()
     assert spin_until(executor, cancel.done)
