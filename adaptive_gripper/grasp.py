@@ -1,9 +1,9 @@
 """
 The grasp executor: one grasp, tick by tick, on any :class:`GripperHardware` (no rclpy/pybullet).
 
-The same :class:`GraspController` runs inside ``adaptive-gripper simulate`` (fed by the in-process
-:class:`~adaptive_gripper.locating.locator.ContactLocator`) and inside the ROS driver (fed by the
-estimator's ``locating_state``). It closes the jaws at a constant voltage under the driver's
+The :class:`~adaptive_gripper.control.loop.DriverLoop` runs it with a
+:class:`~adaptive_gripper.locating.locator.ContactLocator`, in the ROS driver and in
+``adaptive-gripper simulate`` alike. It closes the jaws at a constant voltage under the driver's
 current limit, with joint B locked or free as the scheme asks, and ends:
 
 - with success once the part is clamped (or located and held for ``settle_time``); the motor then
@@ -21,6 +21,7 @@ from dataclasses import dataclass, replace
 import math
 from typing import Any, Optional, Union
 
+from adaptive_gripper.control.stall import StallDetector
 from adaptive_gripper.hardware.interface import (GripperHardware, HardwareError, HardwareState,
                                                  UnsupportedCommand)
 from adaptive_gripper.locating.stages import ADAPTING, CLAMPED, has_elapsed, LOCATED
@@ -64,16 +65,17 @@ class GraspConfig:
     :param close_voltage: motor voltage while closing and clamping, V
     :param current_limit: default driver current limit, A (a goal's max_current overrides it)
     :param timeout: default time limit of a grasp, s (a goal's timeout overrides it)
-    :param stall_speed: the motor counts as stalled below this output speed, rad/s ...
-    :param stall_time: ... at its current limit for this long, s
+    :param stall_speed: the motor counts as stalled when, at its current limit, its position
+        progresses slower than this on average, rad/s ...
+    :param stall_time: ... over this window, s (see :class:`StallDetector`)
     :param lost_time: the part counts as lost or tipped after this long without contacts or
         without a resting face, s
     :param settle_time: located this long without all reactions positive still counts as done, s
     """
 
     close_voltage: float = 12.0
-    current_limit: float = 0.25
-    timeout: float = 10.0
+    current_limit: float = 2.0
+    timeout: float = 30.0
     stall_speed: float = 0.02
     stall_time: float = 0.3
     lost_time: float = 0.2
@@ -129,8 +131,8 @@ class GraspController:
         self._timeout = self.config.timeout
         self._contact_time: Optional[float] = None
         self._located_since: Optional[float] = None
-        self._stalled_since: Optional[float] = None
         self._lost_since: Optional[float] = None
+        self.stall = StallDetector(self.config.stall_time, self.config.stall_speed)
 
     @property
     def timeout(self) -> float:
@@ -165,14 +167,14 @@ class GraspController:
         if not (math.isfinite(duration) and duration > 0):
             raise ValueError(f'timeout must be positive, got {timeout}')
         try:
+            self.hardware.set_current_limit(limit)
+        except (HardwareError, ValueError) as exc:
+            raise ValueError(f'max_current {limit} A refused: {exc}') from None
+        try:
             self.hardware.set_joint_b_locked(code == SCHEME_JOINT_B_FIXED)
         except UnsupportedCommand as exc:
             if code == SCHEME_JOINT_B_FIXED:
                 raise ValueError(f'scheme joint_b_fixed needs joint B: {exc}') from None
-        try:
-            self.hardware.set_current_limit(limit)
-        except (HardwareError, ValueError) as exc:
-            raise ValueError(f'max_current {limit} A refused: {exc}') from None
         self._reset_tracking()
         self._start = self.hardware.read().stamp if stamp is None else float(stamp)
         self._timeout = duration
@@ -228,14 +230,7 @@ class GraspController:
                 return self.status
         else:
             self._located_since = None
-        motor = state.motor
-        stalled = motor.limiting and abs(motor.velocity) < config.stall_speed
-        if not stalled:
-            self._stalled_since = None
-        elif self._stalled_since is None:
-            self._stalled_since = stamp
-        if self._stalled_since is not None and has_elapsed(self._stalled_since, stamp,
-                                                           config.stall_time):
+        if self.stall.update(stamp, state.motor):
             if self._contact_time is None:
                 self._fail(stamp, ERROR_OUTSIDE_ADAPTIVITY_AREA, 'no_contact',
                            'no contact within reach: the jaw closed to its end stop without '

@@ -103,6 +103,15 @@ class PartSpec:
         return points - points.min(axis=0)
 
 
+def same_part(first: 'PartSpec | None', second: 'PartSpec | None') -> bool:
+    """Return whether two part specs describe the same part (same preset, shape and sizes)."""
+    if first is None or second is None:
+        return first is second
+    return (first.preset == second.preset and first.shape == second.shape
+            and first.radius == second.radius and first.length == second.length
+            and np.array_equal(first.section, second.section))
+
+
 def polygon_area(section: NDArray[np.float64]) -> float:
     """Return the signed area (m^2, positive counter-clockwise) of a polygon (K, 2) in m."""
     u, v = section[:, 0], section[:, 1]

@@ -1,11 +1,12 @@
 # gripper_driver (namespace /gripper): every parameter, with its default. SI units.
-# Read by `adaptive-gripper bringup` and launch/bringup.launch.py; override with
-# `--ros-args -p name:=value`. Each value is checked when set; a bad one is refused with a reason.
+# Read by `adaptive-gripper bringup` and launch/bringup.launch.py (`simulate` takes the same
+# defaults); override with `--ros-args -p name:=value`. Each value is checked when set; a bad one is refused with a reason.
 gripper_driver:
   ros__parameters:
     backend: simulation        # hardware backend (read-only)
     design: adaptive           # adaptive (Section 3.2) or rigid (Section 3.1) (read-only)
     control_rate: 250.0        # Hz, >= 200: backend steps per second of backend time (read-only)
+    idle_rate: 10.0            # Hz of wall time: the topics while nothing moves (read-only)
     supply_voltage: 12.0       # V ("a DC motor (10A, 12V)")
     default_current: 2.0       # A, the current limit of a goal asking for 0
     max_current: 10.0          # A, the largest a goal may ask for
@@ -13,7 +14,6 @@ gripper_driver:
     goal_policy: reject        # reject (ERROR_BUSY) or preempt (cancel the active grasp)
     stall_window: 0.3          # s at the current limit without progress before ERROR_STALLED
     feedback_rate: 25.0        # Hz of grasp action feedback (>= 20)
-    estimator_timeout: 1.0     # s of wall time to wait for a locating_state (real_time_factor 0)
     frame_id: gripper          # frame of contacts and locating states (read-only)
     joint_prefix: ''           # prefix of the names on joint_states (read-only)
     rigid:

@@ -1,5 +1,11 @@
 """
-Launch both adaptive_gripper nodes (for a full ROS 2 install: ``ros2 launch``).
+Launch the adaptive_gripper driver process (for a full ROS 2 install: ``ros2 launch``).
+
+The ``gripper_driver`` executable runs both nodes, ``gripper_driver`` and its
+``locating_estimator``, in one process: the grasp decides on the locating state of each control
+tick without a DDS round trip. No ``name`` is given: a node-name remapping would rename both
+nodes of the process. (The ``locating_estimator`` executable alone is the standalone estimator
+for another driver that publishes ``contacts``.)
 
 ``ros2 launch adaptive_gripper bringup.launch.py real_time_factor:=0.0`` runs the simulation as
 fast as it can (the driver then publishes /clock; every stamp is simulation time). Without
@@ -14,7 +20,7 @@ from launch_ros.substitutions import FindPackageShare
 
 
 def generate_launch_description() -> LaunchDescription:
-    """Return the driver and the estimator, configured from share/adaptive_gripper/config."""
+    """Return the driver process (both nodes), configured from share/adaptive_gripper/config."""
     config = PathJoinSubstitution([FindPackageShare('adaptive_gripper'), 'config'])
     namespace = LaunchConfiguration('namespace')
     real_time_factor = LaunchConfiguration('real_time_factor')
@@ -23,11 +29,9 @@ def generate_launch_description() -> LaunchDescription:
                               description='namespace of both nodes'),
         DeclareLaunchArgument('real_time_factor', default_value='1.0',
                               description='1: real time; 0: as fast as possible, with /clock'),
-        Node(package='adaptive_gripper', executable='gripper_driver', name='gripper_driver',
+        Node(package='adaptive_gripper', executable='gripper_driver',
              namespace=namespace, output='screen',
              parameters=[PathJoinSubstitution([config, 'gripper_driver.yaml']),
+                         PathJoinSubstitution([config, 'locating_estimator.yaml']),
                          {'sim.real_time_factor': real_time_factor}]),
-        Node(package='adaptive_gripper', executable='locating_estimator',
-             name='locating_estimator', namespace=namespace, output='screen',
-             parameters=[PathJoinSubstitution([config, 'locating_estimator.yaml'])]),
     ])

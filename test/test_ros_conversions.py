@@ -4,7 +4,7 @@ import math
 
 from adaptive_gripper.hardware.interface import Contact
 from adaptive_gripper.locating.locator import LocatingSnapshot
-from adaptive_gripper.parts import preset
+from adaptive_gripper.parts import preset, same_part
 from adaptive_gripper.ros import conversions
 from adaptive_gripper.ros.client import make_goal
 from adaptive_gripper.ros.goals import GoalLimits, GoalRefused, part_extent, validate_goal
@@ -23,9 +23,9 @@ LIMITS = GoalLimits(design='adaptive', max_current=10.0, default_current=2.0,
 def test_part_round_trip(name):
     spec = preset(name)
     back = conversions.part_from_msg(conversions.part_to_msg(spec))
-    assert conversions.same_part(spec, back)
+    assert same_part(spec, back)
     # A bare preset name means the preset itself.
-    assert conversions.same_part(conversions.part_from_msg(Part(preset=name)), spec)
+    assert same_part(conversions.part_from_msg(Part(preset=name)), spec)
 
 
 def test_custom_prism_from_message():
@@ -33,7 +33,7 @@ def test_custom_prism_from_message():
     part = conversions.part_from_msg(Part(shape=Part.SHAPE_PRISM, length=0.04, section=section))
     assert part.shape == 'prism' and part.length == 0.04
     assert part_extent(part) == pytest.approx(0.05)
-    assert not conversions.same_part(part, preset('T1'))
+    assert not same_part(part, preset('T1'))
 
 
 @pytest.mark.parametrize('message, words', [

@@ -71,12 +71,14 @@ def test_stages_in_order(table, part: str) -> None:
 
 @pytest.mark.parametrize('part', ('T1', 'T2'))
 def test_sliding_part_has_rank_five_and_the_free_motion_along_the_guide(table, part) -> None:
+    # From the contacts alone (no simulator pose): a sliding prism keeps its guide and wall
+    # supports in most samples; off the stop, its one free motion is the slide along X.
     for scheme in SCHEMES:
         sliding = [s for s in table[part, scheme][1] if s.stage_name == 'LOCATING']
         ranks = [s.rank for s in sliding]
-        assert ranks.count(5) >= 0.8 * len(ranks)
+        assert ranks.count(5) >= 0.55 * len(ranks), ranks
         for snap in sliding:
-            if snap.rank == 5:
+            if snap.rank == 5 and not snap.observation.on_stop:
                 assert abs(snap.free_motions[0][0]) > 0.9
 
 

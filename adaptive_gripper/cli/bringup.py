@@ -14,14 +14,12 @@ from typing import Any
 
 from adaptive_gripper.cli.common import CliError
 from adaptive_gripper.nodes.driver import GripperDriver
-from adaptive_gripper.nodes.estimator import LocatingEstimator
 from adaptive_gripper.ros.config import node_parameter_args
 from adaptive_gripper.ros.spin import prefer_udp_transport
 import rclpy
 from rclpy.context import Context
 from rclpy.exceptions import ParameterException
-from rclpy.executors import (Executor, ExternalShutdownException, MultiThreadedExecutor,
-                             SingleThreadedExecutor)
+from rclpy.executors import Executor, ExternalShutdownException, MultiThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 
@@ -80,22 +78,15 @@ def run(args: argparse.Namespace) -> int:
         stop.set()
 
     previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
-    nodes: list = []
-    # The driver's action and locate callbacks wait for their grasp: it needs the threads of a
-    # MultiThreadedExecutor. The estimator gets its own single-threaded executor and thread, so
-    # that each executor scans only its own node's entities per callback (rclpy rebuilds the
-    # wait set every time): that halves the cost of each lock-step round trip.
-    executor = MultiThreadedExecutor(num_threads=8, context=context)
-    estimator_executor = SingleThreadedExecutor(context=context)
-    estimator_thread = threading.Thread(target=_spin_until, name='locating_estimator',
-                                        args=(estimator_executor, stop, context), daemon=True)
+    driver = None
+    # The driver's control loop runs in its own thread; the executor only serves requests (the
+    # action's execute callback and locate wait on their grasp, hence several threads).
+    executor = MultiThreadedExecutor(num_threads=4, context=context)
     try:
-        nodes.append(GripperDriver(context=context, parameter_overrides=overrides))
-        nodes.append(LocatingEstimator(context=context))
-        executor.add_node(nodes[0])
-        estimator_executor.add_node(nodes[1])
-        estimator_thread.start()
-        nodes[0].get_logger().info('bring-up ready: gripper_driver and locating_estimator')
+        driver = GripperDriver(context=context, parameter_overrides=overrides)
+        executor.add_node(driver)
+        executor.add_node(driver.estimator)
+        driver.get_logger().info('bring-up ready: gripper_driver and locating_estimator')
         _spin_until(executor, stop, context)
     except ExternalShutdownException:
         pass
@@ -104,12 +95,9 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(' '.join(str(error).split())) from None
     finally:
         stop.set()
-        if estimator_thread.is_alive():
-            estimator_thread.join(timeout=2.0)
-        estimator_executor.shutdown(timeout_sec=2.0)
         executor.shutdown(timeout_sec=2.0)
-        for node in reversed(nodes):
-            node.destroy_node()
+        if driver is not None:
+            driver.destroy_node()
         rclpy.try_shutdown(context=context)
         for sig, handler in previous.items():
             signal.signal(sig, handler)

@@ -1,6 +1,12 @@
 """
 The observer and the stage machine together: contacts in, a LocatingState-like record out.
 
+The locator sees what a tactile gripper would sense, and what the goal says: the contacts on the
+part, and the part's shape and size (:meth:`ContactLocator.start`). It is told nothing else of
+the part: its gap to the stop is estimated from the contacts (:func:`contact_gap`), and a
+cylinder's axis, the one motion that leaves it where it is, from its radius (a cylinder on the
+stop has its axis at x = z = R, along +Y).
+
 A physics engine (and a tactile sensor) reports a face contact as a few points that come and
 go from one sample to the next (pybullet keeps at most four per pair of bodies, and a part
 rocking under the clamp shows only an edge for a while). The locator therefore keeps the
@@ -19,6 +25,7 @@ from adaptive_gripper.hardware.interface import Contact
 from adaptive_gripper.locating.observer import (cluster_contacts, ContactObserver, Observation,
                                                 ObserverConfig)
 from adaptive_gripper.locating.stages import stage_name, StageConfig, StageMachine
+from adaptive_gripper.parts import PartSpec
 import numpy as np
 from numpy.typing import NDArray
 
@@ -60,6 +67,39 @@ class LocatingSnapshot:
     observation: Optional[Observation] = None
 
 
+def contact_gap(contacts: Sequence[Contact],
+                support_bodies: Sequence[str] = ('guide', 'wall', 'stop')) -> float:
+    """
+    Estimate a, the part's gap to the stop S, from its contacts alone (m; nan without support).
+
+    0 while the part touches the stop; else the smallest x of its supports, which is the gap for
+    a part whose nearest point rests on the guide or the wall (an upper bound otherwise, e.g.
+    a cylinder's guide contact lies under its axis).
+    """
+    gap = math.inf
+    for contact in contacts:
+        if contact.body in support_bodies:
+            if contact.body == 'stop':
+                return 0.0
+            gap = min(gap, float(contact.position[0]))
+    return gap if math.isfinite(gap) else math.nan
+
+
+def part_symmetry(part: 'PartSpec | None'
+                  ) -> 'tuple[NDArray[np.float64], NDArray[np.float64]] | None':
+    """
+    Return the symmetry axis of a part resting on the guide against the stop, from its goal.
+
+    :param part: the goal's part (None: unknown)
+    :return: (a point [x, y, z] in m, a unit direction) of a cylinder's axis when it lies on the
+        guide against the stop S (x = z = R, along +Y); None for a prism or an unknown part
+    """
+    if part is None or part.shape != 'cylinder':
+        return None
+    radius = float(part.radius)
+    return np.array([radius, 0.0, radius]), np.array([0.0, 1.0, 0.0])
+
+
 class ContactLocator:
     """Follow the locating process of one grasp from the part's contacts."""
 
@@ -70,8 +110,8 @@ class ContactLocator:
         Create the observer and the stage machine (None: their defaults).
 
         :param memory: how long contacts are kept, s (0: not at all)
-        :param memory_distance: contacts are forgotten when the part's gap to the stop jumps
-            by more than this between two samples (a knock, not a slide), m
+        :param memory_distance: contacts are forgotten when the part moves by more than this
+            between two samples (a knock, not a slide), m
         """
         if not (math.isfinite(memory) and memory >= 0):
             raise ValueError(f'memory must be a non-negative time in s, got {memory}')
@@ -81,29 +121,32 @@ class ContactLocator:
         self.machine = StageMachine(stage_config)
         self.memory = memory
         self.memory_distance = memory_distance
+        self.match_distance = 1e-3
         self._recent: list[tuple[float, Contact]] = []
-        self._recent_gap = math.nan
+        self._symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
 
-    def start(self, stamp: float) -> None:
-        """Begin following a grasp at ``stamp`` (s): the machine goes to APPROACH."""
+    def start(self, stamp: float, part: 'PartSpec | None' = None) -> None:
+        """
+        Begin following a grasp at ``stamp`` (s): the machine goes to APPROACH.
+
+        :param part: the goal's part: its shape and size (a cylinder's free turn about its own
+            axis leaves it located); None: unknown
+        """
         self.machine.start(stamp)
         self._recent = []
-        self._recent_gap = math.nan
+        self._symmetry = part_symmetry(part)
 
-    def _remembered(self, stamp: float, contacts: Sequence[Contact],
-                    gap: 'float | None') -> list[Contact]:
+    def _remembered(self, stamp: float, contacts: Sequence[Contact]) -> list[Contact]:
         """Return the contacts now plus the supports of the recent past, moved with the part."""
-        if gap is None:
-            gap = self.observer.observe(stamp, contacts).distance_to_stop
         config = self.observer.config
         supports = [c for c in contacts if c.body in config.support_bodies]
         present = {c.body for c in supports}
-        last_gap, kept = self._recent_gap, self._recent
-        if not (math.isfinite(gap) and math.isfinite(last_gap)
-                and abs(gap - last_gap) <= self.memory_distance):
+        kept = self._recent
+        shift = self._part_motion(supports, kept) if kept else None
+        if shift is None:
             kept = []
-        shift = np.array([gap - last_gap, 0.0, 0.0]) if kept else np.zeros(3)
-        old = [(t, Contact(c.body, c.position + shift, c.normal, c.normal_force))
+        old = [(t, Contact(c.body, c.position + np.array([shift, 0.0, 0.0]), c.normal,
+                           c.normal_force))
                for t, c in kept if t >= stamp - self.memory and c.body in present]
         # The newest first: a cluster takes the time of its newest member, its seed.
         old.sort(key=lambda entry: -entry[0])
@@ -111,18 +154,48 @@ class ContactLocator:
         merged, seeds = cluster_contacts(supports + [c for _, c in old],
                                          config.cluster_distance, config.cluster_angle)
         self._recent = [(stamps[seed], c) for c, seed in zip(merged, seeds)]
-        self._recent_gap = gap
         return [c for c in contacts if c.body not in config.support_bodies] + merged
 
-    def update(self, stamp: float, contacts: Sequence[Contact],
-               distance_to_stop: 'float | None' = None,
-               external_wrench: 'NDArray[np.float64] | None' = None,
-               symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
-               ) -> LocatingSnapshot:
-        """Observe the contacts (see :meth:`ContactObserver.observe`) and advance the stages."""
-        remembered = self._remembered(stamp, contacts, distance_to_stop)
-        observation = self.observer.observe(stamp, remembered, distance_to_stop,
-                                            external_wrench, symmetry)
+    def _part_motion(self, supports: Sequence[Contact],
+                     kept: Sequence[tuple[float, Contact]]) -> 'float | None':
+        """
+        Return how far the part moved along the guide (X) since the last sample, m.
+
+        A contact point of a sliding part sits on one of its edges or vertices and moves with
+        it: each present support is paired with the remembered support of the same surface at
+        the same y and z (within ``match_distance``) and nearest in x, and the median of their
+        x displacements is the part's. None when no pair is found or the part jumped farther
+        than ``memory_distance`` (a knock, not a slide): the memory is then forgotten.
+        """
+        if not supports:
+            return None
+        now = np.array([c.position for c in supports], dtype=float)
+        then = np.array([c.position for _, c in kept], dtype=float)
+        same = (np.array([c.body for c in supports])[:, None]
+                == np.array([c.body for _, c in kept])[None, :])
+        delta = now[:, None, :] - then[None, :, :]
+        near = (same & (np.abs(delta[:, :, 1]) < self.match_distance)
+                & (np.abs(delta[:, :, 2]) < self.match_distance)
+                & (np.abs(delta[:, :, 0]) <= self.memory_distance))
+        moves = np.where(near, np.abs(delta[:, :, 0]), np.inf)
+        best = moves.argmin(axis=1)
+        paired = np.isfinite(moves[np.arange(len(supports)), best])
+        if not paired.any():
+            return None
+        return float(np.median(delta[np.arange(len(supports)), best, 0][paired]))
+
+    def update(self, stamp: float, contacts: 'Sequence[Contact] | None') -> LocatingSnapshot:
+        """
+        Observe the contacts (see :meth:`ContactObserver.observe`) and advance the stages.
+
+        :param stamp: time of the contacts, s
+        :param contacts: the part's contacts in the gripper frame (None: the backend senses
+            none, as no contact)
+        """
+        contacts = contacts or ()
+        gap = contact_gap(contacts, self.observer.config.support_bodies)
+        remembered = self._remembered(stamp, contacts)
+        observation = self.observer.observe(stamp, remembered, gap, symmetry=self._symmetry)
         stage = self.machine.update(stamp, observation)
         reactions = (observation.reactions if observation.reactions is not None
                      else np.zeros(0))

@@ -1,18 +1,27 @@
 """
-The ``locating_estimator`` node: ``contacts`` in, ``locating_state`` out for each grasp sample.
+The ``locating_estimator`` node: the locator's settings and the ``locating_state`` publisher.
 
 The work is the pure :class:`adaptive_gripper.locating.locator.ContactLocator`: the part's
 contacts with the rigid jaw's surfaces are its supports, clustered; the contact link's contacts
 make the clamping wrench; the theory library gives rank, free motions and reactions; the stage
-machine (with hysteresis) gives the stage. The driver marks the grasp's phases through the
-Trigger services ``locating/start`` (answered before the grasp moves, so that no sample of the
-new grasp meets the old stages), ``locating/fail``, ``locating/release`` and ``locating/idle``.
+machine (with hysteresis) gives the stage. The node holds the locator's parameters
+(``config/locating_estimator.yaml``) and runs in one of two ways:
+
+- **attached** (how ``gripper_driver`` runs it, in its own process): the driver's control loop
+  makes each grasp's locator with :meth:`LocatingEstimator.new_locator`, runs it in the control
+  tick and publishes the state the grasp decided on through :meth:`LocatingEstimator.publish`.
+  No contacts go over DDS and nothing waits for an answer.
+- **standalone** (``ros2 run adaptive_gripper locating_estimator``, for another driver that
+  publishes ``contacts``): it follows ``contacts`` and publishes a state for every sample; that
+  driver marks a grasp's phases through the Trigger services ``locating/start``,
+  ``locating/fail``, ``locating/release`` and ``locating/idle`` (applied at the next sample).
+  Do not run it beside ``gripper_driver``: both would publish ``locating_state``.
 """
 
 import threading
 from typing import Any
 
-from adaptive_gripper.locating.locator import ContactLocator
+from adaptive_gripper.locating.locator import ContactLocator, LocatingSnapshot
 from adaptive_gripper.locating.observer import ObserverConfig
 from adaptive_gripper.locating.stages import StageConfig
 from adaptive_gripper.ros import conversions
@@ -21,13 +30,11 @@ from adaptive_gripper.ros.spin import spin_node
 from adaptive_gripper_interfaces.msg import ContactArray, LocatingState
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from std_msgs.msg import Header
 from std_srvs.srv import Trigger
 
 
 NAMESPACE = '/gripper'
-# Between grasps every IDLE_EVERY-th sample (and every stage change) is published: nothing waits
-# on those states, and the driver's executor then has the cycles for its control tick.
-IDLE_EVERY = 10
 
 OBSERVER_PARAMETERS = {'cluster_distance': 'cluster_distance', 'cluster_angle': 'cluster_angle',
                        'rank_tolerance': 'rtol', 'min_force': 'min_force'}
@@ -36,8 +43,8 @@ STAGE_PARAMETERS = ('confirm_time', 'drop_time', 'moving_speed', 'speed_window')
 PARAMETERS = [
     ParameterSpec('cluster_distance', 0.003, 'contacts on one surface closer than this are one '
                   'support, m', minimum=1e-6, maximum=0.1),
-    ParameterSpec('cluster_angle', 0.35, '... when their normals differ by less than this, rad',
-                  minimum=1e-3, maximum=3.1),
+    ParameterSpec('cluster_angle', 0.35, 'contacts within cluster_distance are one support only '
+                  'when their normals differ by less than this, rad', minimum=1e-3, maximum=3.1),
     ParameterSpec('rank_tolerance', 1e-3, 'rank of the support matrix: singular values below '
                   'this times the largest count as 0', minimum=1e-12, maximum=0.5),
     ParameterSpec('min_force', 0.0, 'contacts lighter than this are ignored, N', minimum=0.0,
@@ -75,36 +82,51 @@ def _check_configs(settings: dict) -> 'str | None':
 
 class LocatingEstimator(Node):
     """
-    Publishes ``locating_state`` for every ``contacts`` message of a grasp (source 'contacts').
+    The locating estimator node (source 'contacts'): attached to the driver, or standalone.
 
-    Between grasps it publishes every stage change and every IDLE_EVERY-th sample.
+    :param attached: the driver runs the locator in its control loop and publishes through this
+        node (no subscription, no phase services); False: follow ``contacts`` over DDS
     """
 
-    def __init__(self, **kwargs: Any) -> None:
-        """Declare parameters, create the locator, the subscription and the phase services."""
+    def __init__(self, attached: bool = False, **kwargs: Any) -> None:
+        """Declare parameters and the publisher; standalone: the subscription and services."""
         kwargs.setdefault('namespace', NAMESPACE)
         super().__init__('locating_estimator', **kwargs)
         declare_all(self, PARAMETERS, _check_configs)
+        self.attached = attached
         self._lock = threading.Lock()
-        self._locator = self._new_locator()
-        self._phases: list[str] = []
-        self._active = False
-        self._samples = 0
-        self._stage = -1
+        self._settings = values(self, PARAMETERS)
         self.add_post_set_parameters_callback(self._on_parameters_set)
         self.state_pub = self.create_publisher(LocatingState, 'locating_state', 1000)
+        if attached:
+            return
+        self._locator = self.new_locator()
+        self._phases: list[str] = []
         self.create_subscription(ContactArray, 'contacts', self._on_contacts, 50)
         for phase in ('start', 'fail', 'release', 'idle'):
             self.create_service(Trigger, f'locating/{phase}', self._phase_callback(phase))
 
-    def _new_locator(self) -> ContactLocator:
-        settings = values(self, PARAMETERS)
+    def new_locator(self) -> ContactLocator:
+        """Return a locator with the node's present parameters (thread-safe)."""
+        with self._lock:
+            settings = dict(self._settings)
         return ContactLocator(observer_config(settings), stage_config(settings))
+
+    def message(self, snapshot: LocatingSnapshot, header: Header) -> LocatingState:
+        """Return the LocatingState message of a locator's snapshot."""
+        return conversions.locating_to_msg(snapshot, header)
+
+    def publish(self, snapshot: LocatingSnapshot, header: Header) -> None:
+        """Publish a snapshot on ``locating_state`` (built only when someone listens)."""
+        if self.state_pub.get_subscription_count():
+            self.state_pub.publish(conversions.locating_to_msg(snapshot, header))
 
     def _on_parameters_set(self, parameters: list) -> None:
         with self._lock:
-            # The observer follows at once; the stage thresholds apply from the next start.
-            self._locator.observer.config = observer_config(values(self, PARAMETERS))
+            self._settings = values(self, PARAMETERS)
+            if not self.attached:
+                # The observer follows at once; the stage thresholds apply from the next start.
+                self._locator.observer.config = observer_config(self._settings)
 
     def _phase_callback(self, phase: str) -> Any:
         def callback(request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
@@ -120,19 +142,14 @@ class LocatingEstimator(Node):
         contacts = conversions.contacts_from_msg(message)
         with self._lock:
             phases, self._phases = self._phases, []
-            for phase in phases:
-                self._apply(phase, stamp)
-            snapshot = self._locator.update(stamp, contacts)
-        self._samples += 1
-        changed, self._stage = snapshot.stage != self._stage, snapshot.stage
-        if self._active or changed or self._samples % IDLE_EVERY == 0:
-            self.state_pub.publish(conversions.locating_to_msg(snapshot, message.header))
+        for phase in phases:
+            self._apply(phase, stamp)
+        snapshot = self._locator.update(stamp, contacts)
+        self.state_pub.publish(conversions.locating_to_msg(snapshot, message.header))
 
     def _apply(self, phase: str, stamp: float) -> None:
-        # A grasp runs from 'start' until the driver reports its end (fail) or opens the jaws.
-        self._active = phase == 'start'
         if phase == 'start':
-            self._locator = self._new_locator()
+            self._locator = self.new_locator()
             self._locator.start(stamp)
         elif phase == 'fail':
             self._locator.machine.fail(stamp, 'the grasp ended without locating the part')

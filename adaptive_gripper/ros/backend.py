@@ -6,14 +6,8 @@ Only the simulation backend exists; a serial backend would be created here from 
 
 import math
 
-from adaptive_gripper.hardware.interface import GripperHardware, HardwareState
+from adaptive_gripper.hardware.interface import GripperHardware
 from adaptive_gripper.ros.goals import GoalLimits
-
-#: Motor angle (rad) within which the jaws count as open (0 is the open pose; 0.1 rad ~ 6 deg of
-#: a ~1.2 rad stroke: the simulated drive creeps the last tenth of a radian in against friction).
-OPEN_ANGLE = 0.1
-#: ... while the motor is no faster than this, rad/s.
-OPEN_SPEED = 0.5
 
 BACKENDS = ('simulation',)
 
@@ -49,8 +43,3 @@ def max_offset(backend: GripperHardware) -> float:
     reach = getattr(getattr(backend, 'model', None), 'reach', None)
     return reach.max_offset if reach is not None else math.inf
 
-
-def jaws_open(state: HardwareState) -> bool:
-    """Return whether the jaws are back at their open pose (motor near angle 0, at rest)."""
-    motor = state.motor
-    return motor.position <= OPEN_ANGLE and abs(motor.velocity) < OPEN_SPEED

@@ -55,15 +55,6 @@ def part_from_msg(message: Part) -> PartSpec:
                      float(message.length), section or None)
 
 
-def same_part(first: 'PartSpec | None', second: 'PartSpec | None') -> bool:
-    """Return whether two part specs describe the same part (same preset, shape and sizes)."""
-    if first is None or second is None:
-        return first is second
-    return (first.preset == second.preset and first.shape == second.shape
-            and first.radius == second.radius and first.length == second.length
-            and np.array_equal(first.section, second.section))
-
-
 def contact_to_msg(contact: Contact) -> SupportContact:
     """Return the SupportContact message of a contact record (gripper frame)."""
     x, y, z = (float(value) for value in contact.position)

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import math
 from typing import Any
 
+from adaptive_gripper.control.loop import GraspGoal
 from adaptive_gripper.parts import PartSpec
 from adaptive_gripper.ros.conversions import part_from_msg
 from adaptive_gripper_interfaces.action import Grasp
@@ -50,14 +51,8 @@ class GoalLimits:
     max_length: float = math.inf
 
 
-@dataclass(frozen=True)
-class ValidGoal:
-    """A goal that passed validation, with defaults filled in (SI units)."""
-
-    part: PartSpec
-    scheme: str
-    max_current: float
-    timeout: float
+#: A goal that passed validation, with defaults filled in: what the driver loop runs.
+ValidGoal = GraspGoal
 
 
 def part_extent(part: PartSpec) -> float:

@@ -24,6 +24,10 @@ def spin_node(factory: Callable[[], Node], executor: Callable[[], Executor],
         node = factory()
         runner = executor()
         runner.add_node(node)
+        # The driver brings its locating_estimator node: spin it with the driver.
+        companion = getattr(node, 'estimator', None)
+        if companion is not None:
+            runner.add_node(companion)
         runner.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

@@ -1,11 +1,12 @@
 """
-One grasp in the simulation without ROS: the backend, the contact locator and the grasp executor.
+One grasp in the simulation without ROS: the driver's own loop, ticked in a plain loop.
 
-This is what ``adaptive-gripper simulate``, the tests, the benches and the sweeps run. The loop
-is the ROS driver's, in-process: step the backend one control period, turn its contacts into a
-locating state (:class:`~adaptive_gripper.locating.locator.ContactLocator`), tick the
-:class:`~adaptive_gripper.grasp.GraspController`, until the controller ends the grasp (it always
-does: its timeout bounds the run, and the loop stops one control period after it).
+This is what ``adaptive-gripper simulate``, the tests, the benches and the sweeps run. It is the
+ROS driver's path without ROS: the same :class:`~adaptive_gripper.control.loop.DriverLoop` at
+the same control rate (``config/gripper_driver.yaml``) steps the backend, turns its contacts
+into a locating state and ticks the grasp executor, until the executor ends the grasp (it always
+does: its timeout bounds the run). The locator sees the contacts and the goal's part only; the
+true gap recorded in :attr:`GraspRun.gaps` is for reports and pictures, never an input.
 """
 
 from dataclasses import dataclass, field
@@ -13,20 +14,31 @@ import math
 import time
 from typing import Callable, Optional, Union
 
-from adaptive_gripper.grasp import GraspConfig, GraspController, GraspStatus
+from adaptive_gripper.control.loop import DriverLoop, DriverSettings, GraspGoal, GraspOutcome
+from adaptive_gripper.grasp import ERROR_STOPPED, GraspConfig, SCHEMES, scheme_code
+from adaptive_gripper.hardware.config import config_path
 from adaptive_gripper.hardware.interface import HardwareState
 from adaptive_gripper.hardware.sim_backend import SimulatedGripper
-from adaptive_gripper.locating.locator import ContactLocator, LocatingSnapshot
+from adaptive_gripper.locating.locator import LocatingSnapshot
 from adaptive_gripper.locating.stages import ADAPTING, LOCATED, stage_name
 from adaptive_gripper.parts import PartSpec
 import numpy as np
 from numpy.typing import NDArray
-
-#: Control period of the in-process loop, s (the ROS driver's default rate is 100 Hz too).
-CONTROL_PERIOD = 0.01
+import yaml
 
 #: Names of the frames handed to the ``on_frame`` callback (the paper's Fig. 10 rows).
 FRAME_NAMES = ('first_contact', 'mid_location', 'on_stop')
+
+
+def driver_settings() -> DriverSettings:
+    """Return the driver's settings of ``config/gripper_driver.yaml`` (the ROS node's defaults)."""
+    with open(config_path('gripper_driver.yaml')) as stream:
+        document = yaml.safe_load(stream)
+    values = dict(document['gripper_driver']['ros__parameters'])
+    for group in ('sim', 'rigid'):
+        for name, value in (values.pop(group, None) or {}).items():
+            values[f'{group}.{name}'] = value
+    return DriverSettings.from_values(values)
 
 
 @dataclass
@@ -42,9 +54,11 @@ class GraspRun:
     :param error: '' on success, else the failure's name ('no_contact', 'stalled', ...)
     :param message: what happened, in words
     :param error_code: the contract's error code
-    :param gaps: (time since the start, gap to the stop in m) at every control period
+    :param gaps: (time since the start, true gap to the stop in m) at every control period
     :param adaptation_time: time spent in ADAPTING (Stage 1), s
     :param cpu_time: CPU time of this process while the grasp was simulated, s
+    :param samples: (time since the start, stage) of every control sample, as published on
+        ``locating_state`` during a grasp
     """
 
     success: bool
@@ -58,6 +72,7 @@ class GraspRun:
     gaps: list[tuple[float, float]] = field(default_factory=list)
     adaptation_time: float = 0.0
     cpu_time: float = 0.0
+    samples: list[tuple[float, int]] = field(default_factory=list)
 
     def as_dict(self) -> dict:
         """Return the contract's JSON keys of ``simulate`` plus the extras."""
@@ -76,55 +91,68 @@ def run_grasp(gripper: SimulatedGripper, part: PartSpec, scheme: Union[str, int]
               offset: float = 0.03, yaw: float = 0.0, max_current: float = 0.0,
               timeout: float = 0.0, config: 'GraspConfig | None' = None,
               on_frame: 'FrameCallback | None' = None,
-              on_progress: 'ProgressCallback | None' = None) -> GraspRun:
+              on_progress: 'ProgressCallback | None' = None,
+              settings: 'DriverSettings | None' = None) -> GraspRun:
     """
-    Spawn ``part`` and grasp it once; return the outcome.
+    Spawn ``part`` and grasp it once, through the driver's loop; return the outcome.
 
     :param gripper: the simulated gripper (spawning the part resets it)
     :param part: the part
     :param scheme: 'basic' or 'joint_b_fixed' (the rigid design: basic only)
     :param offset: a, the part's initial gap to the stop S, m
     :param yaw: psi, the part's initial turn about Z, rad
-    :param max_current: driver current limit, A (0: the grasp configuration's)
-    :param timeout: time limit, s (0: the grasp configuration's)
-    :param config: grasp configuration (None: :class:`GraspConfig` defaults)
+    :param max_current: driver current limit, A (0: the driver's default current)
+    :param timeout: time limit, s (0: the driver's default timeout)
+    :param config: grasp configuration (None: the driver's, from ``settings``)
     :param on_frame: called with a name of :data:`FRAME_NAMES` at first contact, at half the
         way to the stop and when located
     :param on_progress: called every control period with (wall time so far, state, locating)
+    :param settings: the driver's settings (None: ``config/gripper_driver.yaml``)
     :raises ValueError: a bad part placement or goal (nothing is run then)
     """
-    controller = GraspController(gripper, config)
-    gripper.spawn_part(part, offset, yaw)
-    locator = ContactLocator()
-    start = gripper.read().stamp
-    status = controller.start(scheme, max_current, timeout, start)
-    locator.start(start)
+    settings = settings or driver_settings()
+    code = scheme_code(scheme)
+    names = {value: name for name, value in SCHEMES.items()}
+    loop = DriverLoop(gripper, settings, grasp_config=config)
+    grasp_config = config or settings.grasp_config()
+    loop.spawn(part, offset, yaw)
+    goal = GraspGoal(part=part, scheme=names[code],
+                     max_current=float(max_current) or grasp_config.current_limit,
+                     timeout=float(timeout) or grasp_config.timeout)
+    future = loop.submit_grasp(goal)
     wall_start = time.perf_counter()
     cpu_start = time.process_time()
     frames: set[str] = set()
     gaps: list[tuple[float, float]] = []
+    samples: list[tuple[float, int]] = []
     contact_gap = math.nan
-    limit = controller.timeout + 10 * CONTROL_PERIOD
-    while not status.done:
-        state = gripper.step(CONTROL_PERIOD)
+    start = gripper.read().stamp
+    # The executor ends every grasp by its timeout; this bounds the loop should it not.
+    ticks_left = int(goal.timeout * settings.control_rate) + 100
+    while not future.done() and ticks_left > 0:
+        ticks_left -= 1
+        output = loop.tick()
+        if not output.grasp_sample:
+            continue
+        state, snapshot = output.state, output.locating
         gap = gripper.part_gap()
-        snapshot = locator.update(state.stamp, state.contacts, gap,
-                                  gripper.part_weight_wrench(), gripper.part_symmetry())
-        status = controller.tick(state, snapshot)
         gaps.append((state.stamp - start, gap))
+        samples.append((state.stamp - start, snapshot.stage))
         if on_frame is not None:
             contact_gap = _frames(on_frame, gripper, snapshot, gap, contact_gap, frames)
         if on_progress is not None:
             on_progress(time.perf_counter() - wall_start, state, snapshot)
-        if state.stamp - start > limit and not status.done:
-            status = controller.cancel(state.stamp, 'the simulation loop overran the timeout')
+    if not future.done():
+        loop.stop_active(ERROR_STOPPED, 'the simulation loop overran the timeout')
+        loop.tick()
     wall = time.perf_counter() - wall_start
     cpu = time.process_time() - cpu_start
-    machine = locator.machine
-    if not status.success:
-        machine.fail(gripper.read().stamp, status.error)
-    run = _outcome(status, machine.history, start, gripper.read().stamp - start, wall, gaps)
+    outcome = future.result()
+    if not outcome.success and not math.isfinite(outcome.start_stamp):
+        raise ValueError(outcome.message)
+    run = _outcome(outcome, start, wall, gaps)
     run.cpu_time = cpu
+    run.samples = samples
     return run
 
 
@@ -145,16 +173,19 @@ def _frames(on_frame: FrameCallback, gripper: SimulatedGripper, snapshot: Locati
     return contact_gap
 
 
-def _outcome(status: GraspStatus, history: list[tuple[float, int]], start: float,
-             sim_time: float, wall: float, gaps: list[tuple[float, float]]) -> GraspRun:
+def _outcome(outcome: GraspOutcome, start: float, wall: float,
+             gaps: list[tuple[float, float]]) -> GraspRun:
+    history = list(outcome.history)
+    sim_time = outcome.total_time
     stages = [(t - start, stage_name(stage)) for t, stage in history]
     adaptation = 0.0
     for (onset, stage), following in zip(history, history[1:] + [(start + sim_time, 0)]):
         if stage == ADAPTING:
             adaptation += following[0] - onset
-    return GraspRun(success=status.success, location_time=status.location_time,
-                    sim_time=sim_time, wall_time=wall, stages=stages, error=status.error,
-                    message=status.message, error_code=status.error_code, gaps=gaps,
+    return GraspRun(success=outcome.success,
+                    location_time=outcome.location_time if outcome.success else None,
+                    sim_time=sim_time, wall_time=wall, stages=stages, error=outcome.error,
+                    message=outcome.message, error_code=outcome.error_code, gaps=gaps,
                     adaptation_time=adaptation)
 
 

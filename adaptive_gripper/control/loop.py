@@ -1,0 +1,656 @@
+"""
+The driver loop: one control tick at a time, every grasp through the same steps (pure).
+
+The ROS driver node runs :meth:`DriverLoop.tick` in its control thread; ``adaptive-gripper
+simulate`` (:func:`adaptive_gripper.sim.run.run_grasp`) runs it in a plain loop. Both hand a goal
+to :meth:`DriverLoop.submit_grasp` and get a :class:`concurrent.futures.Future` of its
+:class:`GraspOutcome`; the loop starts the grasp at its next tick and, every tick, steps the
+backend one control period, turns the sensed contacts into the locating state
+(:class:`~adaptive_gripper.locating.locator.ContactLocator`) and lets the
+:class:`~adaptive_gripper.grasp.GraspController` decide on that state. So a grasp makes the same
+decisions tick for tick whoever asked for it and however fast the ticks run: every decision uses
+the backend's time, never the wall clock.
+
+Modes: ``grasping`` (a grasp runs), ``holding`` (a grasp succeeded: the motor keeps clamping and
+the locating state stays what the grasp decided until ``release``), ``opening`` (``release``),
+``settling`` (the motor was cut: the mechanism comes to rest) and ``idle`` (nothing is commanded
+and nothing moves). In ``idle`` the loop reads the backend without stepping it: a simulated
+gripper then holds still, so a part spawned and grasped later starts from the same state
+however long it waited.
+
+Requests from other threads (:meth:`submit`, :meth:`stop_active`, :meth:`submit_grasp`) are
+queued under a lock and carried out at the start of the next tick, in order. No exception leaves
+:meth:`tick`: a failure inside it ends the active grasp with ERROR_HARDWARE, cuts the motor and
+latches a fault until :meth:`reset`.
+"""
+
+from concurrent.futures import Future
+from dataclasses import dataclass, field, replace
+import math
+import threading
+from typing import Any, Callable
+
+from adaptive_gripper.control.stall import StallDetector
+from adaptive_gripper.grasp import (ERROR_BUSY, ERROR_CANCELED, ERROR_HARDWARE,
+                                    ERROR_INVALID_GOAL, ERROR_NONE, ERROR_STOPPED, GraspConfig,
+                                    GraspController, GraspStatus)
+from adaptive_gripper.hardware.interface import GripperHardware, HardwareState
+from adaptive_gripper.locating.locator import ContactLocator, LocatingSnapshot
+from adaptive_gripper.locating.stages import (APPROACH, FAILED, IDLE, LOCATED, RELEASING,
+                                              stage_name)
+from adaptive_gripper.parts import PartSpec, same_part
+import numpy as np
+
+#: Motor angle (rad) within which the jaws count as open (0 is the open pose; 0.1 rad ~ 6 deg of
+#: a ~1.2 rad stroke: the simulated drive creeps the last tenth of a radian in against friction).
+OPEN_ANGLE = 0.1
+#: ... while the motor is no faster than this, rad/s.
+OPEN_SPEED = 0.5
+#: An opening motor slower than this (rad/s) for OPEN_BLOCKED_TIME (s) short of open is blocked.
+OPEN_BLOCKED_SPEED = 0.01
+OPEN_BLOCKED_TIME = 1.5
+#: The mechanism is at rest when no joint moves faster than this, rad/s (m/s) ...
+REST_SPEED = 1e-3
+#: ... for this long, s; settling gives up waiting for rest after SETTLE_LIMIT s.
+REST_TIME = 0.05
+SETTLE_LIMIT = 2.0
+
+MODES = ('idle', 'grasping', 'holding', 'opening', 'settling')
+
+
+def jaws_open(state: HardwareState) -> bool:
+    """Return whether the jaws are back at their open pose (motor near angle 0, at rest)."""
+    motor = state.motor
+    return motor.position <= OPEN_ANGLE and abs(motor.velocity) < OPEN_SPEED
+
+
+@dataclass(frozen=True)
+class DriverSettings:
+    """
+    The driver's settings (the ``gripper_driver`` parameters of the same names, SI units).
+
+    :param control_rate: control ticks per second of backend time, Hz
+    :param supply_voltage: motor voltage while closing and clamping, V
+    :param default_current: current limit of a goal asking for 0 A, A
+    :param max_current: the largest current limit a goal may ask for (and the opening's), A
+    :param default_timeout: timeout of a goal asking for 0 s, s of backend time
+    :param goal_policy: 'reject' a goal during a grasp (ERROR_BUSY) or 'preempt' the grasp
+    :param stall_window: the motor counts as stalled after this long at its current limit
+        without progress, s
+    :param feedback_rate: grasp feedback per second of backend time, Hz
+    :param default_offset: simulation: a goal whose part is not in the gripper spawns it this
+        far from the stop S, m ...
+    :param default_yaw: ... turned by this angle about Z, rad
+    """
+
+    control_rate: float = 250.0
+    supply_voltage: float = 12.0
+    default_current: float = 2.0
+    max_current: float = 10.0
+    default_timeout: float = 30.0
+    goal_policy: str = 'reject'
+    stall_window: float = 0.3
+    feedback_rate: float = 25.0
+    default_offset: float = 0.03
+    default_yaw: float = 0.0
+
+    def __post_init__(self) -> None:
+        """Validate the rate and the policy (the node checks ranges on set)."""
+        if not (math.isfinite(self.control_rate) and self.control_rate > 0):
+            raise ValueError(f'control_rate must be positive, got {self.control_rate}')
+        if self.goal_policy not in ('reject', 'preempt'):
+            raise ValueError(f"goal_policy must be reject or preempt, got '{self.goal_policy}'")
+
+    @property
+    def period(self) -> float:
+        """Return the control period in s."""
+        return 1.0 / self.control_rate
+
+    def grasp_config(self) -> GraspConfig:
+        """Return the grasp executor's configuration of these settings."""
+        return GraspConfig(close_voltage=self.supply_voltage, current_limit=self.default_current,
+                           timeout=self.default_timeout, stall_time=self.stall_window)
+
+    @classmethod
+    def from_values(cls, values: dict) -> 'DriverSettings':
+        """Return the settings among ``values`` (parameter name -> value; others ignored)."""
+        names = {'sim.default_offset': 'default_offset', 'sim.default_yaw': 'default_yaw'}
+        known = set(cls.__dataclass_fields__)
+        picked = {names.get(name, name): value for name, value in values.items()
+                  if names.get(name, name) in known}
+        return cls(**picked)
+
+
+@dataclass(frozen=True)
+class GraspGoal:
+    """A validated grasp goal, defaults filled in (SI units)."""
+
+    part: PartSpec
+    scheme: str
+    max_current: float
+    timeout: float
+
+
+@dataclass(frozen=True)
+class GraspOutcome:
+    """
+    How a grasp ended (the fields of the contract's Grasp result).
+
+    :param success: located (and clamped or held)
+    :param error_code: ERROR_* of :mod:`adaptive_gripper.grasp`
+    :param message: what happened, in words
+    :param location_time: first contact until located, s (0 when not located)
+    :param total_time: from the start of closing until the end, s of backend time
+    :param final: the locating state the grasp ended on
+    :param error: short failure name ('' on success)
+    :param start_stamp: backend time at the start of the grasp, s (nan: it never started)
+    :param history: (onset time, stage) of the grasp's stages, backend time
+    """
+
+    success: bool
+    error_code: int
+    message: str
+    location_time: float
+    total_time: float
+    final: LocatingSnapshot
+    error: str = ''
+    start_stamp: float = math.nan
+    history: tuple = ()
+
+
+FeedbackCallback = Callable[[LocatingSnapshot, HardwareState, float], None]
+
+
+@dataclass
+class GraspJob:
+    """One grasp handed to the loop: the goal, its future, its feedback and a stop request."""
+
+    goal: GraspGoal
+    future: Future
+    feedback: 'FeedbackCallback | None' = None
+    stop: 'tuple[int, str] | None' = None
+    status: GraspStatus = field(default_factory=GraspStatus)
+    start_stamp: float = math.nan
+
+
+@dataclass(frozen=True)
+class TickOutput:
+    """
+    What one tick did, for the caller to publish.
+
+    :param state: the hardware state of the tick
+    :param locating: the locating state of the tick (what the grasp decided on)
+    :param stalled: the motor is stalled (see :class:`StallDetector`)
+    :param stepped: the backend advanced this tick (False: idle, a plain read)
+    :param grasp_sample: a grasp ran this tick: ``locating`` is one of its control samples
+    :param stage_changed: the locating stage differs from the previous tick's
+    """
+
+    state: HardwareState
+    locating: LocatingSnapshot
+    stalled: bool
+    stepped: bool
+    grasp_sample: bool
+    stage_changed: bool
+
+
+def idle_snapshot(stamp: float, stage: int = IDLE) -> LocatingSnapshot:
+    """Return a locating state with nothing known (no contacts analysed), at ``stage``."""
+    return LocatingSnapshot(stamp=float(stamp), stage=stage, stage_name=stage_name(stage),
+                            rank=0, dof=6, determinant=0.0, condition_number=math.inf,
+                            free_motions=np.eye(6), reactions=np.zeros(0),
+                            reactions_positive=False, distance_to_stop=math.nan,
+                            contact_count=0)
+
+
+class DriverLoop:
+    """Runs the gripper one control tick at a time; see the module docstring."""
+
+    def __init__(self, hardware: GripperHardware, settings: 'DriverSettings | None' = None,
+                 locator_factory: 'Callable[[], ContactLocator] | None' = None,
+                 grasp_config: 'GraspConfig | None' = None) -> None:
+        """
+        Drive ``hardware``.
+
+        :param settings: the driver's settings (None: the defaults)
+        :param locator_factory: makes the locator of each grasp (None: default tuning)
+        :param grasp_config: the grasp executor's configuration (None: from ``settings``)
+        """
+        self.hardware = hardware
+        self.settings = settings or DriverSettings()
+        self.locator_factory = locator_factory or ContactLocator
+        self.grasp_config = grasp_config
+        self.controller = GraspController(hardware, self._grasp_config())
+        self.locator = self.locator_factory()
+        self.mode = 'idle'
+        self.fault = ''
+        self.spawned: 'tuple[PartSpec, float, float] | None' = None
+        self.counts = {'grasps': 0, 'succeeded': 0, 'failed': 0, 'refused': 0, 'ticks': 0}
+        self.last_error = ''
+        self._lock = threading.Lock()
+        self._commands: list[tuple[Callable[[], Any], Future]] = []
+        self._job: 'GraspJob | None' = None
+        self._queued: 'GraspJob | None' = None
+        self._opening: 'Future | None' = None
+        self._open_blocked_since: 'float | None' = None
+        self._rest_since: 'float | None' = None
+        self._settle_start = 0.0
+        self._held_contactless_since: 'float | None' = None
+        self._state = hardware.read()
+        self._locating = idle_snapshot(self._state.stamp)
+        self._stall = StallDetector(self.settings.stall_window, self.controller.config.stall_speed)
+        self._ticks_in_grasp = 0
+        self._finished: 'list | None' = None
+
+    def _grasp_config(self) -> GraspConfig:
+        return self.grasp_config or self.settings.grasp_config()
+
+    # -- requests (any thread) ----------------------------------------------------------------
+
+    @property
+    def busy(self) -> bool:
+        """Whether a grasp is running or waiting to start."""
+        with self._lock:
+            return self._job is not None or self._queued is not None
+
+    @property
+    def locating(self) -> LocatingSnapshot:
+        """Return the latest locating state."""
+        return self._locating
+
+    @property
+    def state(self) -> HardwareState:
+        """Return the latest hardware state."""
+        return self._state
+
+    def submit(self, command: Callable[[], Any]) -> Future:
+        """
+        Run ``command`` at the start of the next tick, in the loop's thread.
+
+        :return: a future of its return value (or of the exception it raised)
+        """
+        future: Future = Future()
+        with self._lock:
+            self._commands.append((command, future))
+        return future
+
+    def submit_grasp(self, goal: GraspGoal,
+                     feedback: 'FeedbackCallback | None' = None) -> Future:
+        """
+        Hand a validated goal to the loop; return a future of its :class:`GraspOutcome`.
+
+        While a grasp runs, the goal policy decides: 'reject' ends the new goal at once with
+        ERROR_BUSY, 'preempt' cancels the running grasp at the next tick and starts this one.
+        A latched fault ends it at once with ERROR_HARDWARE.
+        """
+        job = GraspJob(goal=goal, future=Future(), feedback=feedback)
+        with self._lock:
+            fault = self.fault
+            active = self._job or self._queued
+            if not fault and active is not None and self.settings.goal_policy == 'preempt':
+                for running in (self._job, self._queued):
+                    if running is not None and running.stop is None:
+                        running.stop = (ERROR_CANCELED, 'preempted by a newer goal')
+                active = None
+            if not fault and active is None:
+                self._queued = job
+        if fault:
+            self.refuse(job.future, ERROR_HARDWARE, f'the driver has a latched fault ({fault}): '
+                        'call reset, then send the goal again')
+        elif active is not None:
+            self.refuse(job.future, ERROR_BUSY, 'a grasp is already running: wait for it to '
+                        'end, cancel it, or call stop (goal_policy is reject)')
+        return job.future
+
+    def refuse(self, future: Future, code: int, message: str) -> None:
+        """End a goal that cannot run with ``code`` and ``message`` (nothing moves)."""
+        with self._lock:
+            self.counts['refused'] += 1
+        future.set_result(GraspOutcome(success=False, error_code=code, message=message,
+                                       location_time=0.0, total_time=0.0,
+                                       final=self._locating, error='refused'))
+
+    def stop_active(self, code: int, message: str) -> bool:
+        """Ask the loop to end the running (or waiting) grasp; return whether there was one."""
+        with self._lock:
+            jobs = [job for job in (self._job, self._queued) if job is not None]
+            for job in jobs:
+                if job.stop is None:
+                    job.stop = (code, message)
+        return bool(jobs)
+
+    def stop(self) -> Future:
+        """Cut the motor and end the active grasp (ERROR_STOPPED); a future of the answer."""
+        active = self.stop_active(ERROR_STOPPED, 'stopped by the stop service')
+
+        def command() -> str:
+            self._cut_motor()
+            return 'motor at 0 V' + (', grasp aborted' if active else '')
+        return self.submit(command)
+
+    def reset(self) -> Future:
+        """End the active grasp, cut the motor, clear latched faults; a future of the answer."""
+        self.stop_active(ERROR_STOPPED, 'ended by the reset service')
+
+        def command() -> str:
+            self._cut_motor()
+            self.hardware.clear_faults()
+            self.fault = ''
+            return 'faults cleared, motor at 0 V'
+        return self.submit(command)
+
+    def release(self) -> Future:
+        """
+        End the active grasp and open the jaws.
+
+        :return: a future of the outcome in words, set when the opening has ended: 'jaws open',
+            or why not; it raises RuntimeError when the jaws could not start opening
+        """
+        self.stop_active(ERROR_STOPPED, 'ended by the release service')
+        done: Future = Future()
+
+        def command() -> None:
+            self._finish_stopped()
+            if self._opening is not None:
+                self._opening.set_result('the opening was interrupted by another release')
+            # Open with the driver's full current: a grasp's own limit may not break a clamp.
+            self.hardware.set_current_limit(self.settings.max_current)
+            self.hardware.open()
+            self._opening = done
+            self._open_blocked_since = None
+            self._set_mode('opening')
+            self._locating = replace(self._locating, stage=RELEASING,
+                                     stage_name=stage_name(RELEASING))
+        started = self.submit(command)
+        started.add_done_callback(
+            lambda future: future.exception() is not None and not done.done()
+            and done.set_exception(RuntimeError(f'cannot open: {future.exception()}')))
+        return done
+
+    def spawn(self, part: PartSpec, offset: float, yaw: float = 0.0) -> None:
+        """
+        Simulation: a fresh mechanism (open, joint B free) with ``part`` spawned; loop thread only.
+
+        :raises ValueError: the backend cannot spawn parts, or a placement it refuses
+        """
+        spawn_part = getattr(self.hardware, 'spawn_part', None)
+        if spawn_part is None:
+            raise ValueError('this backend cannot spawn parts: it is not a simulation')
+        self.hardware.reset()
+        spawn_part(part, offset, yaw)
+        self.spawned = (part, float(offset), float(yaw))
+        self._end_opening('the opening was interrupted by a spawn')
+        self._state = self.hardware.read()
+        self._locating = idle_snapshot(self._state.stamp)
+        # A fresh scene is at rest: nothing steps it until the next command.
+        self._set_mode('idle')
+
+    def in_gripper(self, part: PartSpec) -> bool:
+        """Return whether ``part`` is the part last spawned (simulation)."""
+        spawned = self.spawned
+        return spawned is not None and same_part(spawned[0], part)
+
+    # -- the tick (the loop's thread) ---------------------------------------------------------
+
+    def tick(self, publish: 'Callable[[TickOutput], None] | None' = None) -> TickOutput:
+        """
+        Run one control tick: requests, then one control period of the active mode.
+
+        :param publish: called with the tick's output before any goal it ended is answered (so
+            that a client sees the last locating state before the result)
+        :return: the tick's output
+        """
+        finished: list[tuple[Future, GraspOutcome]] = []
+        self._finished = finished
+        try:
+            output = self._tick()
+        except Exception as error:  # noqa: B902 (a fault of any kind must not stop the loop)
+            output = self._fault(f'{type(error).__name__}: {error}', finished)
+        finally:
+            self._finished = None
+        if publish is not None:
+            publish(output)
+        for future, outcome in finished:
+            future.set_result(outcome)
+        return output
+
+    def _tick(self) -> TickOutput:
+        self._run_commands()
+        self._take_job()
+        previous = self._locating.stage
+        stepped = self.mode != 'idle'
+        state = self.hardware.step(self.settings.period) if stepped else self.hardware.read()
+        self._state = state
+        self.counts['ticks'] += 1
+        stalled = self._stall.update(state.stamp, state.motor) if stepped else self._stall.stalled
+        grasp_sample = False
+        job = self._job
+        if self.mode == 'grasping' and job is not None:
+            grasp_sample = True
+            self._grasp_tick(job, state)
+        elif self.mode == 'holding':
+            self._hold_tick(state)
+        elif self.mode == 'opening':
+            self._open_tick(state)
+        elif self.mode == 'settling':
+            self._settle_tick(state)
+        if not grasp_sample and self._locating.stamp != state.stamp:
+            self._locating = replace(self._locating, stamp=state.stamp)
+        return TickOutput(state=state, locating=self._locating, stalled=stalled,
+                          stepped=stepped, grasp_sample=grasp_sample,
+                          stage_changed=self._locating.stage != previous)
+
+    def _run_commands(self) -> None:
+        with self._lock:
+            commands, self._commands = self._commands, []
+        for command, future in commands:
+            try:
+                value = command()
+            except Exception as error:  # noqa: B902 (the caller gets it through its future)
+                future.set_exception(error)
+            else:
+                future.set_result(value)
+
+    def _take_job(self) -> None:
+        """End a grasp asked to stop; start a waiting one once none runs."""
+        with self._lock:
+            job, queued = self._job, self._queued
+        if job is not None and job.stop is not None:
+            self._end_grasp(job, *job.stop)
+            job = None
+        if job is not None or queued is None:
+            return
+        with self._lock:
+            self._queued = None
+        if queued.stop is not None:
+            self._answer(queued, GraspOutcome(
+                success=False, error_code=queued.stop[0], message=queued.stop[1],
+                location_time=0.0, total_time=0.0, final=self._locating, error='canceled'))
+            return
+        self._start_grasp(queued)
+
+    def _start_grasp(self, job: GraspJob) -> None:
+        goal = job.goal
+        settings = self.settings
+        try:
+            if hasattr(self.hardware, 'spawn_part') and not self.in_gripper(goal.part):
+                self.spawn(goal.part, settings.default_offset, settings.default_yaw)
+            self._end_opening('the opening was interrupted by a grasp')
+            self.controller.config = self._grasp_config()
+            stamp = self._state.stamp
+            job.status = self.controller.start(goal.scheme, goal.max_current, goal.timeout,
+                                               stamp=stamp)
+        except ValueError as error:
+            self._answer(job, GraspOutcome(
+                success=False, error_code=ERROR_INVALID_GOAL,
+                message=f'the grasp could not start: {error}', location_time=0.0,
+                total_time=0.0, final=self._locating, error='invalid'))
+            return
+        job.start_stamp = stamp
+        self.locator = self.locator_factory()
+        self.locator.start(stamp, goal.part)
+        self._locating = idle_snapshot(stamp, APPROACH)
+        self._ticks_in_grasp = 0
+        with self._lock:
+            self._job = job
+        self._set_mode('grasping')
+
+    def _grasp_tick(self, job: GraspJob, state: HardwareState) -> None:
+        snapshot = self.locator.update(state.stamp, state.contacts)
+        self._locating = snapshot
+        job.status = self.controller.tick(state, snapshot)
+        self._ticks_in_grasp += 1
+        every = max(1, round(self.settings.control_rate / self.settings.feedback_rate))
+        if job.feedback is not None and self._ticks_in_grasp % every == 0:
+            job.feedback(snapshot, state, job.status.elapsed)
+        status = job.status
+        if not status.done:
+            return
+        if status.success:
+            self._set_mode('holding')
+            self._held_contactless_since = None
+            self._complete(job, ERROR_NONE, status.message)
+        else:
+            self._end_grasp(job, status.error_code, status.message, status.error)
+
+    def _end_grasp(self, job: GraspJob, code: int, message: str, error: str = '') -> None:
+        """End ``job`` unsuccessfully: motor at 0 V, the stages at FAILED."""
+        if self.controller.active:
+            job.status = self.controller.cancel(self._state.stamp, message, code)
+        self._cut_motor()
+        stamp = self._state.stamp
+        self.locator.machine.fail(stamp, message)
+        self._locating = replace(self._locating, stamp=stamp, stage=FAILED,
+                                 stage_name=stage_name(FAILED))
+        self._complete(job, code, message, error or job.status.error or 'stopped')
+
+    def _finish_stopped(self) -> None:
+        """End the running grasp now if one was asked to stop (release's first step)."""
+        with self._lock:
+            job = self._job
+        if job is not None and job.stop is not None:
+            self._end_grasp(job, *job.stop)
+
+    def _complete(self, job: GraspJob, code: int, message: str, error: str = '') -> None:
+        success = code == ERROR_NONE
+        status = job.status
+        start = job.start_stamp
+        with self._lock:
+            if self._job is job:
+                self._job = None
+            self.counts['grasps'] += 1
+            self.counts['succeeded' if success else 'failed'] += 1
+            if not success:
+                self.last_error = message
+        outcome = GraspOutcome(
+            success=success, error_code=code, message=message,
+            location_time=(status.location_time or 0.0) if success else 0.0,
+            total_time=self._state.stamp - start if math.isfinite(start) else 0.0,
+            final=self._locating, error='' if success else error, start_stamp=start,
+            history=tuple(self.locator.machine.history))
+        self._answer(job, outcome)
+
+    def _answer(self, job: GraspJob, outcome: GraspOutcome) -> None:
+        finished = self._finished
+        if finished is None:
+            job.future.set_result(outcome)
+        else:
+            finished.append((job.future, outcome))
+
+    def _hold_tick(self, state: HardwareState) -> None:
+        """Keep the located state while the part is held; a part pulled out ends the hold."""
+        if state.contacts:
+            self._held_contactless_since = None
+            return
+        if self._held_contactless_since is None:
+            self._held_contactless_since = state.stamp
+        if state.stamp - self._held_contactless_since >= self.controller.config.lost_time:
+            self._cut_motor()
+            self.last_error = 'part lost while held: no contact with the part any more'
+            self._locating = replace(self._locating, stage=FAILED, stage_name=stage_name(FAILED),
+                                     contact_count=0)
+
+    def _open_tick(self, state: HardwareState) -> None:
+        """End an opening when the jaws are open, or when the motor has stopped short of it."""
+        blocked = abs(state.motor.velocity) < OPEN_BLOCKED_SPEED
+        if not blocked:
+            self._open_blocked_since = None
+        elif self._open_blocked_since is None:
+            self._open_blocked_since = state.stamp
+        if jaws_open(state):
+            result = 'jaws open'
+            self._locating = replace(self._locating, stage=IDLE, stage_name=stage_name(IDLE))
+        elif blocked and state.stamp - self._open_blocked_since >= OPEN_BLOCKED_TIME:
+            result = (f'the jaws stopped {state.motor.position:.3f} rad short of open: '
+                      'something blocks them; call release again or reset')
+        else:
+            return
+        # Stop driving the motor (it would creep on against its friction, or push on).
+        self._cut_motor()
+        self._end_opening(result)
+
+    def _settle_tick(self, state: HardwareState) -> None:
+        """Step on after the motor was cut until the mechanism is at rest."""
+        moving = any(abs(speed) > REST_SPEED for speed in state.joint_velocities)
+        if moving:
+            self._rest_since = None
+        elif self._rest_since is None:
+            self._rest_since = state.stamp
+        if ((self._rest_since is not None and state.stamp - self._rest_since >= REST_TIME)
+                or state.stamp - self._settle_start >= SETTLE_LIMIT):
+            self._set_mode('idle')
+
+    def _cut_motor(self) -> None:
+        self.hardware.set_voltage(0.0)
+        if self.mode in ('holding', 'opening', 'grasping'):
+            self._set_mode('settling')
+        self._end_opening('the opening was interrupted by stop, reset or a grasp')
+
+    def _end_opening(self, result: str) -> None:
+        opening, self._opening = self._opening, None
+        if opening is not None and not opening.done():
+            opening.set_result(result)
+
+    def _set_mode(self, mode: str) -> None:
+        if mode == 'settling':
+            self._settle_start = self._state.stamp
+            self._rest_since = None
+        if mode != self.mode:
+            self._stall.reset()
+        self.mode = mode
+
+    def _fault(self, message: str, finished: list) -> TickOutput:
+        """Latch a fault raised inside the tick: end the grasp, cut the motor."""
+        self.fault = message
+        self.last_error = f'fault in the control tick: {message}'
+        with self._lock:
+            job = self._job
+        try:
+            self.hardware.set_voltage(0.0)
+        except Exception:  # noqa: B902 (the fault is latched already; the motor may be gone)
+            pass
+        self.mode = 'idle'
+        self._opening, opening = None, self._opening
+        if opening is not None and not opening.done():
+            opening.set_exception(RuntimeError(f'fault while opening: {message}'))
+        stamp = self._state.stamp
+        self._locating = replace(self._locating, stamp=stamp, stage=FAILED,
+                                 stage_name=stage_name(FAILED))
+        if job is not None:
+            with self._lock:
+                self._job = None
+                self.counts['grasps'] += 1
+                self.counts['failed'] += 1
+            finished.append((job.future, GraspOutcome(
+                success=False, error_code=ERROR_HARDWARE,
+                message=f'hardware fault: {message}; call reset', location_time=0.0,
+                total_time=stamp - job.start_stamp if math.isfinite(job.start_stamp) else 0.0,
+                final=self._locating, error='hardware', start_stamp=job.start_stamp)))
+        return TickOutput(state=self._state, locating=self._locating, stalled=False,
+                          stepped=False, grasp_sample=False, stage_changed=True)
+
+    @property
+    def held(self) -> bool:
+        """Whether a located part is held (a grasp succeeded and nothing released it)."""
+        return self.mode == 'holding' and self._locating.stage >= LOCATED
+
