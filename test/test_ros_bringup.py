@@ -95,16 +95,7 @@ def grasp_until_stage(client, goal, stage, timeout=20.0):
     return handle
 
 
-# Known defect, kept visible: through ROS the cylinder's grasp is not reproducible yet. The
-# lock-step between driver and estimator runs at ~70-100 ms of wall time per 4 ms tick on this
-# machine (cause not found), and the cylinder, which can roll on its line contact, sometimes
-# times out or misses states. In-process (test_sim.py) it locates in both schemes every time.
-CYLINDER_THROUGH_ROS = pytest.mark.xfail(
-    reason='cylinder through ROS not reproducible yet (slow lock-step); see the issue note',
-    strict=False)
-
-
-@pytest.mark.parametrize('part', ['T1', 'T2', pytest.param('C', marks=CYLINDER_THROUGH_ROS), 'P'])
+@pytest.mark.parametrize('part', ['T1', 'T2', 'C', 'P'])
 def test_grasp_each_preset_stages_and_ranks(gripper, part):
     recorder = gripper.recorder
     assert gripper.spawn(preset_part(part), 0.03).success
@@ -140,17 +131,23 @@ def test_grasp_each_preset_stages_and_ranks(gripper, part):
     assert firsts == sorted(firsts), stages
     assert STAGE.STAGE_APPROACH in stages and STAGE.STAGE_LOCATING in stages
     # rank 5 while locating: one free motion, the slide toward S (a contact may flicker for a
-    # sample). A cylinder rests on the guide along a line and may also roll about its axis
-    # while it slides: rank 4.
-    expected = 4 if part == 'C' else 5
+    # sample). The simulated cylinder is a 12-sided prism on a narrow flat: both edges of the
+    # flat (rank 5) or one line, about which it may roll (rank 4).
+    expected = (4, 5) if part == 'C' else (5,)
     sliding = [state.rank for state in states
                if state.stage == STAGE.STAGE_LOCATING and state.rank < 6]
-    assert sliding and max(set(sliding), key=sliding.count) == expected, sliding
-    # rank 6 once located: LOCATED (and CLAMPED) are entered at full rank only; the hysteresis
-    # then keeps the stage through a flicker of the stop contact (a bounce on S)
-    entered = [now.rank for before, now in zip(states, states[1:])
+    assert sliding and max(set(sliding), key=sliding.count) in expected, sliding
+    # full rank once located: LOCATED (and CLAMPED) are entered at rank 6, or, for the
+    # cylinder, at rank 5 with its free turn about its own axis (from the goal's radius)
+    entered = [(now.rank, now.dof) for before, now in zip(states, states[1:])
                if now.stage >= STAGE.STAGE_LOCATED and now.stage != before.stage]
-    assert entered and all(rank == 6 for rank in entered), entered
+    full = {(6, 0), (5, 1)} if part == 'C' else {(6, 0)}
+    assert entered and all(rank in full for rank in entered), entered
+    # the part stays held: LOCATED or CLAMPED until release
+    gripper.spin_until(lambda: False, 0.3)
+    after = [state.stage for state in recorder.states if stamp_key(state) > end]
+    assert after and all(stage in (STAGE.STAGE_LOCATED, STAGE.STAGE_CLAMPED)
+                         for stage in after), after
 
     released = gripper.trigger('release', timeout=30.0)
     assert released.success, released.message

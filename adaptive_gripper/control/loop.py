@@ -586,8 +586,8 @@ class DriverLoop:
         else:
             return
         # Stop driving the motor (it would creep on against its friction, or push on).
-        self._cut_motor()
         self._end_opening(result)
+        self._cut_motor()
 
     def _settle_tick(self, state: HardwareState) -> None:
         """Step on after the motor was cut until the mechanism is at rest."""

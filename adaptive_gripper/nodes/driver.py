@@ -10,9 +10,9 @@ tick, with no round trip over DDS. The node then publishes the tick: ``joint_sta
 :class:`~adaptive_gripper.nodes.estimator.LocatingEstimator` node, ``locating_state``: every
 control sample of a grasp, exactly the state the grasp decided on.
 
-Pace: during a grasp at ``sim.real_time_factor`` 0 the thread ticks back to back (stamps are
-simulation time, published on ``/clock``); otherwise it keeps the control rate scaled by the
-factor. With nothing commanded and nothing moving the loop only reads the backend, at
+Pace: at ``sim.real_time_factor`` 0 the thread ticks back to back while the gripper moves (a
+grasp, an opening; stamps are simulation time, published on ``/clock``) and keeps real time
+while it holds a part; otherwise it keeps the control rate scaled by the factor. With nothing commanded and nothing moving the loop only reads the backend, at
 ``idle_rate``.
 
 Requests never block the executor on the loop's work for long: the action's execute callback
@@ -152,6 +152,7 @@ class GripperDriver(Node):
             self.create_service(SpawnPart, 'sim/spawn_part', self._on_spawn,
                                 callback_group=requests)
 
+        self._published: tuple = (None, None)
         self._wake = threading.Event()
         self._stopping = threading.Event()
         self._overruns = 0
@@ -189,8 +190,11 @@ class GripperDriver(Node):
                 self._next_diagnostics = started + 1.0
                 self._publish_diagnostics()
             now = time.monotonic()
-            if loop.mode == 'grasping' and self.fast:
+            # As fast as possible: every commanded motion; a held clamp keeps real time.
+            if self.fast and loop.mode in ('grasping', 'opening', 'settling'):
                 deadline = now
+                if self._wake.is_set():
+                    self._wake.clear()
                 continue
             if loop.mode == 'idle':
                 deadline = now + idle_period
@@ -221,6 +225,8 @@ class GripperDriver(Node):
         if self.contacts_pub.get_subscription_count():
             self.contacts_pub.publish(conversions.contacts_to_msg(state.contacts, header))
         self.estimator.publish(output.locating, header)
+        # A result reports the state of the tick that ended it, with that tick's stamp.
+        self._published = (output.locating, header)
 
     def _publish_diagnostics(self) -> None:
         loop = self.loop
@@ -317,7 +323,9 @@ class GripperDriver(Node):
         return self._result(outcome)
 
     def _result(self, outcome: GraspOutcome) -> Grasp.Result:
-        header = self._header(self.loop.state)
+        snapshot, header = self._published
+        if outcome.final is not snapshot:
+            header = self._header(self.loop.state)
         return Grasp.Result(success=outcome.success, error_code=outcome.error_code,
                             message=outcome.message, location_time=outcome.location_time,
                             total_time=outcome.total_time,
