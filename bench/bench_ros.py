@@ -1,55 +1,30 @@
 """
-Speed of the ROS layer: bring-up, grasp overhead beyond the physics, locating_state rate, cancel.
+Speed of the ROS layer: a grasp at the physics' speed, locating_state rate, idle CPU, cancel.
 
 Each measurement runs ``adaptive-gripper bringup`` in a child process on a private ROS_DOMAIN_ID
-and talks to it as a client would. Run: ``.venv/bin/python bench/bench_ros.py``. Prints rates and
-ratios; asserts nothing (wall times depend on the machine and its load).
+and talks to it as a client would; the in-process numbers are the same grasps through
+:func:`adaptive_gripper.sim.run.run_grasp` (the driver's loop without ROS), measured in the same
+run. Run: ``.venv/bin/python bench/bench_ros.py``. Prints times and ratios; asserts nothing
+(wall times depend on the machine and its load).
 """
 
+import os
 import statistics
+import threading
 import time
 
-from adaptive_gripper.grasp import GraspConfig, GraspController
 from adaptive_gripper.hardware.sim_backend import create_simulation
-from adaptive_gripper.locating.locator import ContactLocator
 from adaptive_gripper.parts import preset
 from adaptive_gripper.ros.client import client_session, make_goal, preset_part
 from adaptive_gripper.ros.process import BringupProcess, private_domain_id
-from adaptive_gripper_interfaces.msg import ContactArray, LocatingState, MotorState
+from adaptive_gripper.sim.run import driver_settings, run_grasp
+from adaptive_gripper_interfaces.msg import LocatingState, MotorState
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-CONTROL_PERIOD = 0.004  # the driver's default control rate, 250 Hz
+CONTROL_PERIOD = driver_settings().period
 OFFSET = 0.03
-
-
-def key(message) -> int:
-    """Return a message's stamp in ns."""
-    return message.header.stamp.sec * 10**9 + message.header.stamp.nanosec
-
-
-def core_grasp(part: str, scheme: str) -> tuple[float, float, int]:
-    """
-    Run the driver's loop in-process (physics, contact locator, controller), no ROS.
-
-    :return: wall time s, simulated time s, control ticks
-    """
-    sim = create_simulation('adaptive')
-    try:
-        sim.reset()
-        sim.spawn_part(preset(part), OFFSET)
-        controller = GraspController(sim, GraspConfig(timeout=10.0))
-        locator = ContactLocator()
-        start = sim.read().stamp
-        status = controller.start(scheme, stamp=start)
-        locator.start(start)
-        ticks = 0
-        wall = time.perf_counter()
-        while not status.done:
-            state = sim.step(CONTROL_PERIOD)
-            status = controller.tick(state, locator.update(state.stamp, state.contacts or ()))
-            ticks += 1
-        return time.perf_counter() - wall, state.stamp - start, ticks
-    finally:
-        sim.close()
+PARTS = ('T1', 'T2', 'C', 'P')
+SCHEMES = ('basic', 'joint_b_fixed')
 
 
 def bench_bringup(runs: int = 3) -> None:
@@ -67,45 +42,84 @@ def bench_bringup(runs: int = 3) -> None:
           f'(runs: {", ".join(f"{t:.2f}" for t in times)})')
 
 
-def bench_grasps(parts: 'tuple[str, ...]' = ('T1', 'C', 'P')) -> None:
-    """Grasp round trip through the action vs the same loop in-process; locating_state rate."""
+def in_process_walls() -> dict:
+    """Return the in-process wall time (s) and simulated time (s) of each grasp, median of 3."""
+    sim = create_simulation('adaptive')
+    try:
+        walls = {}
+        for part in PARTS:
+            for scheme in SCHEMES:
+                runs = [run_grasp(sim, preset(part), scheme, OFFSET) for _ in range(3)]
+                walls[part, scheme] = (statistics.median(run.wall_time for run in runs),
+                                       runs[0].sim_time)
+        return walls
+    finally:
+        sim.close()
+
+
+def bench_grasps(real_time_factor: float, walls: dict) -> None:
+    """Wall time per grasp through the action vs in-process; locating_state seen outside."""
     domain = private_domain_id()
-    with BringupProcess(real_time_factor=0.0, domain_id=domain), \
+    with BringupProcess(real_time_factor=real_time_factor, domain_id=domain), \
             client_session('bench_grasp', domain_id=domain) as client:
         client.wait_for_driver(60.0)
         states: list = []
-        contacts: list = []
+        best_effort = QoSProfile(depth=10000, reliability=ReliabilityPolicy.BEST_EFFORT)
         client.node.create_subscription(LocatingState, '/gripper/locating_state',
-                                        states.append, 10000)
-        client.node.create_subscription(ContactArray, '/gripper/contacts', contacts.append,
-                                        10000)
-        for part in parts:
-            core_wall, core_sim, ticks = core_grasp(part, 'basic')
-            client.spawn(preset_part(part), OFFSET)
-            client.spin_until(lambda: False, 0.2)
-            states.clear()
-            contacts.clear()
-            start = time.perf_counter()
-            result = client.grasp(make_goal(preset_part(part), 'basic', timeout=10.0),
-                                  timeout=300.0)
-            wall = time.perf_counter() - start
-            during = [key(message) for message in contacts]
-            client.spin_until(lambda: False, 0.5)
-            answered = {key(state) for state in states}
-            first = min(answered) if answered else 0
-            samples = [stamp for stamp in during if stamp >= first]
-            grasp_states = [state for state in states if key(state) <= max(during, default=0)]
-            print(f'grasp {part} basic: {"located" if result.success else result.message}; '
-                  f'sim {result.total_time:.2f} s, {ticks} ticks in-process')
-            print(f'  wall: ROS action {wall:.2f} s, in-process loop {core_wall:.2f} s '
-                  f'(sim {core_sim:.2f} s): overhead {wall - core_wall:.2f} s, '
-                  f'{1e3 * (wall - core_wall) / max(1, len(samples)):.2f} ms per control tick, '
-                  f'ratio {wall / core_wall:.1f}x; simulation speed {result.total_time / wall:.2f}'
-                  f'x real time')
-            print(f'  locating_state: {len(grasp_states) / wall:.0f} Hz of wall time, '
-                  f'{len(grasp_states) / max(result.total_time, 1e-9):.0f} Hz of sim time; '
-                  f'{sum(stamp in answered for stamp in samples)} of {len(samples)} contacts '
-                  f'samples answered')
+                                        states.append, best_effort)
+        ratios = []
+        print(f'grasps through the action at sim.real_time_factor {real_time_factor:g} '
+              '(wall per grasp, goal sent to result; in-process: median of 3):')
+        for part in PARTS:
+            for scheme in SCHEMES:
+                client.spawn(preset_part(part), OFFSET)
+                client.spin_until(lambda: False, 0.1)
+                states.clear()
+                start = time.perf_counter()
+                result = client.grasp(make_goal(preset_part(part), scheme, timeout=10.0),
+                                      timeout=300.0)
+                wall = time.perf_counter() - start
+                client.spin_until(lambda: False, 0.2)
+                samples = [state for state in states
+                           if state.stage not in (LocatingState.STAGE_IDLE,)
+                           and state.header.stamp.sec * 10**9 + state.header.stamp.nanosec
+                           <= result.final_state.header.stamp.sec * 10**9
+                           + result.final_state.header.stamp.nanosec]
+                ticks = round(result.total_time / CONTROL_PERIOD)
+                core, sim_time = walls[part, scheme]
+                ratio = wall / core
+                ratios.append(ratio)
+                print(f'  {part:2} {scheme:13} {"located" if result.success else "FAILED"}: '
+                      f'ROS {wall:6.3f} s, in-process {core:6.3f} s, ratio {ratio:5.2f}x, '
+                      f'overhead {1e3 * (wall - core) / max(1, ticks):5.2f} ms/tick; '
+                      f'locating_state {len(samples)}/{ticks} samples, '
+                      f'{len(samples) / max(result.total_time, 1e-9):.0f} Hz of sim time, '
+                      f'{len(samples) / wall:.0f} Hz of wall time')
+        print(f'  ratio ROS / in-process: median {statistics.median(ratios):.2f}x, '
+              f'max {max(ratios):.2f}x')
+
+
+def cpu_seconds(pid: int) -> float:
+    """Return the user + system CPU time of a process, s (Linux /proc)."""
+    with open(f'/proc/{pid}/stat') as stream:
+        fields = stream.read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+def bench_idle(seconds: float = 5.0) -> None:
+    """CPU share of an idle bring-up (default real-time factor, a part spawned, nothing moving)."""
+    domain = private_domain_id()
+    bringup = BringupProcess(real_time_factor=1.0, domain_id=domain)
+    with bringup, client_session('bench_idle', domain_id=domain) as client:
+        client.wait_for_driver(60.0)
+        client.spawn(preset_part('T1'), OFFSET)
+        client.spin_until(lambda: False, 1.0)
+        pid = bringup.process.pid
+        before, start = cpu_seconds(pid), time.perf_counter()
+        done = threading.Event()
+        done.wait(seconds)
+        share = (cpu_seconds(pid) - before) / (time.perf_counter() - start)
+    print(f'idle bring-up: {100 * share:.1f} % of a core (over {seconds:g} s, no subscriber)')
 
 
 def bench_cancel(real_time_factor: float, runs: int = 3) -> None:
@@ -148,7 +162,10 @@ def bench_cancel(real_time_factor: float, runs: int = 3) -> None:
 def main() -> None:
     """Run every measurement."""
     bench_bringup()
-    bench_grasps()
+    walls = in_process_walls()
+    bench_grasps(0.0, walls)
+    bench_grasps(1.0, walls)
+    bench_idle()
     bench_cancel(1.0)
     bench_cancel(0.0)
 

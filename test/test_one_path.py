@@ -35,7 +35,7 @@ def signature(success: bool, location_time: float, total_time: float, stages: li
 
 @pytest.fixture(scope='module')
 def in_process() -> dict:
-    """The in-process signature of every preset and scheme."""
+    """Return the in-process signature of every preset and scheme."""
     gripper = create_simulation('adaptive')
     try:
         runs = {}
@@ -99,13 +99,13 @@ def bringup_session(real_time_factor: float):
 
 @pytest.fixture
 def fast(ros_domain_id):
-    """A bring-up at sim.real_time_factor 0."""
+    """Yield a session on a bring-up at sim.real_time_factor 0."""
     yield from bringup_session(0.0)
 
 
 @pytest.fixture
 def real_time(ros_domain_id):
-    """A bring-up at sim.real_time_factor 1."""
+    """Yield a session on a bring-up at sim.real_time_factor 1."""
     yield from bringup_session(1.0)
 
 

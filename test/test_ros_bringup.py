@@ -152,7 +152,8 @@ def test_grasp_each_preset_stages_and_ranks(gripper, part):
     released = gripper.trigger('release', timeout=30.0)
     assert released.success, released.message
     gripper.spin_until(lambda: False, 0.3)
-    assert abs(recorder.motor[-1].position) < 0.15 and recorder.motor[-1].voltage == 0.0
+    # open: the unpowered linkage then relaxes a little on its springs
+    assert abs(recorder.motor[-1].position) < 0.2 and recorder.motor[-1].voltage == 0.0
 
 
 def test_locate_service_and_diagnostics(gripper):

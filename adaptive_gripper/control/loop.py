@@ -36,7 +36,7 @@ from adaptive_gripper.grasp import (ERROR_BUSY, ERROR_CANCELED, ERROR_HARDWARE,
                                     GraspController, GraspStatus)
 from adaptive_gripper.hardware.interface import GripperHardware, HardwareState
 from adaptive_gripper.locating.locator import ContactLocator, LocatingSnapshot
-from adaptive_gripper.locating.stages import (APPROACH, FAILED, IDLE, LOCATED, RELEASING,
+from adaptive_gripper.locating.stages import (APPROACH, FAILED, IDLE, RELEASING,
                                               stage_name)
 from adaptive_gripper.parts import PartSpec, same_part
 import numpy as np
@@ -369,7 +369,7 @@ class DriverLoop:
 
     def spawn(self, part: PartSpec, offset: float, yaw: float = 0.0) -> None:
         """
-        Simulation: a fresh mechanism (open, joint B free) with ``part`` spawned; loop thread only.
+        Spawn ``part`` in a fresh mechanism (open, joint B free): simulation, loop thread only.
 
         :raises ValueError: the backend cannot spawn parts, or a placement it refuses
         """
@@ -625,6 +625,8 @@ class DriverLoop:
         self.last_error = f'fault in the control tick: {message}'
         with self._lock:
             job = self._job
+        self.controller.status = replace(self.controller.status, active=False, done=True,
+                                         error_code=ERROR_HARDWARE, error='hardware')
         try:
             self.hardware.set_voltage(0.0)
         except Exception:  # noqa: B902 (the fault is latched already; the motor may be gone)
@@ -648,9 +650,3 @@ class DriverLoop:
                 final=self._locating, error='hardware', start_stamp=job.start_stamp)))
         return TickOutput(state=self._state, locating=self._locating, stalled=False,
                           stepped=False, grasp_sample=False, stage_changed=True)
-
-    @property
-    def held(self) -> bool:
-        """Whether a located part is held (a grasp succeeded and nothing released it)."""
-        return self.mode == 'holding' and self._locating.stage >= LOCATED
-

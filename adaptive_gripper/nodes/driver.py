@@ -12,8 +12,8 @@ control sample of a grasp, exactly the state the grasp decided on.
 
 Pace: at ``sim.real_time_factor`` 0 the thread ticks back to back while the gripper moves (a
 grasp, an opening; stamps are simulation time, published on ``/clock``) and keeps real time
-while it holds a part; otherwise it keeps the control rate scaled by the factor. With nothing commanded and nothing moving the loop only reads the backend, at
-``idle_rate``.
+while it holds a part; otherwise it keeps the control rate scaled by the factor. With nothing
+commanded and nothing moving the loop only reads the backend, at ``idle_rate``.
 
 Requests never block the executor on the loop's work for long: the action's execute callback
 and the ``locate`` service hand the validated goal to the loop and wait on its
@@ -21,6 +21,7 @@ and the ``locate`` service hand the validated goal to the loop and wait on its
 tick; feedback and results come from the loop.
 """
 
+from collections import deque
 from concurrent.futures import Future, TimeoutError as FutureTimeout
 import math
 import threading
@@ -152,7 +153,7 @@ class GripperDriver(Node):
             self.create_service(SpawnPart, 'sim/spawn_part', self._on_spawn,
                                 callback_group=requests)
 
-        self._published: tuple = (None, None)
+        self._published: deque = deque(maxlen=256)
         self._wake = threading.Event()
         self._stopping = threading.Event()
         self._overruns = 0
@@ -225,8 +226,9 @@ class GripperDriver(Node):
         if self.contacts_pub.get_subscription_count():
             self.contacts_pub.publish(conversions.contacts_to_msg(state.contacts, header))
         self.estimator.publish(output.locating, header)
-        # A result reports the state of the tick that ended it, with that tick's stamp.
-        self._published = (output.locating, header)
+        # A result reports the state of the tick that ended it, with that tick's stamp (the
+        # loop may have ticked on when the result is built).
+        self._published.append((output.locating, header))
 
     def _publish_diagnostics(self) -> None:
         loop = self.loop
@@ -323,9 +325,8 @@ class GripperDriver(Node):
         return self._result(outcome)
 
     def _result(self, outcome: GraspOutcome) -> Grasp.Result:
-        snapshot, header = self._published
-        if outcome.final is not snapshot:
-            header = self._header(self.loop.state)
+        header = next((header for snapshot, header in reversed(self._published)
+                       if snapshot is outcome.final), None) or self._header(self.loop.state)
         return Grasp.Result(success=outcome.success, error_code=outcome.error_code,
                             message=outcome.message, location_time=outcome.location_time,
                             total_time=outcome.total_time,

@@ -42,4 +42,3 @@ def max_offset(backend: GripperHardware) -> float:
     """Return the largest gap a (m) between a part and the stop S the jaws reach (inf: unknown)."""
     reach = getattr(getattr(backend, 'model', None), 'reach', None)
     return reach.max_offset if reach is not None else math.inf
-

@@ -15,7 +15,7 @@ import time
 from typing import Callable, Optional, Union
 
 from adaptive_gripper.control.loop import DriverLoop, DriverSettings, GraspGoal, GraspOutcome
-from adaptive_gripper.grasp import ERROR_STOPPED, GraspConfig, SCHEMES, scheme_code
+from adaptive_gripper.grasp import ERROR_STOPPED, GraspConfig, scheme_code, SCHEMES
 from adaptive_gripper.hardware.config import config_path
 from adaptive_gripper.hardware.interface import HardwareState
 from adaptive_gripper.hardware.sim_backend import SimulatedGripper

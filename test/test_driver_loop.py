@@ -1,0 +1,161 @@
+"""The driver loop and the stall rule without ROS: jobs, commands, modes, faults, determinism."""
+
+from types import SimpleNamespace
+
+from adaptive_gripper.control.loop import DriverLoop, DriverSettings, GraspGoal
+from adaptive_gripper.control.stall import StallDetector
+from adaptive_gripper.grasp import (ERROR_BUSY, ERROR_CANCELED, ERROR_HARDWARE, ERROR_NONE,
+                                    ERROR_OUTSIDE_ADAPTIVITY_AREA, ERROR_STALLED)
+from adaptive_gripper.hardware.sim_backend import create_simulation
+from adaptive_gripper.locating.stages import FAILED, IDLE, LOCATED, RELEASING
+from adaptive_gripper.parts import make_part, preset
+import pytest
+
+
+def motor(position: float, limiting: bool = True) -> SimpleNamespace:
+    return SimpleNamespace(position=position, limiting=limiting)
+
+
+def test_stall_is_judged_by_progress_over_the_window_not_by_chattering_speed():
+    detector = StallDetector(window=0.3, speed=0.02)
+    # +-0.02 rad/s of chatter around a fixed angle (a jaw against its end stop)
+    flags = [detector.update(k * 0.004, motor(1.2 + 0.0001 * (-1) ** k)) for k in range(100)]
+    assert not any(flags[:74]) and all(flags[76:])
+    detector.reset()
+    # a motor turning steadily at 0.05 rad/s under the limit is not stalled
+    assert not any(detector.update(k * 0.004, motor(0.05 * k * 0.004)) for k in range(200))
+    # leaving the limit clears it at once
+    assert not detector.update(1.0, motor(0.0, limiting=False))
+    with pytest.raises(ValueError):
+        StallDetector(window=0.0, speed=0.02)
+
+
+@pytest.fixture(scope='module')
+def gripper():
+    sim = create_simulation('adaptive')
+    yield sim
+    sim.close()
+
+
+def goal(part: str = 'T1', scheme: str = 'basic', timeout: float = 10.0) -> GraspGoal:
+    return GraspGoal(part=preset(part), scheme=scheme, max_current=2.0, timeout=timeout)
+
+
+def run_until(loop: DriverLoop, future, limit: int = 5000) -> list:
+    outputs = []
+    while not future.done() and limit:
+        outputs.append(loop.tick())
+        limit -= 1
+    return outputs
+
+
+def test_a_grasp_is_answered_after_its_last_sample_is_published_and_then_held(gripper):
+    loop = DriverLoop(gripper, DriverSettings())
+    loop.spawn(preset('T1'), 0.03)
+    published = []
+    future = loop.submit_grasp(goal())
+    while not future.done():
+        loop.tick(lambda output: published.append((output, future.done())))
+    outcome = future.result()
+    assert outcome.success and outcome.error_code == ERROR_NONE
+    # the result's state is the last grasp sample, published before the answer
+    assert published[-1][0].locating is outcome.final and not published[-1][1]
+    assert all(output.grasp_sample for output, _ in published[1:])
+    assert outcome.final.stage >= LOCATED and loop.mode == 'holding'
+    held = [loop.tick().locating.stage for _ in range(100)]
+    assert all(stage == outcome.final.stage for stage in held)
+    opened = loop.release()
+    run_until(loop, opened)
+    assert opened.result() == 'jaws open'
+    assert loop.locating.stage == IDLE
+
+
+def test_idle_reads_without_stepping_so_a_later_grasp_is_the_same(gripper):
+    loop = DriverLoop(gripper)
+    results = []
+    for idle_ticks in (0, 50):
+        loop.spawn(preset('P'), 0.03)
+        stamp = loop.state.stamp
+        for _ in range(idle_ticks):
+            assert not loop.tick().stepped
+        assert loop.state.stamp == stamp
+        future = loop.submit_grasp(goal('P', 'joint_b_fixed'))
+        samples = [output.locating.stage for output in run_until(loop, future)]
+        results.append((round(future.result().location_time / loop.settings.period), samples))
+    assert results[0] == results[1]
+
+
+def test_busy_preempt_cancel_and_invalid_start(gripper):
+    loop = DriverLoop(gripper)
+    loop.spawn(preset('T2'), 0.03)
+    first = loop.submit_grasp(goal('T2'))
+    loop.tick()
+    busy = loop.submit_grasp(goal('T2'))
+    assert busy.done() and busy.result().error_code == ERROR_BUSY
+    loop.settings = DriverSettings(goal_policy='preempt')
+    second = loop.submit_grasp(goal('T2'))
+    loop.tick()
+    assert first.result().error_code == ERROR_CANCELED
+    assert first.result().final.stage == FAILED
+    assert loop.stop_active(ERROR_CANCELED, 'canceled by the test')
+    run_until(loop, second)
+    assert second.result().error_code == ERROR_CANCELED
+    assert gripper.read().motor.voltage == 0.0 or loop.mode in ('settling', 'idle')
+    # a scheme the executor refuses: answered, nothing moves
+    bad = loop.submit_grasp(GraspGoal(part=preset('T2'), scheme='nonsense', max_current=2.0,
+                                      timeout=1.0))
+    loop.tick()
+    assert bad.done() and not bad.result().success
+
+
+def test_out_of_reach_ends_soon_after_the_jaw_reaches_its_end(gripper):
+    loop = DriverLoop(gripper)
+    loop.spawn(make_part('C', radius=0.008), 0.11)
+    future = loop.submit_grasp(GraspGoal(part=make_part('C', radius=0.008), scheme='basic',
+                                         max_current=2.0, timeout=20.0))
+    run_until(loop, future, 10000)
+    outcome = future.result()
+    assert outcome.error_code in (ERROR_OUTSIDE_ADAPTIVITY_AREA, ERROR_STALLED)
+    assert outcome.total_time < 5.0, outcome.message
+
+
+def test_a_fault_in_the_tick_ends_the_grasp_latches_and_is_cleared_by_reset(gripper):
+    loop = DriverLoop(gripper)
+    loop.spawn(preset('T1'), 0.03)
+    future = loop.submit_grasp(goal())
+    for _ in range(20):
+        loop.tick()
+    original = gripper.step
+
+    def broken(duration):
+        raise ZeroDivisionError('division by zero')
+    gripper.step = broken
+    try:
+        output = loop.tick()
+    finally:
+        gripper.step = original
+    assert output.locating.stage == FAILED
+    outcome = future.result()
+    assert outcome.error_code == ERROR_HARDWARE and 'ZeroDivisionError' in outcome.message
+    assert gripper.read().motor.voltage == 0.0 or loop.fault
+    refused = loop.submit_grasp(goal())
+    assert refused.result().error_code == ERROR_HARDWARE and 'reset' in refused.result().message
+    cleared = loop.reset()
+    loop.tick()
+    assert cleared.result() == 'faults cleared, motor at 0 V' and not loop.fault
+    again = loop.submit_grasp(goal())
+    run_until(loop, again)
+    assert again.result().success
+
+
+def test_release_during_a_grasp_ends_it_then_opens(gripper):
+    loop = DriverLoop(gripper)
+    loop.spawn(preset('T1'), 0.03)
+    future = loop.submit_grasp(goal())
+    for _ in range(30):
+        loop.tick()
+    opened = loop.release()
+    loop.tick()
+    assert not future.result().success and loop.locating.stage in (RELEASING, IDLE)
+    run_until(loop, opened)
+    assert opened.result() == 'jaws open'
