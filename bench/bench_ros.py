@@ -94,9 +94,10 @@ def bench_grasps(real_time_factor: float, walls: dict) -> None:
                       f'overhead {1e3 * (wall - core) / max(1, ticks):5.2f} ms/tick; '
                       f'locating_state {len(samples)}/{ticks} samples, '
                       f'{len(samples) / max(result.total_time, 1e-9):.0f} Hz of sim time, '
-                      f'{len(samples) / wall:.0f} Hz of wall time')
+                      f'{len(samples) / wall:.0f} Hz of wall time; sim {result.total_time:.3f} s '
+                      f'= {result.total_time / wall:.2f}x real time')
         print(f'  ratio ROS / in-process: median {statistics.median(ratios):.2f}x, '
-              f'max {max(ratios):.2f}x')
+              f'max {max(ratios):.2f}x (at factor 1 the pace is real time by design)')
 
 
 def cpu_seconds(pid: int) -> float:

@@ -217,7 +217,7 @@ class GripperDriver(Node):
         """Publish one tick (only the topics someone listens to are built)."""
         state = output.state
         header = self._header(state)
-        if self.clock_pub is not None:
+        if self.clock_pub is not None and self.clock_pub.get_subscription_count():
             self.clock_pub.publish(ClockMessage(clock=header.stamp))
         if self.joint_pub.get_subscription_count():
             self.joint_pub.publish(conversions.joint_state_to_msg(state, header, self._prefix))
