@@ -18,6 +18,7 @@ walls of the rigid jaw example.
 """
 
 from dataclasses import dataclass, field
+import heapq
 import math
 
 import numpy as np
@@ -28,6 +29,20 @@ PLASTIC_DENSITY = 1050.0
 
 #: Largest accepted cross-section size and length in m (far beyond either jaw's reach).
 MAX_SIZE = 0.5
+
+#: Smallest accepted radius, length and section width and height in m: a smaller part is no
+#: physical part for a hand-sized gripper (and its mass and inertia vanish in the simulation).
+MIN_SIZE = 0.001
+
+#: Most vertices a section keeps: a finer outline is simplified to this many (see make_part).
+MAX_SECTION_VERTICES = 64
+
+#: Most vertices a section may be given with.
+MAX_SECTION_INPUT = 10000
+
+#: Distance in m within which section vertices coincide, lie on the line through their
+#: neighbours (dropped) or are taken as convex though slightly inside it.
+SECTION_TOLERANCE = 1e-6
 
 SHAPES = ('cylinder', 'prism')
 
@@ -137,39 +152,113 @@ def section_inertia(section: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def _validate_section(section: 'NDArray[np.float64] | list') -> NDArray[np.float64]:
+    """
+    Return a section as a counter-clockwise convex polygon of at most MAX_SECTION_VERTICES.
+
+    The outline must be simple (it winds once: a pentagram or a square listed twice is refused)
+    and convex within SECTION_TOLERANCE, each corner listed once. Vertices within
+    SECTION_TOLERANCE of the line through their neighbours (collinear ones, a finely sampled
+    arc) are dropped, then, while more than MAX_SECTION_VERTICES remain, the vertex nearest to
+    the chord of its neighbours, so that a 1000-point round prism becomes a 64-gon inscribed in
+    it (its area 0.2 % smaller).
+
+    :raises ValueError: naming the offending vertex or size
+    """
     points = np.asarray(section, dtype=float)
     if points.ndim != 2 or points.shape[1] != 2:
         raise ValueError(f'section must be a list of (u, v) vertices, got shape {points.shape}')
     if len(points) < 3:
         raise ValueError(f'section needs at least 3 vertices, got {len(points)}')
+    if len(points) > MAX_SECTION_INPUT:
+        raise ValueError(f'section has {len(points)} vertices, more than {MAX_SECTION_INPUT}')
     if not np.all(np.isfinite(points)):
-        raise ValueError('section has a non-finite vertex coordinate')
-    area = polygon_area(points)
-    if area < 0:
-        points = points[::-1]
-        area = -area
+        bad = int(np.argmin(np.isfinite(points).all(axis=1)))
+        raise ValueError(f'section has a non-finite vertex coordinate (vertex {bad})')
     size = float(np.max(np.ptp(points, axis=0)))
     if size > MAX_SIZE:
         raise ValueError(f'section is {size:.3f} m across, larger than {MAX_SIZE} m')
-    if area < 1e-8:
-        raise ValueError(f'section encloses no area ({area:.3g} m^2): degenerate polygon')
+    order = np.arange(len(points))
+    area = polygon_area(points)
+    if abs(area) < 1e-8:
+        raise ValueError(f'section encloses no area ({abs(area):.3g} m^2): degenerate polygon')
+    if area < 0:
+        points, order = points[::-1], order[::-1]
     edges = np.roll(points, -1, axis=0) - points
-    turns = edges[:, 0] * np.roll(edges[:, 1], -1) - edges[:, 1] * np.roll(edges[:, 0], -1)
-    scale = size ** 2
-    if np.any(turns < -1e-9 * scale):
-        bad = int(np.argmin(turns) + 1) % len(points)
+    short = np.linalg.norm(edges, axis=1) < SECTION_TOLERANCE
+    if short.any():
+        first = int(np.argmax(short))
+        pair = sorted((int(order[first]), int(order[(first + 1) % len(points)])))
+        raise ValueError(f'section vertices {pair[0]} and {pair[1]} coincide: list each '
+                         'corner once')
+    turns = np.arctan2(_cross(np.roll(edges, 1, axis=0), edges),
+                       np.sum(np.roll(edges, 1, axis=0) * edges, axis=1))
+    windings = float(np.sum(turns)) / (2.0 * math.pi)
+    if abs(windings - 1.0) > 1e-6:
+        raise ValueError(f'section is not simple: its outline winds {windings:.3g} times '
+                         'around (self-intersecting, or listed more than once)')
+    bulges = _bulges(points)
+    if bulges.min() < -SECTION_TOLERANCE:
+        bad = int(order[int(np.argmin(bulges))])
         raise ValueError(f'section is not convex (vertex {bad} turns the wrong way)')
-    if np.any(np.linalg.norm(edges, axis=1) < 1e-6):
-        raise ValueError('section has two coincident consecutive vertices')
-    return points - points.min(axis=0)
+    points = _simplify(points)
+    points = points - points.min(axis=0)
+    for name, extent in zip(('wide', 'high'), points.max(axis=0)):
+        if extent < MIN_SIZE:
+            raise ValueError(f'section is {extent * 1e3:.3g} mm {name}, less than '
+                             f'{MIN_SIZE * 1e3:g} mm')
+    return points
+
+
+def _cross(first: NDArray[np.float64], second: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Return the z components of the cross products of 2D vectors, shape (K,)."""
+    return first[:, 0] * second[:, 1] - first[:, 1] * second[:, 0]
+
+
+def _bulges(points: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Return each vertex's distance outside the chord of its neighbours, m (< 0: concave)."""
+    before, after = np.roll(points, 1, axis=0), np.roll(points, -1, axis=0)
+    chords = after - before
+    lengths = np.linalg.norm(chords, axis=1)
+    # A chord of zero length means the outline turns back on itself: as concave as it gets.
+    return np.where(lengths > 0.0, _cross(points - before, chords) / np.maximum(lengths, 1e-300),
+                    -np.inf)
+
+
+def _simplify(points: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Drop the flattest vertices of a convex polygon (see :func:`_validate_section`)."""
+    count = len(points)
+    before = [(index - 1) % count for index in range(count)]
+    after = [(index + 1) % count for index in range(count)]
+    alive = [True] * count
+
+    def bulge(index: int) -> float:
+        (pu, pv), (u, v), (nu, nv) = points[before[index]], points[index], points[after[index]]
+        chord = math.hypot(nu - pu, nv - pv)
+        return ((u - pu) * (nv - pv) - (v - pv) * (nu - pu)) / chord if chord > 0.0 else 0.0
+
+    heap = [(bulge(index), index) for index in range(count)]
+    heapq.heapify(heap)
+    while heap and count > 3:
+        value, index = heapq.heappop(heap)
+        if not alive[index] or value != bulge(index):
+            continue  # removed, or a stale entry from before a neighbour was dropped
+        if value > SECTION_TOLERANCE and count <= MAX_SECTION_VERTICES:
+            break
+        alive[index] = False
+        count -= 1
+        left, right = before[index], after[index]
+        after[left], before[right] = right, left
+        heapq.heappush(heap, (bulge(left), left))
+        heapq.heappush(heap, (bulge(right), right))
+    return points[np.array(alive)]
 
 
 def _validate_positive(name: str, value: float) -> float:
     value = float(value)
     if not math.isfinite(value) or value <= 0.0:
         raise ValueError(f'{name} must be a positive finite length in m, got {value}')
-    if value > MAX_SIZE:
-        raise ValueError(f'{name} = {value} m is larger than {MAX_SIZE} m')
+    if not MIN_SIZE <= value <= MAX_SIZE:
+        raise ValueError(f'{name} = {value:g} m is outside [{MIN_SIZE:g}, {MAX_SIZE:g}] m')
     return value
 
 
@@ -219,6 +308,12 @@ def make_part(preset: str = '', shape: 'str | int' = '', radius: float = 0.0,
 
     :param preset: 'T1', 'T2', 'C', 'P' or ''
     :param shape: 'cylinder', 'prism', '' or Part.msg's code (0 unset, 1 cylinder, 2 prism)
+    Sizes are finite and within [MIN_SIZE, MAX_SIZE] (1 mm to 0.5 m): the radius, the length,
+    and a section's width and height. A section is a simple convex polygon, each corner listed
+    once (3 to MAX_SECTION_INPUT vertices); collinear vertices are dropped and a finer outline
+    (a round prism of 100 or 1000 points) is simplified to at most MAX_SECTION_VERTICES (64)
+    vertices inscribed in it.
+
     :param radius: cylinder radius in m (0: unset)
     :param length: length along the axis in m (0: unset, i.e. the presets' 38 mm)
     :param section: prism section vertices (u, v) in m, shape (K, 2), convex (either orientation)
