@@ -156,6 +156,13 @@ def test_supports_json_file_without_wrench(tmp_path: Path, capsys: pytest.Captur
     ('support: []\n', 'unknown key(s) support'),
     ('supports: {point: [0, 0, 0]}\n', 'supports must be a list'),
     ('supports: [\n', 'not valid'),
+    ('[' * 5000, 'not valid YAML: nested too deeply to read'),
+    ('supports:\n  - {point: [0, 0, 0], direction: [1.0e300, 1e300, 0]}\n',
+     'directions[0] is too long to normalise'),
+    ('supports:\n' + '  - {point: [0, 0, 0], direction: [0, 0, 1]}\n' * 1001,
+     '1001 supports, more than the 1000'),
+    ('supports:\n  - {point: [0, 0, 0], direction: [0, 0, 1]}\n' + '#' * (1 << 20),
+     'larger than the 1048576 bytes'),
 ])
 def test_supports_bad_input(tmp_path: Path, capsys: pytest.CaptureFixture, content: str,
                             message: str) -> None:
@@ -210,3 +217,38 @@ def test_analyze_design_that_clamps_nothing(tmp_path: Path,
     assert [area['polygon'] for area in data['adaptivity_area']] == [[], []]
     assert main(['analyze', '--params', str(path)]) == 0
     assert 'clamps no cylinder' in capsys.readouterr().out
+
+
+@pytest.mark.parametrize('argv', [['supports', '{path}'], ['analyze', '--params', '{path}']])
+@pytest.mark.parametrize('suffix', ['.yaml', '.json'])
+def test_deeply_nested_files_are_refused_in_one_line(tmp_path: Path, argv: list, suffix: str
+                                                     ) -> None:
+    path = tmp_path / f'deep{suffix}'
+    path.write_text('[' * 5000)
+    refused = subprocess.run([str(COMMAND), *[arg.format(path=path) for arg in argv]],
+                             capture_output=True, text=True, timeout=120,
+                             env=dict(os.environ, PYTHONPATH=str(TOP)))
+    assert refused.returncode == 2 and refused.stdout == ''
+    assert refused.stderr.splitlines() == [
+        f'adaptive-gripper {argv[0]}: error: {path}: not valid {suffix[1:].upper()}: nested too '
+        'deeply to read']
+
+
+def test_100000_supports_are_refused_without_reading_them(
+        tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    path = tmp_path / 'many.json'
+    support = {'point': [0.0, 0.0, 0.0], 'direction': [0.0, 0.0, 1.0]}
+    path.write_text(json.dumps({'supports': [support] * 100000}))
+    assert 'larger than the' in run_bad(capsys, ['supports', str(path)])
+
+
+def test_unsigned_exponents_are_numbers(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    located = yaml.safe_load((CONFIG / 'supports_321_located.yaml').read_text())
+    text = yaml.safe_dump(located)
+    path = tmp_path / 'exponents.yaml'
+    path.write_text(text)
+    expected = run_json(capsys, ['supports', str(path), '--json'])
+    # The same numbers written as 1e-2 (PyYAML alone reads these as strings).
+    path.write_text(text.replace('0.01', '1e-2').replace('0.02', '2E-2').replace('10.0', '1.0e1'))
+    assert path.read_text() != text
+    assert run_json(capsys, ['supports', str(path), '--json']) == expected

@@ -241,6 +241,8 @@ def write_params(tmp_path, **changes) -> str:
     ({'l_min': 0.041}, 'l_min .* must not exceed'),
     ({'l_max': 0.05}, r'eq\. 9'),
     ({'Hh': 0.1}, 'unknown parameter.* Hh'),
+    ({'H': 1e300}, r'parameter H = 1e\+300 m is larger than 10 m'),
+    ({'c': 11.0}, 'parameter c = 11.0 m is larger than 10 m'),
 ])
 def test_bad_design_files_are_named(tmp_path, changes: dict, message: str) -> None:
     with pytest.raises(ValueError, match=message):
@@ -252,7 +254,7 @@ def test_bad_files(tmp_path) -> None:
         load_params(tmp_path / 'absent.yaml')
     broken = tmp_path / 'broken.yaml'
     broken.write_text('H: [0.035\n')
-    with pytest.raises(ValueError, match='invalid YAML'):
+    with pytest.raises(ValueError, match='not valid YAML'):
         load_params(broken)
     listed = tmp_path / 'list.yaml'
     listed.write_text('- 1\n- 2\n')
@@ -283,3 +285,14 @@ def test_statics_of_eqs_11_to_13(paper: RigidJawParams) -> None:
     held = inside(grid_r, grid_a, 40 * MM, paper)
     forces = normal_force(0.5, 0.2, grid_a, grid_r, alpha_cur(grid_a, grid_r, paper), paper)
     assert held.any() and np.all(forces[held] > 0.0)  # a positive lever arm inside the area
+
+
+def test_numbers_with_an_unsigned_exponent_are_numbers(tmp_path) -> None:
+    text = rigid_jaw.default_params_path().read_text()
+    path = tmp_path / 'exponents.yaml'
+    path.write_text(text.replace('H: 0.035', 'H: 35e-3').replace('a_max: 0.080', 'a_max: 8E-2')
+                    .replace('k_b: 1.0', 'k_b: 1e0').replace('R_nom: 0.010', 'R_nom: 1.0e-2'))
+    assert load_params(path) == load_params()
+    path.write_text(text.replace('H: 0.035', 'H: 1.0e300'))
+    with pytest.raises(ValueError, match='larger than 10 m'):
+        load_params(path)

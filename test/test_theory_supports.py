@@ -295,6 +295,10 @@ def test_batched_plucker_rows() -> None:
     ([[0, 0]], [[0, 1]], r'points must have shape \(N, 3\)'),
     ([[0, 0, 0], [1, 1, 1]], [[0, 0, 1]], 'same shape'),
     ([['x', 0, 0]], [[0, 0, 1]], 'points must be an array of numbers'),
+    ([[0, 0, 0], [0, 0, 0]], [[0, 0, 1], [1e300, 1e300, 0]],
+     r'directions\[1\] is too long to normalise'),
+    ([[0, 0, 0]], [[1e-300, 0, 0]], r'directions\[0\] is zero'),
+    ([[1.5e308, -1.5e308, 0]], [[0.6, 0.8, 0]], r'points\[0\] is too far out'),
 ])
 def test_bad_supports_are_named(points: list, directions: list, message: str) -> None:
     with pytest.raises(ValueError, match=message):
@@ -322,3 +326,20 @@ def test_bad_matrices_are_named() -> None:
         analyze_matrices(np.zeros((6, 6)))
     with pytest.raises(ValueError, match=r'matrices\[1\]\[0\] is not finite'):
         analyze_matrices(np.stack((np.eye(6), np.full((6, 6), np.inf))))
+
+
+def test_many_supports_take_memory_in_proportion_to_their_number() -> None:
+    tracemalloc = pytest.importorskip('tracemalloc')
+    count = 5000
+    generator = np.random.default_rng(9)
+    points, directions = generator.normal(size=(count, 3)), generator.normal(size=(count, 3))
+    tracemalloc.start()
+    try:
+        analysis = analyze_supports(points, directions, wrench=[0, 0, -1, 0, 0, 0])
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert analysis.rank == 6 and analysis.reactions.shape == (count,)
+    assert analysis.equilibrium
+    # The rows and a reduced U are 2 x 5000 x 6 doubles (0.5 MB); a full U alone is 200 MB.
+    assert peak < 10e6

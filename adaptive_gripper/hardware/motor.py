@@ -17,9 +17,9 @@ from dataclasses import dataclass, fields
 import math
 from pathlib import Path
 
+from adaptive_gripper.documents import read_document
 from adaptive_gripper.hardware.config import config_path
 import numpy as np
-import yaml
 
 # Rotor speed (rad/s) below which Coulomb friction is blended smoothly through zero, so that a
 # stalled motor does not chatter between the friction's two signs from step to step.
@@ -108,8 +108,9 @@ def load_motor_params(path: 'str | Path | None' = None) -> MotorParams:
     :raises ValueError: unknown keys or invalid values, naming them
     """
     file = Path(path) if path is not None else config_path('motor.yaml')
-    with open(file, encoding='utf-8') as stream:
-        data = yaml.safe_load(stream) or {}
+    data = read_document(file) or {}
+    if not isinstance(data, dict):
+        raise ValueError(f'{file}: expected a mapping')
     section = data.get('motor', data)
     if not isinstance(section, dict):
         raise ValueError(f'{file}: the motor section must be a mapping')

@@ -14,11 +14,11 @@ import math
 from pathlib import Path
 from typing import Any, Optional
 
+from adaptive_gripper.documents import read_document
 from adaptive_gripper.hardware.config import config_path
 from adaptive_gripper.theory.rigid_jaw import load_params, RigidJawParams
 import numpy as np
 from numpy.typing import NDArray
-import yaml
 
 #: The adaptive design's tree joints, as joint_states publishes them (parent -> child at point).
 ADAPTIVE_JOINTS = (
@@ -168,11 +168,7 @@ def load_config(path: 'str | Path | None' = None, design: str = 'adaptive') -> d
     if design not in ('adaptive', 'rigid'):
         raise ValueError(f'unknown design {design!r}: expected adaptive or rigid')
     file = Path(path) if path is not None else config_path(f'sim_{design}.yaml')
-    try:
-        with open(file, encoding='utf-8') as stream:
-            data = yaml.safe_load(stream)
-    except yaml.YAMLError as exc:
-        raise ValueError(f'{file}: invalid YAML: {exc}') from None
+    data = read_document(file)
     if not isinstance(data, dict):
         raise ValueError(f'{file}: expected a mapping')
     data.setdefault('design', design)

@@ -18,12 +18,16 @@ from pathlib import Path
 import sys
 from typing import Optional, Union
 
+from adaptive_gripper.documents import read_document
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-import yaml
 
 #: Name of the packaged design file with the paper's numerical example.
 EXAMPLE_FILE = 'rigid_jaw_example.yaml'
+
+#: Largest length or height of a design parameter in m: the theory holds for any size, but a
+#: gripper beyond this is a typing error (and 1e300 m overflows the analysis).
+MAX_LENGTH = 10.0
 
 # Inclusive boundaries with a rounding margin, so that the corners of the polygon test inside.
 _LENGTH_TOL = 1e-12
@@ -84,6 +88,10 @@ class RigidJawParams:
             if getattr(self, name) <= 0.0:
                 raise ValueError(f'parameter {name} must be a positive length in m, '
                                  f'got {getattr(self, name)!r}')
+        for name in _LENGTHS + _HEIGHTS:
+            if getattr(self, name) > MAX_LENGTH:
+                raise ValueError(f'parameter {name} = {getattr(self, name)!r} m is larger than '
+                                 f'{MAX_LENGTH:g} m')
         for name in _HEIGHTS:
             if getattr(self, name) < 0.0:
                 raise ValueError(f'parameter {name} must be a height >= 0 in m, '
@@ -174,15 +182,7 @@ def load_params(path: Optional[Union[str, Path]] = None) -> RigidJawParams:
         or out-of-range parameter (the message names it)
     """
     file = default_params_path() if path is None else Path(path)
-    try:
-        text = file.read_text(encoding='utf-8')
-    except OSError as exc:
-        raise ValueError(f'cannot read {file}: {exc.strerror or exc}') from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ValueError(f'{file}: invalid YAML: {" ".join(str(exc).split())}') from None
-    return params_from_mapping(data, str(file))
+    return params_from_mapping(read_document(file), str(file))
 
 
 # Section 2.1: adaptive factors ---------------------------------------------------------------

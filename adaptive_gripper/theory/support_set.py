@@ -11,14 +11,17 @@ The format of ``adaptive-gripper supports FILE`` (YAML or JSON), SI units (m, N,
 """
 
 from dataclasses import dataclass
-import json
 import math
 from pathlib import Path
 from typing import Optional, Union
 
+from adaptive_gripper.documents import read_document
 import numpy as np
 from numpy.typing import NDArray
-import yaml
+
+#: Most supports a file may list: a part is located by six, and a contact set with more than this
+#: many is a mistake, not a support set.
+MAX_SUPPORTS = 1000
 
 _TOP_KEYS = ('supports', 'wrench', 'description')
 _ITEM_KEYS = ('point', 'direction', 'name')
@@ -41,14 +44,23 @@ class SupportSet:
     wrench: Optional[NDArray[np.float64]]
 
 
+def _short(value: object, limit: int = 60) -> str:
+    """Return the repr of ``value`` cut to ``limit`` characters (a file may hold anything)."""
+    try:
+        text = repr(value)
+    except RecursionError:
+        text = f'a deeply nested {type(value).__name__}'
+    return text if len(text) <= limit else text[:limit - 3] + '...'
+
+
 def _numbers(value: object, count: int, where: str) -> list:
     """Return ``value`` as ``count`` finite floats or raise naming ``where``."""
     if not isinstance(value, (list, tuple)) or len(value) != count:
-        raise ValueError(f'{where} must be a list of {count} numbers, got {value!r}')
+        raise ValueError(f'{where} must be a list of {count} numbers, got {_short(value)}')
     for index, item in enumerate(value):
         if isinstance(item, bool) or not isinstance(item, (int, float)) \
                 or not math.isfinite(item):
-            raise ValueError(f'{where}[{index}] must be a finite number, got {item!r}')
+            raise ValueError(f'{where}[{index}] must be a finite number, got {_short(item)}')
     return [float(item) for item in value]
 
 
@@ -75,6 +87,9 @@ def parse_support_set(data: object, source: str = 'supports file') -> SupportSet
         items = []
     if not isinstance(items, list):
         raise ValueError(f'{source}: supports must be a list, got {type(items).__name__}')
+    if len(items) > MAX_SUPPORTS:
+        raise ValueError(f'{source}: {len(items)} supports, more than the {MAX_SUPPORTS} a '
+                         'support set may have')
     points, directions, names = [], [], []
     for index, item in enumerate(items):
         where = f'{source}: supports[{index}]'
@@ -105,14 +120,4 @@ def load_support_set(path: Union[str, Path]) -> SupportSet:
     :return: the validated :class:`SupportSet`
     :raises ValueError: for an unreadable or malformed file (the message names the item)
     """
-    file = Path(path)
-    try:
-        text = file.read_text(encoding='utf-8')
-    except OSError as exc:
-        raise ValueError(f'cannot read {file}: {exc.strerror or exc}') from None
-    try:
-        data = json.loads(text) if file.suffix.lower() == '.json' else yaml.safe_load(text)
-    except (json.JSONDecodeError, yaml.YAMLError) as exc:
-        raise ValueError(f'{file}: not valid {file.suffix.lstrip(".") or "YAML"}: '
-                         f'{" ".join(str(exc).split())}') from None
-    return parse_support_set(data, str(file))
+    return parse_support_set(read_document(path), str(Path(path)))

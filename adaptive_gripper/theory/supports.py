@@ -165,20 +165,33 @@ def plucker_rows(points: ArrayLike, directions: ArrayLike) -> NDArray[np.float64
         _check_finite_rows(points, 'points')
     if not math.isfinite(float(directions.sum())):
         _check_finite_rows(directions, 'directions')
-    norms = np.sqrt((directions * directions).sum(axis=-1))
-    # Directions are dimensionless: one shorter than 1e-12 has no meaningful sense.
-    if norms.size and norms.min() <= 1e-12:
-        index = tuple(int(i) for i in np.argwhere(norms <= 1e-12)[0])
+    # einsum, unlike a ufunc product, overflows to inf without a RuntimeWarning.
+    norms = np.sqrt(np.einsum('...i,...i->...', directions, directions))
+    # Directions are dimensionless: one shorter than 1e-12 has no meaningful sense, and one
+    # whose squared length overflows (components beyond about 1e154) cannot be normalised.
+    if norms.size and not norms.min() > 1e-12:
+        index = tuple(int(i) for i in np.argwhere(~(norms > 1e-12))[0])
         raise ValueError(f'directions[{_index(index)}] is zero: a support needs a direction')
+    if norms.size and not math.isfinite(float(norms.max())):
+        index = tuple(int(i) for i in np.argwhere(~np.isfinite(norms))[0])
+        raise ValueError(f'directions[{_index(index)}] is too long to normalise (its squared '
+                         f'length overflows): {directions[index].tolist()}')
     rows = np.empty(points.shape[:-1] + (6,))
     unit = rows[..., :3]
     np.divide(directions, norms[..., None], out=unit)
     # r x a: np.cross is fastest on stacks but costs ~15 us per call on a few supports, where
     # an einsum with the Levi-Civita symbol takes ~2.5 us.
     if norms.size > 64:
-        rows[..., 3:] = np.cross(points, unit)
+        with np.errstate(over='ignore', invalid='ignore'):
+            rows[..., 3:] = np.cross(points, unit)
     else:
         np.einsum('ijk,...j,...k->...i', _LEVI_CIVITA, points, unit, out=rows[..., 3:])
+    if not math.isfinite(float(rows[..., 3:].sum())):
+        bad = ~np.isfinite(rows[..., 3:]).all(axis=-1)
+        if bad.any():
+            index = tuple(int(i) for i in np.argwhere(bad)[0])
+            raise ValueError(f'points[{_index(index)}] is too far out: its moment r x a '
+                             f'overflows ({points[index].tolist()})')
     return rows
 
 
@@ -236,7 +249,9 @@ def _analyze_rows(matrix: NDArray[np.float64], wrench: Optional[ArrayLike],
     wrench_vec = None if wrench is None else _as_wrench(wrench)
     count = matrix.shape[0]
     if count:
-        left, singular, right = np.linalg.svd(matrix)
+        # U only as wide as needed: a full one is N x N (75 GiB for 100,000 supports), while a
+        # null-space basis needs the full V, which the reduced SVD gives only for N >= 6.
+        left, singular, right = np.linalg.svd(matrix, full_matrices=count < 6)
     else:
         left, singular, right = np.zeros((0, 0)), np.zeros(0), np.eye(6)
     # Python floats: a six-element test is cheaper without numpy's per-call overhead.
