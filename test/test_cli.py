@@ -1,5 +1,6 @@
 """The adaptive-gripper command: every subcommand registered, with --help; bad input exits 2."""
 
+import json
 import os
 import subprocess
 import sys
@@ -9,11 +10,14 @@ import pytest
 
 COMMAND = os.path.join(os.path.dirname(sys.executable), 'adaptive-gripper')
 CONTRACT = ('analyze', 'supports', 'simulate', 'bringup', 'experiment', 'demo')
+TOP = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SIM_RIGID = os.path.join(TOP, 'config', 'sim_rigid.yaml')
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
-    """Run the installed command with ``args``; capture its output."""
-    return subprocess.run([COMMAND, *args], capture_output=True, text=True, timeout=120)
+    """Run the installed command on this source tree with ``args``; capture its output."""
+    return subprocess.run([COMMAND, *args], capture_output=True, text=True, timeout=120,
+                          env=dict(os.environ, PYTHONPATH=TOP))
 
 
 def test_contract_subcommands_are_registered():
@@ -31,11 +35,31 @@ def test_subcommand_help(name):
     assert f'usage: adaptive-gripper {name}' in shown.stdout
 
 
-@pytest.mark.parametrize('args', [('no-such-command',), (), ('analyze', '--no-such-flag'),
-                                  ('simulate', '--scheme', 'sideways')])
-def test_bad_arguments_exit_2_with_one_line(args):
+@pytest.mark.parametrize('args, reason', [
+    (('no-such-command',), 'invalid choice'), ((), 'required'),
+    (('analyze', '--no-such-flag'), 'unrecognized'),
+    (('simulate', '--scheme', 'sideways'), 'invalid choice'),
+    (('simulate', '--part', 'C', '--radius', '1e-300'), 'radius = 1e-300 m is outside'),
+    (('analyze', '--plot', ''), '--plot needs a folder name'),
+    (('simulate', '--part', 'C', '--render', ''), '--render needs a folder name'),
+    (('simulate', '--part', 'T2', '--config', SIM_RIGID, '--design', 'adaptive'),
+     'contradicts'),
+    (('simulate', '--part', 'T2', '--config', SIM_RIGID, '--scheme', 'joint_b_fixed'),
+     'needs joint B'),
+])
+def test_bad_arguments_exit_2_with_one_line(args, reason):
     refused = run(*args)
     assert refused.returncode == 2
     lines = refused.stderr.strip().splitlines()
     assert len(lines) == 1, refused.stderr
     assert 'Traceback' not in refused.stderr
+    assert reason in lines[0]
+    assert refused.stdout == ''
+
+
+def test_simulate_names_the_design_of_its_config():
+    text = run('simulate', '--part', 'T2', '--config', SIM_RIGID)
+    assert text.returncode in (0, 1), text.stderr
+    assert text.stdout.startswith('rigid gripper, part T2'), text.stdout
+    data = json.loads(run('simulate', '--part', 'T2', '--config', SIM_RIGID, '--json').stdout)
+    assert data['design'] == 'rigid'

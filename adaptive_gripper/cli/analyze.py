@@ -3,7 +3,7 @@
 import argparse
 from pathlib import Path
 
-from adaptive_gripper.cli.common import print_json
+from adaptive_gripper.cli.common import CliError, print_json
 from adaptive_gripper.theory.rigid_jaw import (analyze, default_params_path, load_params,
                                                RigidJawAnalysis)
 
@@ -65,10 +65,12 @@ def report(result: RigidJawAnalysis, with_paper: bool) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Analyse the design and print the result (and write the figures with --plot)."""
+    if args.plot == '':
+        raise CliError('--plot needs a folder name, got an empty one')
     params = load_params(args.params)
     result = analyze(params)
     written = []
-    if args.plot:
+    if args.plot is not None:
         # Imported here: matplotlib is slow to import and only the figures need it.
         from adaptive_gripper.theory.plots import plot_figures
         written = plot_figures(params, Path(args.plot))

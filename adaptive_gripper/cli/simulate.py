@@ -11,6 +11,8 @@ from adaptive_gripper.parts import make_part, PRESETS
 
 HELP = 'one grasp in the physics simulation, without ROS'
 
+DESIGNS = ('adaptive', 'rigid')
+
 # A run taking longer than this (wall time, s) reports its progress on stderr, once a second.
 PROGRESS_AFTER = 2.0
 
@@ -21,8 +23,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='part preset (T1, T2, C, P); --radius/--length make it custom')
     parser.add_argument('--scheme', default='basic', choices=sorted(SCHEMES),
                         help='joint B free (basic) or locked (joint_b_fixed); Table I')
-    parser.add_argument('--design', default='adaptive', choices=('adaptive', 'rigid'),
-                        help='the adaptive jaw of Section 3.2 or the rigid jaw of Section 3.1')
+    parser.add_argument('--design', default=None, choices=DESIGNS,
+                        help='the adaptive jaw of Section 3.2 (default) or the rigid jaw of '
+                             'Section 3.1; with --config, the design that file names')
     parser.add_argument('--offset', type=float, default=0.03,
                         help='a: initial gap between the part and the stop S, m (default 0.03)')
     parser.add_argument('--radius', type=float, default=0.0,
@@ -44,22 +47,41 @@ def _finite(name: str, value: float) -> float:
     return value
 
 
+def _design(args: argparse.Namespace) -> 'tuple[str, dict | None]':
+    """Return the design to simulate and the configuration read from --config (or None)."""
+    if args.config is None:
+        return args.design or DESIGNS[0], None
+    # Imported here: the command line's other commands need no simulation model.
+    from adaptive_gripper.sim.model import load_config
+    config = load_config(args.config, args.design or DESIGNS[0])
+    named = config['design']
+    if named not in DESIGNS:
+        raise CliError(f'{args.config}: design {named!r} is not one of {", ".join(DESIGNS)}')
+    if args.design is not None and args.design != named:
+        raise CliError(f'--design {args.design} contradicts {args.config}, which describes the '
+                       f'{named} design')
+    return named, config
+
+
 def run(args: argparse.Namespace) -> int:
     """Run one grasp; print the result; exit 0 when located, 1 when the grasp failed."""
     for name in ('offset', 'radius', 'length', 'yaw', 'max_current', 'timeout'):
         _finite(name.replace('_', '-'), getattr(args, name))
     if args.max_current < 0 or args.timeout < 0:
         raise CliError('--max-current and --timeout must not be negative')
-    if args.scheme == 'joint_b_fixed' and args.design == 'rigid':
+    if args.render == '':
+        raise CliError('--render needs a folder name, got an empty one')
+    design, config = _design(args)
+    if args.scheme == 'joint_b_fixed' and design == 'rigid':
         raise CliError('--scheme joint_b_fixed needs joint B: the rigid design has none')
     part = make_part(args.part, radius=args.radius, length=args.length)
-    render_dir = Path(args.render) if args.render else None
+    render_dir = Path(args.render) if args.render is not None else None
     if render_dir is not None:
         render_dir.mkdir(parents=True, exist_ok=True)
     # Imported here: the command line's other commands need no physics engine.
     from adaptive_gripper.hardware.sim_backend import create_simulation
     from adaptive_gripper.sim.run import run_grasp
-    gripper = create_simulation(args.design, args.config)
+    gripper = create_simulation(design, config)
     try:
         on_frame = _frame_writer(render_dir) if render_dir is not None else None
         outcome = run_grasp(gripper, part, args.scheme, args.offset, args.yaw,
@@ -68,13 +90,13 @@ def run(args: argparse.Namespace) -> int:
     finally:
         gripper.close()
     result = outcome.as_dict()
-    result.update(part=args.part, scheme=args.scheme, design=args.design, offset=args.offset)
+    result.update(part=args.part, scheme=args.scheme, design=design, offset=args.offset)
     if args.json:
         print_json(result)
     else:
         located = (f'located in {outcome.location_time:.3f} s' if outcome.success
                    else f'failed ({outcome.error}): {outcome.message}')
-        print(f'{args.design} gripper, part {args.part}, scheme {args.scheme}, a = '
+        print(f'{design} gripper, part {args.part}, scheme {args.scheme}, a = '
               f'{args.offset:g} m: {located}; simulated {outcome.sim_time:.3f} s in '
               f'{outcome.wall_time:.3f} s')
         for stamp, name in outcome.stages:
