@@ -4,18 +4,20 @@
 Every preset under both schemes is grasped through the ``grasp`` action of a running driver:
 jaws opened (``release``), the part placed at the same offset (``sim/spawn_part``), the grasp
 sent and its location time recorded. Without ``--attach`` the command first starts its own
-``bringup`` (simulation as fast as possible) on a private ROS_DOMAIN_ID and stops it afterwards.
+``bringup`` (simulation as fast as possible) and stops it afterwards: on the user's ROS_DOMAIN_ID
+when it is set (refused if a driver already answers there), else on a private one.
 """
 
 import argparse
 from dataclasses import dataclass
 import math
+import os
 import sys
 from typing import Callable
 
 from adaptive_gripper.cli.common import CliError, print_json
-from adaptive_gripper.ros.client import (client_session, ERROR_NAMES, GripperClient, make_goal,
-                                         preset_part, SCHEMES)
+from adaptive_gripper.ros.client import (client_session, DriverGone, ERROR_NAMES, GripperClient,
+                                         make_goal, preset_part, SCHEMES)
 from adaptive_gripper.ros.process import BringupProcess, private_domain_id
 
 HELP = "the paper's Table I in simulation through ROS"
@@ -25,6 +27,12 @@ PARTS = ('T1', 'T2', 'C', 'P')
 PAPER_TABLE = {'basic': {'T1': 15.0, 'T2': 14.0, 'C': 7.0, 'P': 11.0},
                'joint_b_fixed': {'T1': 8.0, 'T2': 10.0, 'C': 5.0, 'P': 8.0}}
 PAPER_MEAN_REDUCTION = 0.34
+
+# Largest ROS_DOMAIN_ID that Fast DDS maps to valid UDP ports on Linux.
+MAX_DOMAIN_ID = 232
+
+# Wall time in s to look for a driver already running on the user's domain.
+DISCOVERY_CHECK = 2.0
 
 
 @dataclass
@@ -113,29 +121,50 @@ def run_rows(client: GripperClient, offset: float, timeout: float,
     return rows
 
 
+def user_domain_id(environ: 'dict[str, str] | None' = None) -> 'int | None':
+    """
+    Return the ROS_DOMAIN_ID the user set, or None when it is unset or empty.
+
+    :raises CliError: the variable is not an integer in [0, MAX_DOMAIN_ID]
+    """
+    text = (os.environ if environ is None else environ).get('ROS_DOMAIN_ID', '').strip()
+    if not text:
+        return None
+    if not text.isdigit() or int(text) > MAX_DOMAIN_ID:
+        raise CliError(f'ROS_DOMAIN_ID must be an integer in [0, {MAX_DOMAIN_ID}], got {text!r}')
+    return int(text)
+
+
 def run_experiment(args: argparse.Namespace, progress: Callable[[str], None]) -> 'list[Row]':
-    """Run the experiment against an attached or a private bring-up."""
+    """Run the experiment against an attached bring-up or one of its own."""
     if not (math.isfinite(args.offset) and 0.0 <= args.offset <= 1.0):
         raise CliError(f'--offset must be within [0, 1] m, got {args.offset}')
     if not (math.isfinite(args.timeout) and args.timeout >= 0.0):
         raise CliError(f'--timeout must be finite and >= 0 s, got {args.timeout}')
-    bringup = domain = None
+    user_domain = user_domain_id()
+    domain = bringup = None
     if not args.attach:
-        domain = private_domain_id()
-        progress(f'starting the simulated bring-up (ROS_DOMAIN_ID {domain}, as fast as '
-                 'possible)\n')
-        bringup = BringupProcess(real_time_factor=0.0, domain_id=domain).start()
-    try:
-        with client_session('adaptive_gripper_experiment', args.namespace,
-                            domain_id=domain) as client:
+        domain = user_domain if user_domain is not None else private_domain_id()
+    with client_session('adaptive_gripper_experiment', args.namespace,
+                        domain_id=domain) as client:
+        try:
+            if not args.attach:
+                if user_domain is not None and client.spin_until(
+                        client.grasp_client.server_is_ready, DISCOVERY_CHECK):
+                    raise CliError(f'a gripper driver already runs under {args.namespace} on '
+                                   f'ROS_DOMAIN_ID {user_domain}: pass --attach to use it, or '
+                                   'stop it first')
+                progress(f'starting the simulated bring-up (ROS_DOMAIN_ID {domain}, as fast as '
+                         'possible)\n')
+                bringup = BringupProcess(real_time_factor=0.0, domain_id=domain).start()
             if not client.wait_for_driver(30.0):
                 detail = bringup.log().strip().splitlines()[-1:] if bringup else []
                 raise CliError('no gripper_driver answered within 30 s'
                                + (f': {detail[0]}' if detail else ''))
             return run_rows(client, args.offset, args.timeout, progress)
-    finally:
-        if bringup is not None:
-            bringup.stop()
+        finally:
+            if bringup is not None:
+                bringup.stop()
 
 
 def table_lines(data: dict) -> 'list[str]':
@@ -167,7 +196,11 @@ def run(args: argparse.Namespace) -> int:
         sys.stderr.write(text)
         sys.stderr.flush()
 
-    rows = run_experiment(args, progress)
+    try:
+        rows = run_experiment(args, progress)
+    except (DriverGone, TimeoutError) as error:
+        sys.stderr.write(f'\nadaptive-gripper experiment: failed: {error}\n')
+        return 1
     data = summary(rows)
     if args.json:
         print_json(data)

@@ -2,7 +2,9 @@
 ``adaptive-gripper grasp``: one grasp through the ROS action, with a live one-line progress.
 
 The exit status is 0 only when the part is located (and clamped); 1 when the grasp fails, with
-the driver's error code and message; 2 for bad input; 130 after Ctrl-C (the goal is canceled).
+the driver's error code and message, or when the driver stops answering during the grasp (killed:
+noticed within a few seconds, see :mod:`adaptive_gripper.ros.client`); 2 for bad input; 130 after
+Ctrl-C (the goal is canceled).
 """
 
 import argparse
@@ -12,8 +14,8 @@ from typing import Any, TextIO
 
 from adaptive_gripper.cli.common import CliError
 from adaptive_gripper.parts import PRESETS
-from adaptive_gripper.ros.client import (client_session, ERROR_NAMES, GripperClient, make_goal,
-                                         preset_part, SCHEMES)
+from adaptive_gripper.ros.client import (client_session, DriverGone, ERROR_NAMES, GripperClient,
+                                         make_goal, preset_part, SCHEMES)
 
 HELP = 'grasp a part through the ROS action, with live progress'
 
@@ -37,6 +39,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--namespace', default='/gripper', help='the driver namespace')
     parser.add_argument('--wait', type=float, default=10.0, metavar='S',
                         help='how long to wait for the driver to appear, s')
+    parser.add_argument('--result-wait', type=float, default=600.0, metavar='S',
+                        help='how long to wait for the result, s of wall time (default 600)')
 
 
 def progress_line(feedback: Any) -> str:
@@ -67,14 +71,15 @@ class Progress:
         self.last_stage = feedback.state.stage
 
     def end(self) -> None:
-        """Finish the progress line."""
+        """Finish the progress line (once)."""
         if self.live:
             self.stream.write('\n')
+            self.live = False
 
 
 def check_arguments(args: argparse.Namespace) -> None:
     """Refuse bad numbers before anything is sent (ValueError naming the option)."""
-    for name in ('radius', 'max_current', 'timeout', 'wait', 'yaw'):
+    for name in ('radius', 'max_current', 'timeout', 'wait', 'result_wait', 'yaw'):
         value = getattr(args, name)
         if not math.isfinite(value) or (name != 'yaw' and value < 0.0):
             raise CliError(f'--{name.replace("_", "-")} must be finite and >= 0, got {value}')
@@ -99,14 +104,15 @@ def grasp(client: GripperClient, args: argparse.Namespace) -> int:
     progress = Progress(sys.stdout)
     handle = client.send_grasp(goal, progress.update)
     try:
-        result = client.grasp_result(handle, timeout=float('inf'))
+        result = client.grasp_result(handle, timeout=args.result_wait)
     except KeyboardInterrupt:
         progress.end()
         client.cancel(handle)
         result = client.grasp_result(handle, timeout=10.0)
         print(f'canceled: {result.message}')
         return 130
-    progress.end()
+    finally:
+        progress.end()
     if result.success:
         print(f'located {args.part} ({args.scheme}): location time {result.location_time:.3f} s, '
               f'total {result.total_time:.3f} s, final stage {result.final_state.stage_name}')
@@ -119,4 +125,8 @@ def run(args: argparse.Namespace) -> int:
     """Run ``grasp``."""
     check_arguments(args)
     with client_session('adaptive_gripper_grasp', args.namespace) as client:
-        return grasp(client, args)
+        try:
+            return grasp(client, args)
+        except (DriverGone, TimeoutError) as error:
+            sys.stderr.write(f'adaptive-gripper grasp: failed: {error}\n')
+            return 1

@@ -6,6 +6,12 @@ contract): the ``grasp`` action, the ``locate``, ``stop``, ``release``, ``reset`
 ``sim/spawn_part`` services. Every wait is a bounded loop of ``spin_once`` on the caller's own
 executor, in the caller's thread; the action client is :class:`SafeActionClient`, so replies cannot
 be lost even if someone else spins the same executor from another thread.
+
+While it waits for a reply, the client checks that the driver is alive: grasp feedback counts as a
+sign of life; without it, it calls the driver node's ``get_parameters`` service (answered by rclpy
+itself) once a second. A driver killed with SIGKILL stays in the ROS graph until its DDS lease
+expires (about 20 s with Fast DDS), so the graph alone cannot tell; no sign of life for
+``alive_timeout`` s (5 by default) ends the wait with :class:`DriverGone`.
 """
 
 import contextlib
@@ -17,6 +23,7 @@ from adaptive_gripper.ros.spin import prefer_udp_transport
 from adaptive_gripper_interfaces.action import Grasp
 from adaptive_gripper_interfaces.msg import Part
 from adaptive_gripper_interfaces.srv import Locate, SpawnPart
+from rcl_interfaces.srv import GetParameters
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import Executor, SingleThreadedExecutor
@@ -32,6 +39,17 @@ SCHEME_NAMES = {value: name for name, value in SCHEMES.items()}
 # Grasp result error codes by value, for messages: {1: 'ERROR_INVALID_GOAL', ...}
 ERROR_NAMES = {getattr(Grasp.Result, name): name for name in dir(Grasp.Result)
                if name.startswith('ERROR_')}
+
+
+#: Wall time in s without a sign of life after which the driver is taken as gone.
+ALIVE_TIMEOUT = 5.0
+
+# Wall time in s between pings of a driver that sends nothing.
+_PING_PERIOD = 1.0
+
+
+class DriverGone(ConnectionError):
+    """The driver stopped answering while a reply was awaited (stopped, killed or cut off)."""
 
 
 def make_goal(part: Part, scheme: str = 'basic', max_current: float = 0.0,
@@ -64,13 +82,24 @@ class GripperClient:
     :param node: the caller's node (the clients are created on it)
     :param executor: the executor that spins ``node``, spun here in the caller's thread
     :param namespace: the driver's namespace, '/gripper' by default
+    :param driver_node: the driver's node name, pinged while a reply is awaited
+    :param alive_timeout: wall time in s without a sign of life from the driver after which a
+        wait ends with :class:`DriverGone`
     """
 
-    def __init__(self, node: Node, executor: Executor, namespace: str = '/gripper') -> None:
+    def __init__(self, node: Node, executor: Executor, namespace: str = '/gripper',
+                 driver_node: str = 'gripper_driver',
+                 alive_timeout: float = ALIVE_TIMEOUT) -> None:
         """Create the action and service clients under ``namespace``."""
         prefix = namespace.rstrip('/')
         self.node = node
         self.executor = executor
+        self.namespace = prefix or '/'
+        self.alive_timeout = float(alive_timeout)
+        self._heard = time.monotonic()
+        self._ping: 'Future | None' = None
+        self.ping_client = node.create_client(GetParameters,
+                                              f'{prefix}/{driver_node}/get_parameters')
         self.grasp_client = SafeActionClient(node, Grasp, f'{prefix}/grasp')
         self.locate_client = node.create_client(Locate, f'{prefix}/locate')
         self.stop_client = node.create_client(Trigger, f'{prefix}/stop')
@@ -101,13 +130,37 @@ class GripperClient:
 
     def wait_future(self, future: Future, timeout: float, what: str) -> Any:
         """
-        Spin until ``future`` completes; return its result.
+        Spin until ``future`` completes, while the driver shows signs of life; return its result.
 
         :raises TimeoutError: not complete within ``timeout`` s, naming ``what``
+        :raises DriverGone: no sign of life from the driver for ``alive_timeout`` s
         """
-        if not self.spin_until(future.done, timeout):
+        self._heard = time.monotonic()
+        if not self.spin_until(lambda: future.done() or self._silent(), timeout):
             raise TimeoutError(f'no reply to {what} within {timeout:g} s')
+        if not future.done():
+            raise DriverGone(f'the gripper driver under {self.namespace} stopped answering '
+                             f'(no sign of life for {self.alive_timeout:g} s) while waiting for '
+                             f'{what}: it was stopped or killed')
         return future.result()
+
+    def heard_from_driver(self) -> None:
+        """Note a sign of life from the driver (a feedback or any message from it)."""
+        self._heard = time.monotonic()
+
+    def _silent(self) -> bool:
+        """Ping the driver when it has been quiet; return whether it has been for too long."""
+        now = time.monotonic()
+        if self._ping is not None and self._ping.done():
+            self._ping = None
+            self._heard = now
+        if self.ping_client.service_is_ready():
+            if self._ping is None and now - self._heard >= _PING_PERIOD:
+                self._ping = self.ping_client.call_async(GetParameters.Request())
+        elif self.grasp_client.server_is_ready():
+            # A driver under another node name cannot be pinged: trust the graph instead.
+            self._heard = now
+        return now - self._heard > self.alive_timeout
 
     def call(self, client: Any, request: Any, timeout: float = 10.0) -> Any:
         """Call a service and wait for its response (TimeoutError past ``timeout`` s)."""
@@ -141,6 +194,7 @@ class GripperClient:
             raise TimeoutError(f'grasp action server not available within {timeout:g} s')
 
         def on_feedback(message: Any) -> None:
+            self.heard_from_driver()
             if feedback is not None:
                 feedback(message.feedback)
 
@@ -173,13 +227,13 @@ class GripperClient:
         """Destroy the clients (the node stays the caller's)."""
         self.grasp_client.destroy()
         for client in (self.locate_client, self.stop_client, self.release_client,
-                       self.reset_client, self.spawn_client):
+                       self.reset_client, self.spawn_client, self.ping_client):
             self.node.destroy_client(client)
 
 
 @contextlib.contextmanager
-def client_session(name: str, namespace: str = '/gripper',
-                   domain_id: 'int | None' = None) -> Iterator[GripperClient]:
+def client_session(name: str, namespace: str = '/gripper', domain_id: 'int | None' = None,
+                   alive_timeout: float = ALIVE_TIMEOUT) -> Iterator[GripperClient]:
     """
     Open a private ROS context with one node and a :class:`GripperClient`; close it after.
 
@@ -189,6 +243,7 @@ def client_session(name: str, namespace: str = '/gripper',
     :param name: node name of the client
     :param namespace: the driver's namespace
     :param domain_id: ROS domain to join (None: ROS_DOMAIN_ID of the environment)
+    :param alive_timeout: see :class:`GripperClient`
     """
     prefer_udp_transport()
     context = Context()
@@ -197,7 +252,7 @@ def client_session(name: str, namespace: str = '/gripper',
     node = rclpy.create_node(name, context=context)
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
-    client = GripperClient(node, executor, namespace)
+    client = GripperClient(node, executor, namespace, alive_timeout=alive_timeout)
     try:
         yield client
     finally:

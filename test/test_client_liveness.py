@@ -1,0 +1,97 @@
+"""
+The clients notice a driver killed during a grasp, and ``experiment`` keeps the user's domain.
+
+The driver is ``driver_double.py`` in a child process on the test's own ROS_DOMAIN_ID: it accepts a
+grasp and never ends it, and is killed with SIGKILL (no goodbye on the ROS graph) mid-grasp.
+"""
+
+import os
+from pathlib import Path
+import subprocess
+import sys
+
+from adaptive_gripper.cli.common import CliError
+from adaptive_gripper.cli.experiment import user_domain_id
+import pytest
+
+TOP = Path(__file__).resolve().parents[1]
+DOUBLE = Path(__file__).with_name('driver_double.py')
+CLI = [sys.executable, '-m', 'adaptive_gripper.cli.main']
+
+
+def child_env() -> dict:
+    """Return the environment of a child: this tree first, no deprecated ROS_LOCALHOST_ONLY."""
+    env = dict(os.environ, PYTHONPATH=str(TOP))
+    env.pop('ROS_LOCALHOST_ONLY', None)  # rcl warns about it on stderr
+    return env
+
+
+@pytest.fixture
+def driver(ros_domain_id: int):
+    """Yield the driver double's process once it serves (its stdout line by line)."""
+    process = subprocess.Popen([sys.executable, str(DOUBLE)], stdout=subprocess.PIPE, text=True,
+                               env=child_env())
+    try:
+        assert process.stdout.readline().strip() == 'ready'
+        yield process
+    finally:
+        process.kill()
+        process.wait(10)
+
+
+def _accepted_then_killed(driver: subprocess.Popen) -> None:
+    assert driver.stdout.readline().strip() == 'accepted'
+    driver.kill()
+    driver.wait(10)
+
+
+def test_the_client_notices_a_killed_driver(driver: subprocess.Popen) -> None:
+    from adaptive_gripper.ros.client import (client_session, DriverGone, make_goal,
+                                             preset_part)
+    with client_session('liveness_test', alive_timeout=2.0) as client:
+        assert client.wait_for_driver(20.0)
+        handle = client.send_grasp(make_goal(preset_part('C')))
+        _accepted_then_killed(driver)
+        with pytest.raises(DriverGone, match='stopped answering'):
+            client.grasp_result(handle, timeout=30.0)
+
+
+def test_the_grasp_command_ends_in_one_line_when_the_driver_is_killed(
+        driver: subprocess.Popen) -> None:
+    command = subprocess.Popen([*CLI, 'grasp', '--part', 'C', '--timeout', '20'],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               env=child_env())
+    try:
+        _accepted_then_killed(driver)
+        out, err = command.communicate(timeout=30)
+    finally:
+        command.kill()
+        command.wait(10)
+    assert command.returncode == 1, (out, err)
+    lines = err.splitlines()
+    assert len(lines) == 1 and 'Traceback' not in err, err
+    assert lines[0].startswith('adaptive-gripper grasp: failed: the gripper driver under '
+                               '/gripper stopped answering')
+
+
+def test_experiment_starts_no_second_driver_on_the_users_domain(
+        driver: subprocess.Popen) -> None:
+    done = subprocess.run([*CLI, 'experiment'], capture_output=True, text=True, timeout=60,
+                          env=child_env())
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.splitlines() == [
+        'adaptive-gripper experiment: error: a gripper driver already runs under /gripper on '
+        f'ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}: pass --attach to use it, or stop it first']
+
+
+@pytest.mark.parametrize('value, expected', [(None, None), ('', None), (' 7 ', 7), ('0', 0),
+                                             ('232', 232)])
+def test_the_users_domain_is_read(value: 'str | None', expected: 'int | None') -> None:
+    environ = {} if value is None else {'ROS_DOMAIN_ID': value}
+    assert user_domain_id(environ) == expected
+
+
+@pytest.mark.parametrize('value', ['233', '-1', 'seven', '1.5'])
+def test_a_bad_domain_is_refused(value: str) -> None:
+    with pytest.raises(CliError, match='ROS_DOMAIN_ID must be an integer'):
+        user_domain_id({'ROS_DOMAIN_ID': value})
