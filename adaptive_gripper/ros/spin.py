@@ -42,8 +42,8 @@ def prefer_udp_transport() -> None:
     Use Fast DDS over UDP loopback unless the user chose its transports.
 
     A process killed without cleanup leaves Fast DDS shared-memory ports behind in /dev/shm, and
-    later participants on the machine then stall on them (eProsima/Fast-DDS#1144): measured here,
-    a lock-step tick took ~100 ms instead of ~2 ms. UDP loopback does not depend on that state.
+    later participants on the machine may then stall on them (eProsima/Fast-DDS#1144). UDP
+    loopback does not depend on that state.
     Setting ``FASTDDS_BUILTIN_TRANSPORTS`` (e.g. to ``DEFAULT``) overrides this. Call it before
     ``rclpy.init``: Fast DDS reads the variable when a participant is created.
     """
