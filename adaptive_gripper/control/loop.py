@@ -28,6 +28,7 @@ from concurrent.futures import Future
 from dataclasses import dataclass, field, replace
 import math
 import threading
+import time
 from typing import Any, Callable
 
 from adaptive_gripper.control.stall import StallDetector
@@ -227,6 +228,9 @@ class DriverLoop:
         self.spawned: 'tuple[PartSpec, float, float] | None' = None
         self.counts = {'grasps': 0, 'succeeded': 0, 'failed': 0, 'refused': 0, 'ticks': 0}
         self.last_error = ''
+        #: Wall time from the start to the end of the last grasp, s (how fast the loop ran it).
+        self.last_grasp_wall = 0.0
+        self._grasp_wall_start = 0.0
         self._lock = threading.Lock()
         self._commands: list[tuple[Callable[[], Any], Future]] = []
         self._job: 'GraspJob | None' = None
@@ -487,6 +491,7 @@ class DriverLoop:
                 total_time=0.0, final=self._locating, error='invalid'))
             return
         job.start_stamp = stamp
+        self._grasp_wall_start = time.perf_counter()
         self.locator = self.locator_factory()
         self.locator.start(stamp, goal.part)
         self._locating = idle_snapshot(stamp, APPROACH)
@@ -535,6 +540,7 @@ class DriverLoop:
         success = code == ERROR_NONE
         status = job.status
         start = job.start_stamp
+        self.last_grasp_wall = time.perf_counter() - self._grasp_wall_start
         with self._lock:
             if self._job is job:
                 self._job = None

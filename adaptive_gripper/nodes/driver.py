@@ -253,7 +253,8 @@ class GripperDriver(Node):
             'grasps_succeeded': counts['succeeded'], 'grasps_failed': counts['failed'],
             'goals_refused': counts['refused'], 'last_error': loop.last_error or 'none',
             'control_overruns': self._overruns, 'control_ticks': counts['ticks'],
-            'tick_wall_time': self._tick_wall, 'backend_time': state.stamp,
+            'tick_wall_time': self._tick_wall, 'last_grasp_wall_time': loop.last_grasp_wall,
+            'backend_time': state.stamp,
             'real_time_factor': self.real_time_factor,
         }
         status.values = [KeyValue(key=key, value=f'{value:.6g}' if isinstance(value, float)
