@@ -501,7 +501,7 @@ class DriverLoop:
         self._set_mode('grasping')
 
     def _grasp_tick(self, job: GraspJob, state: HardwareState) -> None:
-        snapshot = self.locator.update(state.stamp, state.contacts)
+        snapshot = self.locator.step(state)
         self._locating = snapshot
         job.status = self.controller.tick(state, snapshot)
         self._ticks_in_grasp += 1

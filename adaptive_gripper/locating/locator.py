@@ -19,7 +19,7 @@ always the present ones (their forces make the clamping wrench).
 
 from dataclasses import dataclass
 import math
-from typing import Optional, Sequence
+from typing import Any, Optional, Sequence
 
 from adaptive_gripper.hardware.interface import Contact
 from adaptive_gripper.locating.observer import (cluster_contacts, ContactObserver, Observation,
@@ -183,6 +183,15 @@ class ContactLocator:
         if not paired.any():
             return None
         return float(np.median(delta[np.arange(len(supports)), best, 0][paired]))
+
+    def step(self, state: Any) -> LocatingSnapshot:
+        """
+        Advance by one control sample of the hardware (what the driver loop calls).
+
+        :param state: a :class:`~adaptive_gripper.hardware.interface.HardwareState`; this
+            source reads its ``stamp`` and ``contacts``
+        """
+        return self.update(state.stamp, state.contacts)
 
     def update(self, stamp: float, contacts: 'Sequence[Contact] | None') -> LocatingSnapshot:
         """
