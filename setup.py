@@ -37,5 +37,12 @@ setup(
             'gripper_driver = adaptive_gripper.nodes.driver:main',
             'locating_estimator = adaptive_gripper.nodes.estimator:main',
         ],
+        # Hardware backends by name (the driver's `backend` parameter); a third party adds its
+        # own under the same group.
+        'adaptive_gripper.backends': [
+            'simulation = adaptive_gripper.hardware.sim_backend:create_backend',
+            'roboclaw = adaptive_gripper.hardware.roboclaw:create_backend',
+            'fake = adaptive_gripper.hardware.fake:create_backend',
+        ],
     },
 )

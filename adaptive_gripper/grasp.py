@@ -41,6 +41,18 @@ ERROR_PART_LOST = 6
 ERROR_HARDWARE = 7
 ERROR_CANCELED = 8
 ERROR_STOPPED = 9
+# Added for the drive's faults (issue 9: fault injection); the ones above are the contract's.
+ERROR_MOTOR_STALL = 10
+ERROR_ENCODER_LOST = 11
+ERROR_POWER_LOST = 12
+ERROR_CONTROL_STUCK = 13
+
+#: The grasp error of each kind of drive fault (HardwareState.fault_kinds); others: hardware.
+FAULT_ERRORS = {'motor_stall': (ERROR_MOTOR_STALL, 'motor_stall'),
+                'encoder_loss': (ERROR_ENCODER_LOST, 'encoder_lost'),
+                'power_loss': (ERROR_POWER_LOST, 'power_lost'),
+                'part_slip': (ERROR_PART_LOST, 'part_lost'),
+                'stuck_tick': (ERROR_CONTROL_STUCK, 'control_stuck')}
 
 # Fewer independent supports than a part resting on a face of the guide (3) means it tipped.
 _RESTING_RANK = 3
@@ -98,7 +110,8 @@ class GraspStatus:
     :param success: it ended located
     :param error_code: one of the ERROR_* constants (the contract's)
     :param error: short failure name ('' on success): 'no_contact', 'stalled', 'part_lost',
-        'tipped', 'timeout', 'canceled', 'hardware'
+        'tipped', 'timeout', 'canceled', 'hardware', 'motor_stall', 'encoder_lost',
+        'power_lost', 'control_stuck'
     :param message: what happened, in words
     :param elapsed: time since start, s
     :param location_time: first contact of the contact link until located, s (None before)
@@ -212,8 +225,10 @@ class GraspController:
         stage = int(locating.stage)
         self.status = replace(self.status, elapsed=stamp - self._start, stage=stage)
         if state.faults:
-            self._fail(stamp, ERROR_HARDWARE, 'hardware', 'hardware fault: '
-                       + '; '.join(state.faults) + '; clear it with reset and retry')
+            kinds = state.fault_kinds or ('drive',)
+            code, error = FAULT_ERRORS.get(kinds[0], (ERROR_HARDWARE, 'hardware'))
+            self._fail(stamp, code, error, 'hardware fault: ' + '; '.join(state.faults)
+                       + '; motor at 0 V: clear it with reset and retry')
             return self.status
         if stage >= ADAPTING and self._contact_time is None:
             self._contact_time = stamp

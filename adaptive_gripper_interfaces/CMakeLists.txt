@@ -15,6 +15,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ContactArray.msg"
   "srv/Locate.srv"
   "srv/SpawnPart.srv"
+  "srv/InjectFault.srv"
   "action/Grasp.action"
   DEPENDENCIES std_msgs geometry_msgs action_msgs
 )

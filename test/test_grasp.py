@@ -5,7 +5,8 @@ from dataclasses import dataclass, field
 from adaptive_gripper.grasp import (ERROR_CANCELED, ERROR_HARDWARE,
                                     ERROR_OUTSIDE_ADAPTIVITY_AREA, ERROR_PART_LOST,
                                     ERROR_STALLED, ERROR_TIMEOUT, GraspConfig, GraspController)
-from adaptive_gripper.hardware.interface import (GripperHardware, HardwareState, MotorReading,
+from adaptive_gripper.hardware.interface import (Capabilities, DriveCommand, GripperHardware,
+                                                 HardwareState, MotorReading,
                                                  UnsupportedCommand)
 from adaptive_gripper.locating.stages import ADAPTING, APPROACH, CLAMPED, LOCATED, LOCATING
 import pytest
@@ -26,21 +27,21 @@ class ScriptedHardware(GripperHardware):
 
     design = 'scripted'
     time_step = 0.01
+    capabilities = Capabilities(senses_contacts=True)
 
-    def set_voltage(self, voltage: float) -> None:
-        self.voltage = voltage
+    def write(self, command: DriveCommand) -> None:
+        if command.current_limit is not None:
+            if command.current_limit > 10.0:
+                raise ValueError('above the driver maximum')
+            self.limit = command.current_limit
+        if command.joint_b_locked is not None:
+            if not self.joint_b:
+                raise UnsupportedCommand('no joint B')
+            self.locked = command.joint_b_locked
+        if command.voltage is not None:
+            self.voltage = command.voltage
 
-    def set_current_limit(self, current: float) -> None:
-        if current > 10.0:
-            raise ValueError('above the driver maximum')
-        self.limit = current
-
-    def set_joint_b_locked(self, locked: bool) -> None:
-        if not self.joint_b:
-            raise UnsupportedCommand('no joint B')
-        self.locked = locked
-
-    def open(self) -> None:  # noqa: A003
+    def open_jaws(self) -> None:
         self.voltage = -1.0
 
     def step(self, duration: float) -> HardwareState:

@@ -21,7 +21,12 @@ however long it waited.
 Requests from other threads (:meth:`submit`, :meth:`stop_active`, :meth:`submit_grasp`) are
 queued under a lock and carried out at the start of the next tick, in order. No exception leaves
 :meth:`tick`: a failure inside it ends the active grasp with ERROR_HARDWARE, cuts the motor and
-latches a fault until :meth:`reset`.
+latches a fault until :meth:`reset`. So does a fault the backend reports in its state (the
+grasp ends with the fault's own code) and a control tick that came late: a grasp tick whose
+backend time is more than ``tick_watchdog`` after the previous one (the motor ran unsupervised).
+
+The loop knows no concrete backend: a simulation is recognised by its
+:class:`~adaptive_gripper.hardware.interface.SimulationControls` (spawn, reset, inject_fault).
 """
 
 from concurrent.futures import Future
@@ -35,7 +40,8 @@ from adaptive_gripper.control.stall import StallDetector
 from adaptive_gripper.grasp import (ERROR_BUSY, ERROR_CANCELED, ERROR_HARDWARE,
                                     ERROR_INVALID_GOAL, ERROR_NONE, ERROR_STOPPED, GraspConfig,
                                     GraspController, GraspStatus)
-from adaptive_gripper.hardware.interface import GripperHardware, HardwareState
+from adaptive_gripper.hardware.interface import (GripperHardware, HardwareState,
+                                                 SimulationControls)
 from adaptive_gripper.locating.locator import ContactLocator, LocatingSnapshot
 from adaptive_gripper.locating.stages import (APPROACH, FAILED, IDLE, RELEASING,
                                               stage_name)
@@ -82,6 +88,8 @@ class DriverSettings:
     :param default_offset: simulation: a goal whose part is not in the gripper spawns it this
         far from the stop S, m ...
     :param default_yaw: ... turned by this angle about Z, rad
+    :param tick_watchdog: a grasp tick later than this after the previous one ends the grasp
+        (ERROR_CONTROL_STUCK), s of backend time
     """
 
     control_rate: float = 250.0
@@ -94,6 +102,7 @@ class DriverSettings:
     feedback_rate: float = 25.0
     default_offset: float = 0.03
     default_yaw: float = 0.0
+    tick_watchdog: float = 0.1
 
     def __post_init__(self) -> None:
         """Validate the rate and the policy (the node checks ranges on set)."""
@@ -244,6 +253,7 @@ class DriverLoop:
         self._locating = idle_snapshot(self._state.stamp)
         self._stall = StallDetector(self.settings.stall_window, self.controller.config.stall_speed)
         self._ticks_in_grasp = 0
+        self._last_grasp_stamp: 'float | None' = None
         self._finished: 'list | None' = None
 
     def _grasp_config(self) -> GraspConfig:
@@ -337,10 +347,28 @@ class DriverLoop:
         self.stop_active(ERROR_STOPPED, 'ended by the reset service')
 
         def command() -> str:
-            self._cut_motor()
+            # First reconnect a lost link (clear_faults), then the motor can be commanded.
             self.hardware.clear_faults()
+            self._cut_motor()
+            if self.fault and isinstance(self.hardware, SimulationControls):
+                # After a fault the scene is suspect: the next goal spawns a fresh one.
+                self.spawned = None
             self.fault = ''
             return 'faults cleared, motor at 0 V'
+        return self.submit(command)
+
+    def inject_fault(self, kind: str, duration: float = 0.0) -> Future:
+        """
+        Inject a simulated fault at the next tick (simulation only); a future of the answer.
+
+        The future carries ``(what, stamp)``: the injection in words and the backend time at
+        which it took effect, s; or the ValueError of a bad request.
+        """
+        def command() -> tuple[str, float]:
+            if not isinstance(self.hardware, SimulationControls):
+                raise ValueError('this backend cannot inject faults: it is not a simulation')
+            what = self.hardware.inject_fault(kind, duration)
+            return what, self.hardware.read().stamp
         return self.submit(command)
 
     def release(self) -> Future:
@@ -359,7 +387,7 @@ class DriverLoop:
                 self._opening.set_result('the opening was interrupted by another release')
             # Open with the driver's full current: a grasp's own limit may not break a clamp.
             self.hardware.set_current_limit(self.settings.max_current)
-            self.hardware.open()
+            self.hardware.open_jaws()
             self._opening = done
             self._open_blocked_since = None
             self._set_mode('opening')
@@ -377,11 +405,11 @@ class DriverLoop:
 
         :raises ValueError: the backend cannot spawn parts, or a placement it refuses
         """
-        spawn_part = getattr(self.hardware, 'spawn_part', None)
-        if spawn_part is None:
+        hardware = self.hardware
+        if not isinstance(hardware, SimulationControls):
             raise ValueError('this backend cannot spawn parts: it is not a simulation')
-        self.hardware.reset()
-        spawn_part(part, offset, yaw)
+        hardware.reset()
+        hardware.spawn_part(part, offset, yaw)
         self.spawned = (part, float(offset), float(yaw))
         self._end_opening('the opening was interrupted by a spawn')
         self._state = self.hardware.read()
@@ -424,6 +452,7 @@ class DriverLoop:
         previous = self._locating.stage
         stepped = self.mode != 'idle'
         state = self.hardware.step(self.settings.period) if stepped else self.hardware.read()
+        state = self._watch(state)
         self._state = state
         self.counts['ticks'] += 1
         stalled = self._stall.update(state.stamp, state.motor) if stepped else self._stall.stalled
@@ -443,6 +472,26 @@ class DriverLoop:
         return TickOutput(state=state, locating=self._locating, stalled=stalled,
                           stepped=stepped, grasp_sample=grasp_sample,
                           stage_changed=self._locating.stage != previous)
+
+    def _watch(self, state: HardwareState) -> HardwareState:
+        """Latch the backend's faults; add a late grasp tick to them (the tick watchdog)."""
+        last, self._last_grasp_stamp = self._last_grasp_stamp, None
+        if self.mode == 'grasping':
+            self._last_grasp_stamp = state.stamp
+            gap = state.stamp - last if last is not None else 0.0
+            if gap > self.settings.tick_watchdog:
+                text = (f'control tick stuck: {gap:.3f} s of backend time since the last tick '
+                        f'(watchdog {self.settings.tick_watchdog:g} s)')
+                state = replace(state, faults=state.faults + (text,),
+                                fault_kinds=(state.fault_kinds + ('drive',) * (
+                                    len(state.faults) - len(state.fault_kinds))
+                                    + ('stuck_tick',)))
+        if state.faults and not self.fault:
+            self.fault = '; '.join(state.faults)
+            self.last_error = f'hardware fault: {self.fault}'
+            if self.mode in ('holding', 'opening'):
+                self._cut_motor()
+        return state
 
     def _run_commands(self) -> None:
         with self._lock:
@@ -477,7 +526,8 @@ class DriverLoop:
         goal = job.goal
         settings = self.settings
         try:
-            if hasattr(self.hardware, 'spawn_part') and not self.in_gripper(goal.part):
+            if (isinstance(self.hardware, SimulationControls)
+                    and not self.in_gripper(goal.part)):
                 self.spawn(goal.part, settings.default_offset, settings.default_yaw)
             self._end_opening('the opening was interrupted by a grasp')
             self.controller.config = self._grasp_config()

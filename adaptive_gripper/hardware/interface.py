@@ -1,10 +1,20 @@
 """
 The hardware interface of the gripper, independent of any backend (no rclpy, no pybullet).
 
-A driver commands a motor voltage (the backend enforces the current limit as a motor driver's
-limiter would), locks or frees joint B where the mechanism allows it, and opens the jaws. It reads
-a timestamped :class:`HardwareState`. A backend advances itself: the simulation by fixed physics
-steps in :meth:`GripperHardware.step`, a real device by its own clock.
+The seam is what a real motor drive offers. A driver :meth:`~GripperHardware.write` s a
+:class:`DriveCommand` (motor voltage, i.e. duty times the supply; the drive's current limit,
+which the drive enforces as its limiter would; the joint-B lock where the mechanism has one)
+and :meth:`~GripperHardware.read` s a timestamped :class:`HardwareState` (encoder position and
+velocity, current, supply voltage, lock state, the drive's faults, and the part's contacts only
+where the backend senses them, else None). :attr:`~GripperHardware.capabilities` says what the
+backend senses and its limits (stroke, current range, the jaws' reach); :meth:`open` and
+:meth:`close` make and end the connection. :meth:`~GripperHardware.step` lets one control
+period of backend time pass and reads: the simulation advances its physics by it, a real device
+waits for its own clock (its read/write cycle).
+
+The simulation's extra controls (spawn a part, reset the scene, inject a fault) are a separate
+interface, :class:`SimulationControls`, that only a simulation implements: a driver offers its
+``sim/*`` services only when its backend is one (``isinstance``, never a backend's name).
 
 Frames: every position and direction is in the gripper frame: origin at the basing stop S on the
 guide surface of rigid jaw 1; +Z the normal of the guide surface, pointing into the part; +X along
@@ -14,6 +24,7 @@ the guide, away from the stop (a part at distance ``a`` from S has its nearest f
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
+import math
 
 import numpy as np
 from numpy.typing import NDArray
@@ -25,6 +36,77 @@ class HardwareError(RuntimeError):
 
 class UnsupportedCommand(HardwareError):
     """The backend or mechanism has no such capability (e.g. joint B on the rigid design)."""
+
+
+class LinkError(HardwareError):
+    """The connection to the device failed (timeout, bad CRC, the port vanished); names it."""
+
+
+#: Kinds of drive fault a backend reports in :attr:`HardwareState.fault_kinds` (a driver maps
+#: each to its grasp error code; any other kind is a generic hardware fault).
+FAULT_KINDS = ('motor_stall', 'encoder_loss', 'power_loss', 'part_slip', 'backend_exception',
+               'stuck_tick', 'link', 'drive')
+
+
+@dataclass(frozen=True)
+class DriveCommand:
+    """
+    One write to the drive; a field left None keeps its present value.
+
+    :param voltage: motor voltage in V (the drive's duty times its supply; positive closes)
+    :param current_limit: the drive's current limit in A
+    :param joint_b_locked: lock (True) or free (False) joint B
+    """
+
+    voltage: 'float | None' = None
+    current_limit: 'float | None' = None
+    joint_b_locked: 'bool | None' = None
+
+
+@dataclass(frozen=True)
+class Reach:
+    """
+    What a part must satisfy to be within the jaws (a driver validates goals against it).
+
+    :param max_height: tallest section the open jaw clears, m
+    :param max_width: widest section the guide holds, m
+    :param max_offset: largest gap a between the part and the stop S, m
+    :param max_length: longest part between the wall(s), m
+    """
+
+    max_height: float
+    max_width: float
+    max_offset: float
+    max_length: float
+
+
+@dataclass(frozen=True)
+class Capabilities:
+    """
+    What a backend senses and its limits (SI units).
+
+    :param senses_contacts: the backend reports the part's contacts (tactile sensing or a
+        simulation); False: :attr:`HardwareState.contacts` is None and a grasp needs the
+        sensorless (model) estimator
+    :param senses_current: the drive measures the motor current
+    :param senses_supply: the drive measures its supply voltage
+    :param joint_b_lock: joint B can be locked
+    :param stroke: the motor (gear output) angle range of the jaw, rad: (open, closed)
+    :param min_current: smallest current limit the drive takes, A
+    :param max_current: largest current limit the drive takes, A
+    :param supply_voltage: nominal supply of the drive, V
+    :param reach: the jaws' workspace (None: unknown)
+    """
+
+    senses_contacts: bool
+    senses_current: bool = True
+    senses_supply: bool = True
+    joint_b_lock: bool = False
+    stroke: tuple[float, float] = (0.0, math.inf)
+    min_current: float = 0.0
+    max_current: float = math.inf
+    supply_voltage: float = math.nan
+    reach: 'Reach | None' = None
 
 
 @dataclass(frozen=True)
@@ -69,6 +151,8 @@ class HardwareState:
     :param joint_b_locked: whether joint B is locked (False where the design has none)
     :param contacts: contacts on the part, or None when the backend cannot sense them
     :param faults: latched fault descriptions (empty when healthy)
+    :param fault_kinds: the kind of each fault (one of :data:`FAULT_KINDS`), same order
+    :param supply_voltage: the drive's supply voltage in V (nan: not measured)
     """
 
     stamp: float
@@ -79,6 +163,8 @@ class HardwareState:
     joint_b_locked: bool
     contacts: 'tuple[Contact, ...] | None'
     faults: tuple[str, ...] = field(default=())
+    fault_kinds: tuple[str, ...] = field(default=())
+    supply_voltage: float = math.nan
 
 
 class GripperHardware(ABC):
@@ -94,33 +180,91 @@ class GripperHardware(ABC):
     def time_step(self) -> float:
         """Return the backend's own time step in s (physics step; a real device: its cycle)."""
 
+    @property
     @abstractmethod
-    def set_voltage(self, voltage: float) -> None:
-        """Command the motor voltage in V (clipped to the supply; the current limit applies)."""
+    def capabilities(self) -> Capabilities:
+        """Return what the backend senses and its limits."""
 
     @abstractmethod
-    def set_current_limit(self, current: float) -> None:
-        """Set the driver's current limit in A (positive, at most the hardware's maximum)."""
+    def write(self, command: DriveCommand) -> None:
+        """
+        Send ``command`` to the drive (fields left None keep their values).
+
+        :raises ValueError: a value out of range (nothing is changed then)
+        :raises UnsupportedCommand: joint B on a mechanism without one
+        :raises LinkError: the device did not take it
+        """
 
     @abstractmethod
-    def set_joint_b_locked(self, locked: bool) -> None:
-        """Lock or free joint B; raises :class:`UnsupportedCommand` where there is none."""
-
-    @abstractmethod
-    def open(self) -> None:  # noqa: A003 (the gripper's own verb, not the builtin)
-        """Start opening the jaws (drive the motor back to its open position)."""
+    def open_jaws(self) -> None:
+        """Start opening the jaws (drive the motor back to its open position, then stop)."""
 
     @abstractmethod
     def step(self, duration: float) -> HardwareState:
-        """Advance the backend by ``duration`` s (whole time steps) and return the new state."""
+        """
+        Let ``duration`` s of backend time pass and return the new state.
+
+        The simulation advances its physics by whole time steps; a real device waits until
+        ``duration`` has passed since its last cycle (at once when it is late) and reads.
+        """
 
     @abstractmethod
     def read(self) -> HardwareState:
-        """Return the latest state without advancing."""
+        """Return the latest state without advancing (a real device: reads it now)."""
 
     @abstractmethod
     def clear_faults(self) -> None:
-        """Clear latched faults (the motor stays at 0 V until commanded again)."""
+        """Clear latched faults, reconnecting a lost link (the motor stays at 0 V)."""
+
+    def open(self) -> None:  # noqa: A003 (the connection's verb, as in pyserial)
+        """Make the connection to the device (idempotent; a simulation is always connected)."""
 
     def close(self) -> None:
         """Release the backend's resources (physics client, port); idempotent."""
+
+    # Helpers over :meth:`write`, one field each.
+
+    def set_voltage(self, voltage: float) -> None:
+        """Command the motor voltage in V (clipped to the supply; the current limit applies)."""
+        self.write(DriveCommand(voltage=voltage))
+
+    def set_current_limit(self, current: float) -> None:
+        """Set the driver's current limit in A (positive, at most the hardware's maximum)."""
+        self.write(DriveCommand(current_limit=current))
+
+    def set_joint_b_locked(self, locked: bool) -> None:
+        """Lock or free joint B; raises :class:`UnsupportedCommand` where there is none."""
+        self.write(DriveCommand(joint_b_locked=locked))
+
+
+class SimulationControls(ABC):
+    """The simulation's extra controls: only a simulated backend implements them."""
+
+    @abstractmethod
+    def spawn_part(self, part: 'object', offset: float, yaw: float = 0.0) -> None:
+        """
+        Place ``part`` (a :class:`~adaptive_gripper.parts.PartSpec`) in a fresh scene.
+
+        :param offset: a, the gap between the part and the stop S, m
+        :param yaw: psi, the part's turn about +Z, rad
+        :raises ValueError: a placement the simulation refuses (nothing changes then)
+        """
+
+    @abstractmethod
+    def reset(self) -> None:
+        """Return to a fresh scene: no part, jaws open, joint B free, motor off, no faults."""
+
+    @abstractmethod
+    def inject_fault(self, kind: str, duration: float = 0.0) -> str:
+        """
+        Inject a fault of ``kind`` (see :data:`SIM_FAULTS`) from the next step on.
+
+        :param duration: the stuck tick's length, s (0: the default); other kinds ignore it
+        :return: what was injected, in words
+        :raises ValueError: an unknown kind or a bad duration (nothing is injected)
+        """
+
+
+#: The faults a simulation injects (:meth:`SimulationControls.inject_fault`).
+SIM_FAULTS = ('motor_stall', 'encoder_loss', 'power_loss', 'part_slip', 'backend_exception',
+              'stuck_tick')

@@ -11,13 +11,19 @@ a fixed pybullet constraint at its present angle.
 
 The gripper frame is pybullet's world frame; gravity is turned by the configured tilt about X.
 
-Sim-only extras (not in :class:`GripperHardware`): :meth:`SimulatedGripper.spawn_part`,
-:meth:`~SimulatedGripper.remove_part`, :meth:`~SimulatedGripper.part_gap`,
-:meth:`~SimulatedGripper.part_pose`, :meth:`~SimulatedGripper.part_weight_wrench`,
-:meth:`~SimulatedGripper.mechanism_dof`, :meth:`~SimulatedGripper.render` and the limits in
-:attr:`~SimulatedGripper.reach` (the largest part the open jaw clears, the largest offset) that a
-driver validates goals against. Limits of the model: the linkage is planar and only the contact
-link (and jaw 1's surfaces) collide with the part; the other links are assumed to pass beside it.
+It implements :class:`~adaptive_gripper.hardware.interface.SimulationControls` (spawn a part,
+reset the scene, inject a fault: :meth:`~SimulatedGripper.inject_fault`). Injected faults act on
+the physics (a blocked rotor, a frozen encoder, a dead supply, a part pulled out, an exception in
+the backend, a late control tick) and the simulated drive reports them in the state's ``faults``
+and ``fault_kinds`` as a real drive's status word would, until :meth:`clear_faults`.
+
+Further sim-only extras (not in any interface): :meth:`~SimulatedGripper.remove_part`,
+:meth:`~SimulatedGripper.part_gap`, :meth:`~SimulatedGripper.part_pose`,
+:meth:`~SimulatedGripper.part_weight_wrench`, :meth:`~SimulatedGripper.mechanism_dof`,
+:meth:`~SimulatedGripper.render`. The limits a driver validates goals against (the largest part
+the open jaw clears, the largest offset) are in its capabilities' ``reach``. Limits of the model:
+the linkage is planar and only the contact link (and jaw 1's surfaces) collide with the part; the
+other links are assumed to pass beside it.
 """
 
 import contextlib
@@ -28,8 +34,9 @@ import sys
 import tempfile
 from typing import Iterator, Optional
 
-from adaptive_gripper.hardware.interface import (Contact, GripperHardware, HardwareError,
-                                                 HardwareState, MotorReading,
+from adaptive_gripper.hardware.interface import (Capabilities, Contact, DriveCommand,
+                                                 GripperHardware, HardwareError, HardwareState,
+                                                 MotorReading, SIM_FAULTS, SimulationControls,
                                                  UnsupportedCommand)
 from adaptive_gripper.hardware.motor import DCMotor, load_motor_params, MotorParams
 from adaptive_gripper.locating.observer import merge_contacts
@@ -89,8 +96,17 @@ _END_STOP_BAND = 1e-3
 _OPEN_GAIN = 40.0
 _OPEN_TOLERANCE = 0.01
 
+# Injected faults: a stuck control tick lasts this long by default, s; the simulated drive flags
+# a blocked rotor after it has been driven this long without turning, s.
+_STUCK_TICK = 0.15
+_BLOCKED_DETECT = 0.02
 
-class SimulatedGripper(GripperHardware):
+
+class InjectedFault(HardwareError):
+    """The exception a ``backend_exception`` fault raises from the next step."""
+
+
+class SimulatedGripper(GripperHardware, SimulationControls):
     """A simulated gripper (adaptive or rigid design) with its DC motor, in one pybullet client."""
 
     def __init__(self, client: int, model: GripperModel,
@@ -168,7 +184,10 @@ class SimulatedGripper(GripperHardware):
         self._spring_ids = {self.joints[name]: gains for name, gains in model.springs.items()}
         self._lock: Optional[float] = None
         self._opening = False
-        self._faults: list[str] = []
+        self._faults: list[tuple[str, str]] = []
+        self._injected: dict[str, float] = {}
+        self._frozen_position = 0.0
+        self._blocked_since: Optional[float] = None
         self._part: Optional[int] = None
         self._part_spec: Optional[PartSpec] = None
         self._part_vertices = np.zeros((0, 3))
@@ -263,20 +282,37 @@ class SimulatedGripper(GripperHardware):
         return self.model.reach
 
     @property
+    def capabilities(self) -> Capabilities:
+        """Return what the simulation senses (everything, contacts included) and its limits."""
+        params = self.motor.params
+        return Capabilities(senses_contacts=True, joint_b_lock=bool(self.model.lockable_joint),
+                            stroke=tuple(self._motor_range), min_current=1e-3,
+                            max_current=params.max_current,
+                            supply_voltage=params.supply_voltage, reach=self.model.reach)
+
+    @property
     def client(self) -> int:
         """Return the pybullet client id."""
         return self._client
 
-    def set_voltage(self, voltage: float) -> None:
-        """Command the motor voltage in V (clipped to the supply); ends an :meth:`open`."""
-        self.motor.set_voltage(voltage)
-        self._opening = False
+    def write(self, command: DriveCommand) -> None:
+        """
+        Command the drive; every value is checked before any is applied.
 
-    def set_current_limit(self, current: float) -> None:
-        """Set the driver's current limit in A (ValueError outside (0, max_current])."""
-        self.motor.set_current_limit(current)
+        Voltage in V (clipped to the supply; ends an :meth:`open_jaws`), current limit in A
+        (ValueError outside (0, max_current]), joint B.
+        """
+        if command.voltage is not None and not math.isfinite(command.voltage):
+            raise ValueError(f'voltage must be finite, got {command.voltage}')
+        if command.current_limit is not None:
+            self.motor.set_current_limit(command.current_limit)
+        if command.joint_b_locked is not None:
+            self._set_joint_b_locked(bool(command.joint_b_locked))
+        if command.voltage is not None:
+            self.motor.set_voltage(command.voltage)
+            self._opening = False
 
-    def set_joint_b_locked(self, locked: bool) -> None:
+    def _set_joint_b_locked(self, locked: bool) -> None:
         """
         Lock joint B at its present angle, or free it (adaptive design only).
 
@@ -305,15 +341,72 @@ class SimulatedGripper(GripperHardware):
         """Return whether joint B is locked."""
         return self._lock is not None
 
-    def open(self) -> None:  # noqa: A003 (the interface names it)
+    def open_jaws(self) -> None:
         """Drive the motor back to its open position (angle 0), then stop it."""
         self._opening = True
 
     def clear_faults(self) -> None:
-        """Clear latched faults; the motor is left at 0 V."""
+        """Clear latched faults and end injected ones; the motor is left at 0 V."""
+        if 'part_slip' in self._injected:
+            self.remove_part()
         self._faults.clear()
+        self._injected.clear()
+        self._blocked_since = None
         self.motor.set_voltage(0.0)
         self._opening = False
+        self._state = self._read_state()
+
+    def inject_fault(self, kind: str, duration: float = 0.0) -> str:
+        """
+        Inject a fault from the next step on, until :meth:`clear_faults` (or :meth:`reset`).
+
+        - ``motor_stall``: the rotor is blocked (the motor joint holds); the drive flags it
+          once driven 20 ms without turning.
+        - ``encoder_loss``: the encoder reading freezes at its present value, velocity 0.
+        - ``power_loss``: the drive's supply drops to 0 V (no torque, supply reads 0).
+        - ``part_slip``: the part loses its friction and is pulled out along +Y.
+        - ``backend_exception``: the next step raises :class:`InjectedFault`.
+        - ``stuck_tick``: the next step lasts ``duration`` s (default 0.15) instead of one
+          control period: the motor runs on unsupervised, as behind a stuck control tick.
+
+        :return: what was injected, in words
+        :raises ValueError: an unknown kind, a bad duration, part_slip without a part
+        """
+        if kind not in SIM_FAULTS:
+            raise ValueError(f"unknown fault '{kind}': use one of {', '.join(SIM_FAULTS)}")
+        if not (math.isfinite(duration) and 0.0 <= duration <= 10.0):
+            raise ValueError(f'duration must be within [0, 10] s, got {duration}')
+        if kind == 'part_slip' and self._part is None:
+            raise ValueError('part_slip needs a part in the gripper: spawn one first')
+        stamp = self._steps * self._dt
+        self._injected[kind] = duration or _STUCK_TICK
+        client = self._client
+        if kind == 'encoder_loss':
+            self._frozen_position = self._state.motor.position
+            self._flag('encoder_loss', 'encoder lost: the motor position reading is frozen at '
+                       f'{self._frozen_position:.4f} rad')
+        elif kind == 'power_loss':
+            self._flag('power_loss', 'power lost: the drive supply is at 0 V')
+        elif kind == 'part_slip':
+            pybullet.changeDynamics(self._part, -1, lateralFriction=0.0, physicsClientId=client)
+            position, orientation = pybullet.getBasePositionAndOrientation(
+                self._part, physicsClientId=client)
+            pulled = (position[0], position[1] + 0.5, position[2])
+            pybullet.resetBasePositionAndOrientation(self._part, pulled, orientation,
+                                                     physicsClientId=client)
+            pybullet.resetBaseVelocity(self._part, (0, 0, 0), (0, 0, 0), physicsClientId=client)
+            self._flag('part_slip', 'part slipped: it lost its grip and was pulled out of the '
+                       'jaws')
+        self._state = self._read_state()
+        what = {'motor_stall': 'rotor blocked', 'encoder_loss': 'encoder frozen',
+                'power_loss': 'supply at 0 V', 'part_slip': 'part pulled out',
+                'backend_exception': 'the next step raises',
+                'stuck_tick': f'the next step lasts {self._injected[kind]:g} s'}[kind]
+        return f'{kind} injected at t = {stamp:.3f} s: {what}'
+
+    def _flag(self, kind: str, text: str) -> None:
+        if all(existing != kind for existing, _ in self._faults):
+            self._faults.append((kind, text))
 
     def read(self) -> HardwareState:
         """Return the latest state without advancing."""
@@ -323,8 +416,15 @@ class SimulatedGripper(GripperHardware):
         """Advance by ``duration`` s, rounded to whole physics steps (at least one)."""
         if not (math.isfinite(duration) and duration >= 0):
             raise ValueError(f'duration must be a non-negative number of s, got {duration}')
-        steps = max(1, int(round(duration / self._dt)))
+        injected = self._injected
+        if injected.pop('backend_exception', None) is not None:
+            self._flag('backend_exception', 'injected backend exception')
+            raise InjectedFault('injected backend exception in the simulation step')
+        stuck = injected.pop('stuck_tick', None)
+        steps = max(1, int(round((stuck or duration) / self._dt)))
         client, body, motor = self._client, self.body, self.motor
+        blocked = 'motor_stall' in injected
+        unpowered = 'power_loss' in injected
         locked_b = self.joints.get(self.model.lockable_joint) if self._lock is not None else None
         # The springs of the free joints (a locked joint B is held by its brake alone), looked up
         # once: the loop below runs at the physics rate.
@@ -349,14 +449,22 @@ class SimulatedGripper(GripperHardware):
             # load beyond the drive's strength stops the joint, and the rotor with it (they
             # are geared together): the model then takes the joint's speed.
             angle, joint_speed, _, load = states[0]
+            if unpowered:
+                motor.voltage_command = 0.0
             if abs(load) >= 0.999 * drive_force:
                 motor.velocity = joint_speed
-            speed = motor.advance(self._dt, load)
+            if blocked:
+                motor.velocity = 0.0
+                motor.step(self._dt, 0.0)
+                speed = 0.0
+            else:
+                speed = motor.advance(self._dt, load)
             # The jaw's end stops are rigid: the rotor stops there (its momentum is lost).
             if (angle >= upper and speed > 0) or (angle <= lower and speed < 0):
                 speed = motor.velocity = 0.0
             pybullet.setJointMotorControl2(body, self._motor_id, pybullet.VELOCITY_CONTROL,
-                                           targetVelocity=speed, force=drive_force,
+                                           targetVelocity=speed,
+                                           force=drive_force * (100.0 if blocked else 1.0),
                                            physicsClientId=client)
             pybullet.setJointMotorControlArray(
                 body, free_ids, pybullet.TORQUE_CONTROL,
@@ -365,8 +473,22 @@ class SimulatedGripper(GripperHardware):
                 physicsClientId=client)
             pybullet.stepSimulation(physicsClientId=client)
         self._steps += steps
+        if blocked:
+            self._detect_blocked()
         self._state = self._read_state()
         return self._state
+
+    def _detect_blocked(self) -> None:
+        """Flag a rotor driven without turning for _BLOCKED_DETECT s (the drive's protection)."""
+        stamp = self._steps * self._dt
+        if abs(self.motor.voltage_command) < 0.5:
+            self._blocked_since = None
+            return
+        if self._blocked_since is None:
+            self._blocked_since = stamp
+        if stamp - self._blocked_since >= _BLOCKED_DETECT - 1e-9:
+            self._flag('motor_stall', 'motor stalled: the rotor is blocked (driven at '
+                       f'{self.motor.voltage_command:.1f} V, no encoder counts)')
 
     def close(self) -> None:
         """Disconnect the pybullet client (idempotent)."""
@@ -380,15 +502,21 @@ class SimulatedGripper(GripperHardware):
         states = pybullet.getJointStates(self.body, self._joint_ids, physicsClientId=self._client)
         motor_state = states[self.joint_names.index(self.model.motor_joint)]
         motor = self.motor
+        position, velocity = motor_state[0], motor_state[1]
+        if 'encoder_loss' in self._injected:
+            position, velocity = self._frozen_position, 0.0
         reading = MotorReading(voltage=motor.voltage, current=motor.current,
-                               velocity=motor_state[1], position=motor_state[0],
+                               velocity=velocity, position=position,
                                current_limit=motor.current_limit, limiting=motor.limiting)
         return HardwareState(
             stamp=self._steps * self._dt, motor=reading, joint_names=self.joint_names,
             joint_positions=tuple(s[0] for s in states),
             joint_velocities=tuple(s[1] for s in states),
             joint_b_locked=self._lock is not None, contacts=self._contacts(),
-            faults=tuple(self._faults))
+            faults=tuple(text for _, text in self._faults),
+            fault_kinds=tuple(kind for kind, _ in self._faults),
+            supply_voltage=0.0 if 'power_loss' in self._injected
+            else motor.params.supply_voltage)
 
     def _contacts(self) -> tuple[Contact, ...]:
         """Return the part's contacts with the gripper's surfaces (near-duplicates merged)."""
@@ -705,3 +833,8 @@ def create_simulation(design: str = 'adaptive', config: 'dict | str | None' = No
     except Exception:
         pybullet.disconnect(client)
         raise
+
+
+def create_backend(design: str, options: dict) -> SimulatedGripper:
+    """Entry point ``simulation``: :func:`create_simulation` of ``design`` (options unused)."""
+    return create_simulation(design=design)

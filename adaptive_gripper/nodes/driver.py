@@ -15,6 +15,10 @@ grasp, an opening; stamps are simulation time, published on ``/clock``) and keep
 while it holds a part; otherwise it keeps the control rate scaled by the factor. With nothing
 commanded and nothing moving the loop only reads the backend, at ``idle_rate``.
 
+The node knows no concrete backend: it creates the one named by ``backend`` from the registry
+(entry points ``adaptive_gripper.backends``) and offers the ``sim/*`` services (``spawn_part``,
+``inject_fault``) only when that backend has the simulation's controls.
+
 Requests never block the executor on the loop's work for long: the action's execute callback
 and the ``locate`` service hand the validated goal to the loop and wait on its
 :class:`concurrent.futures.Future` (bounded); cancel, stop and reset are queued for the next
@@ -30,18 +34,18 @@ from typing import Any
 
 from adaptive_gripper.control.loop import DriverLoop, DriverSettings, GraspOutcome, TickOutput
 from adaptive_gripper.grasp import ERROR_CANCELED, ERROR_HARDWARE
-from adaptive_gripper.hardware.interface import HardwareState
+from adaptive_gripper.hardware.interface import HardwareState, SIM_FAULTS, SimulationControls
 from adaptive_gripper.locating.locator import LocatingSnapshot
 from adaptive_gripper.nodes.estimator import LocatingEstimator
 from adaptive_gripper.ros import conversions
-from adaptive_gripper.ros.backend import create_backend, goal_limits, max_offset
+from adaptive_gripper.ros.backend import backend_names, create_backend, goal_limits, max_offset
 from adaptive_gripper.ros.goals import GoalRefused, part_extent, validate_goal, ValidGoal
 from adaptive_gripper.ros.parameters import declare_all, ParameterSpec, values
 from adaptive_gripper.ros.spin import spin_node
 from adaptive_gripper.theory import rigid_jaw
 from adaptive_gripper_interfaces.action import Grasp
 from adaptive_gripper_interfaces.msg import ContactArray, MotorState
-from adaptive_gripper_interfaces.srv import Locate, SpawnPart
+from adaptive_gripper_interfaces.srv import InjectFault, Locate, SpawnPart
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
@@ -60,12 +64,22 @@ COMMAND_TIMEOUT = 5.0
 RELEASE_TIMEOUT = 20.0
 
 PARAMETERS = [
-    ParameterSpec('backend', 'simulation', 'hardware backend', choices=('simulation',),
+    ParameterSpec('backend', 'simulation', 'hardware backend, by its entry-point name (group '
+                  'adaptive_gripper.backends)', choices=backend_names(), read_only=True),
+    ParameterSpec('serial.port', '', "serial backends: the device ('': the backend's config "
+                  'file)', read_only=True),
+    ParameterSpec('serial.baud', 0, "serial backends: bit/s (0: the backend's config file)",
                   read_only=True),
+    ParameterSpec('backend_config', '', "the backend's YAML file ('': its default, e.g. "
+                  'config/roboclaw.yaml)', read_only=True),
     ParameterSpec('design', 'adaptive', 'mechanism: the adaptive jaw (Section 3.2) or the rigid '
                   'non-parallel jaw (Section 3.1)', choices=('adaptive', 'rigid'), read_only=True),
     ParameterSpec('control_rate', 250.0, 'control loop rate, Hz (backend steps per second of '
-                  'backend time)', minimum=200.0, maximum=2000.0, read_only=True),
+                  'backend time; a serial drive at 115200 bit/s: at most about 200)',
+                  minimum=100.0, maximum=2000.0, read_only=True),
+    ParameterSpec('tick_watchdog', 0.1, 'a grasp tick later than this after the previous one '
+                  'ends the grasp (ERROR_CONTROL_STUCK), s of backend time', minimum=0.02,
+                  maximum=10.0),
     ParameterSpec('idle_rate', 10.0, 'rate of joint_states, motor_state and locating_state '
                   'while nothing is commanded and nothing moves, Hz (wall time)', minimum=1.0,
                   maximum=250.0, read_only=True),
@@ -128,7 +142,9 @@ class GripperDriver(Node):
         self._backend_name = self._param('backend')
         self.estimator = LocatingEstimator(context=self.context, namespace=self.get_namespace(),
                                            attached=True)
-        backend = create_backend(self._backend_name, self._param('design'))
+        options = {'port': self._param('serial.port'), 'baud': self._param('serial.baud'),
+                   'config': self._param('backend_config')}
+        backend = create_backend(self._backend_name, self._param('design'), options)
         self.loop = DriverLoop(backend, self._settings(), self.estimator.new_locator)
         self._rigid_params = (rigid_jaw.load_params(self._param('rigid.params_file') or None)
                               if backend.design == 'rigid' else None)
@@ -149,8 +165,10 @@ class GripperDriver(Node):
         self.create_service(Trigger, 'stop', self._on_stop, callback_group=requests)
         self.create_service(Trigger, 'release', self._on_release, callback_group=requests)
         self.create_service(Trigger, 'reset', self._on_reset, callback_group=requests)
-        if hasattr(backend, 'spawn_part'):
+        if isinstance(backend, SimulationControls):
             self.create_service(SpawnPart, 'sim/spawn_part', self._on_spawn,
+                                callback_group=requests)
+            self.create_service(InjectFault, 'sim/inject_fault', self._on_inject,
                                 callback_group=requests)
 
         self._published: deque = deque(maxlen=256)
@@ -222,7 +240,9 @@ class GripperDriver(Node):
         if self.joint_pub.get_subscription_count():
             self.joint_pub.publish(conversions.joint_state_to_msg(state, header, self._prefix))
         if self.motor_pub.get_subscription_count():
-            self.motor_pub.publish(conversions.motor_to_msg(state.motor, header, output.stalled))
+            self.motor_pub.publish(conversions.motor_to_msg(
+                state.motor, header, output.stalled or 'motor_stall' in state.fault_kinds,
+                self._fault_text(state)))
         if self.contacts_pub.get_subscription_count():
             self.contacts_pub.publish(conversions.contacts_to_msg(state.contacts, header))
         self.estimator.publish(output.locating, header)
@@ -230,11 +250,15 @@ class GripperDriver(Node):
         # loop may have ticked on when the result is built).
         self._published.append((output.locating, header))
 
+    def _fault_text(self, state: HardwareState) -> str:
+        return '; '.join(dict.fromkeys(tuple(state.faults)
+                                       + ((self.loop.fault,) if self.loop.fault else ())))
+
     def _publish_diagnostics(self) -> None:
         loop = self.loop
         state = loop.state
         counts = dict(loop.counts)
-        faults = tuple(state.faults) + ((loop.fault,) if loop.fault else ())
+        faults = tuple(dict.fromkeys(tuple(state.faults) + ((loop.fault,) if loop.fault else ())))
         status = DiagnosticStatus(name=f'{self.get_namespace().strip("/")}/gripper_driver',
                                   hardware_id=f'{self._backend_name}:{loop.hardware.design}')
         if faults:
@@ -248,6 +272,8 @@ class GripperDriver(Node):
         motor = state.motor
         values = {
             'motor_current': motor.current, 'motor_voltage': motor.voltage,
+            'supply_voltage': state.supply_voltage,
+            'fault_kinds': ', '.join(state.fault_kinds) or 'none',
             'current_limit': motor.current_limit, 'fault': '; '.join(faults) or 'none',
             'mode': loop.mode, 'grasp_active': loop.busy, 'grasps': counts['grasps'],
             'grasps_succeeded': counts['succeeded'], 'grasps_failed': counts['failed'],
@@ -406,6 +432,23 @@ class GripperDriver(Node):
         self._trigger(response, loop.submit(spawn), COMMAND_TIMEOUT, 'spawn the part')
         if not response.success:
             response.message = f'cannot spawn: {response.message}'
+        return response
+
+    def _on_inject(self, request: InjectFault.Request,
+                   response: InjectFault.Response) -> InjectFault.Response:
+        if request.fault not in SIM_FAULTS:
+            response.success = False
+            response.message = (f"unknown fault '{request.fault}': use one of "
+                                f"{', '.join(SIM_FAULTS)}")
+            return response
+        try:
+            what, stamp = self._wait(self.loop.inject_fault(request.fault, request.duration),
+                                     COMMAND_TIMEOUT, 'inject the fault')
+        except Exception as error:  # noqa: B902 (a refused request is answered in words)
+            response.success, response.message = False, f'cannot inject: {error}'
+            return response
+        response.success, response.message, response.stamp = True, what, float(stamp)
+        self.get_logger().warning(f'fault injected: {what}')
         return response
 
     def destroy_node(self) -> None:

@@ -1,44 +1,47 @@
 """
-The driver's view of its hardware backend: creation by name, workspace limits, open jaws.
+The driver's view of its hardware backend: creation by name, workspace limits.
 
-Only the simulation backend exists; a serial backend would be created here from its port.
+Backends are found by name in the registry (:mod:`adaptive_gripper.hardware.registry`: Python
+entry points of the group ``adaptive_gripper.backends``); what a goal may ask of one comes from
+its :attr:`~adaptive_gripper.hardware.interface.GripperHardware.capabilities`. Nothing here
+knows a concrete backend.
 """
 
 import math
 
 from adaptive_gripper.hardware.interface import GripperHardware
+from adaptive_gripper.hardware.registry import backend_names, create_backend as _create
 from adaptive_gripper.ros.goals import GoalLimits
 
-BACKENDS = ('simulation',)
+__all__ = ['backend_names', 'create_backend', 'goal_limits', 'max_offset']
 
 
-def create_backend(name: str, design: str) -> GripperHardware:
+def create_backend(name: str, design: str, options: 'dict | None' = None) -> GripperHardware:
     """
-    Create the backend ``name`` for ``design`` ('adaptive' or 'rigid').
+    Create and connect the backend ``name`` for ``design`` ('adaptive' or 'rigid').
 
-    :raises ValueError: unknown backend
+    :param options: backend options (``port``, ``baud``, ``config``; see the registry)
+    :raises ValueError: unknown backend or bad options
     """
-    if name != 'simulation':
-        raise ValueError(f"unknown backend '{name}': use one of {', '.join(BACKENDS)}")
-    # Imported here: pybullet is needed only when the simulation backend is chosen.
-    from adaptive_gripper.hardware.sim_backend import create_simulation
-    return create_simulation(design=design)
+    return _create(name, design, options)
 
 
 def goal_limits(backend: GripperHardware, max_current: float, default_current: float,
                 default_timeout: float) -> GoalLimits:
     """Return what goals may ask of ``backend``: currents, timeout and the jaws' reach (SI)."""
-    reach = getattr(getattr(backend, 'model', None), 'reach', None)
+    capabilities = backend.capabilities
+    reach = capabilities.reach
     sizes = {}
     if reach is not None:
         sizes = {'max_height': reach.max_height, 'max_width': reach.max_width,
                  'max_length': reach.max_length}
-    return GoalLimits(design=backend.design, max_current=max_current,
+    return GoalLimits(design=backend.design, max_current=min(max_current,
+                                                             capabilities.max_current),
                       default_current=default_current, default_timeout=default_timeout,
                       **sizes)
 
 
 def max_offset(backend: GripperHardware) -> float:
     """Return the largest gap a (m) between a part and the stop S the jaws reach (inf: unknown)."""
-    reach = getattr(getattr(backend, 'model', None), 'reach', None)
+    reach = backend.capabilities.reach
     return reach.max_offset if reach is not None else math.inf

@@ -85,12 +85,13 @@ def contacts_from_msg(message: ContactArray) -> tuple[Contact, ...]:
     return tuple(contact_from_msg(contact) for contact in message.contacts)
 
 
-def motor_to_msg(motor: MotorReading, header: Header, stalled: bool = False) -> MotorState:
-    """Return the MotorState message of a motor reading."""
+def motor_to_msg(motor: MotorReading, header: Header, stalled: bool = False,
+                 fault: str = '') -> MotorState:
+    """Return the MotorState message of a motor reading (``fault``: the drive's, '' if none)."""
     return MotorState(header=header, voltage=float(motor.voltage), current=float(motor.current),
                       velocity=float(motor.velocity), position=float(motor.position),
                       current_limit=float(motor.current_limit), limiting=bool(motor.limiting),
-                      stalled=bool(stalled))
+                      stalled=bool(stalled), fault=fault)
 
 
 def joint_state_to_msg(state: HardwareState, header: Header, prefix: str = '') -> JointState:

@@ -16,6 +16,7 @@ from typing import Any, Optional
 
 from adaptive_gripper.documents import read_document
 from adaptive_gripper.hardware.config import config_path
+from adaptive_gripper.hardware.interface import Reach
 from adaptive_gripper.theory.rigid_jaw import load_params, RigidJawParams
 import numpy as np
 from numpy.typing import NDArray
@@ -108,23 +109,6 @@ class GripperModel:
         default_factory=dict)
     carried_shapes: tuple[str, ...] = ()
     extra: dict[str, Any] = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class Reach:
-    """
-    What a part must satisfy to be within the jaws (a driver validates goals against it).
-
-    :param max_height: tallest section the open jaw clears, m
-    :param max_width: widest section the guide holds, m
-    :param max_offset: largest gap a between the part and the stop S, m
-    :param max_length: longest part between the wall(s), m
-    """
-
-    max_height: float
-    max_width: float
-    max_offset: float
-    max_length: float
 
 
 def _number(section: dict, key: str, where: str) -> float:

@@ -8,3 +8,4 @@ float64 position        # output shaft position (after the gear), rad
 float64 current_limit   # the driver's current limit in force, A
 bool limiting           # the current limiter is active
 bool stalled            # current held at the limit without progress
+string fault            # the drive's latched faults in words, '' when healthy (reset clears)
