@@ -23,3 +23,14 @@ def ros_domain_id(monkeypatch: pytest.MonkeyPatch) -> int:
     monkeypatch.setenv('ROS_LOCALHOST_ONLY', '0')
     monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     return domain
+
+
+@pytest.fixture(scope='module')
+def module_ros_domain_id() -> int:
+    """Like ``ros_domain_id``, for a module's shared bring-up (one domain for the module)."""
+    domain = next_domain_id()
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv('ROS_DOMAIN_ID', str(domain))
+        patch.setenv('ROS_LOCALHOST_ONLY', '0')
+        patch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+        yield domain

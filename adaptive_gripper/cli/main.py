@@ -22,6 +22,8 @@ SUBCOMMANDS = {
     'monitor': ('monitor', 'print each locating stage change published on ROS', 5),
     'experiment': ('experiment', "the paper's Table I in simulation through ROS", 5),
     'demo': ('demo', 'the main job: show what the package does', 2),
+    'emulate': ('emulate', 'emulate a RoboClaw motor controller on a pty (hardware in the loop)',
+                10),
 }
 
 

@@ -686,8 +686,10 @@ class DriverLoop:
         try:
             self.hardware.set_voltage(0.0)
         except Exception:  # noqa: B902 (the fault is latched already; the motor may be gone)
-            pass
-        self.mode = 'idle'
+            self.mode = 'idle'
+        else:
+            # The motor is cut: let the mechanism come to rest (the backend steps again).
+            self._set_mode('settling')
         self._opening, opening = None, self._opening
         if opening is not None and not opening.done():
             opening.set_exception(RuntimeError(f'fault while opening: {message}'))

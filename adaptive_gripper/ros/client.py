@@ -22,7 +22,7 @@ from adaptive_gripper.ros.action_client import SafeActionClient
 from adaptive_gripper.ros.spin import prefer_udp_transport
 from adaptive_gripper_interfaces.action import Grasp
 from adaptive_gripper_interfaces.msg import Part
-from adaptive_gripper_interfaces.srv import Locate, SpawnPart
+from adaptive_gripper_interfaces.srv import InjectFault, Locate, SpawnPart
 from rcl_interfaces.srv import GetParameters
 import rclpy
 from rclpy.context import Context
@@ -106,6 +106,7 @@ class GripperClient:
         self.release_client = node.create_client(Trigger, f'{prefix}/release')
         self.reset_client = node.create_client(Trigger, f'{prefix}/reset')
         self.spawn_client = node.create_client(SpawnPart, f'{prefix}/sim/spawn_part')
+        self.inject_client = node.create_client(InjectFault, f'{prefix}/sim/inject_fault')
 
     def spin_until(self, done: Callable[[], bool], timeout: float) -> bool:
         """
@@ -180,6 +181,12 @@ class GripperClient:
         request = SpawnPart.Request(part=part, offset=float(offset), yaw=float(yaw))
         return self.call(self.spawn_client, request, timeout)
 
+    def inject_fault(self, fault: str, duration: float = 0.0,
+                     timeout: float = 10.0) -> InjectFault.Response:
+        """Inject a simulated fault (an ``InjectFault.FAULT_*`` name); ``duration`` in s."""
+        request = InjectFault.Request(fault=fault, duration=float(duration))
+        return self.call(self.inject_client, request, timeout)
+
     def send_grasp(self, goal: Grasp.Goal, feedback: 'Callable[[Any], None] | None' = None,
                    timeout: float = 10.0) -> Any:
         """
@@ -227,7 +234,8 @@ class GripperClient:
         """Destroy the clients (the node stays the caller's)."""
         self.grasp_client.destroy()
         for client in (self.locate_client, self.stop_client, self.release_client,
-                       self.reset_client, self.spawn_client, self.ping_client):
+                       self.reset_client, self.spawn_client, self.inject_client,
+                       self.ping_client):
             self.node.destroy_client(client)
 
 

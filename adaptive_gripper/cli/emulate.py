@@ -1,0 +1,81 @@
+"""``adaptive-gripper emulate roboclaw``: a RoboClaw on a pty, its motor the simulated gripper."""
+
+import argparse
+import math
+import select
+import sys
+import time
+
+from adaptive_gripper.parts import PRESETS
+
+HELP = 'emulate a RoboClaw motor controller on a pseudo-terminal (hardware in the loop)'
+COMMANDS = {'drop': 'drop', 'crc': 'crc', 'hangup': 'hangup', 'ok': ''}
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``emulate``."""
+    parser.add_argument('device', choices=('roboclaw',), help='the controller to emulate')
+    parser.add_argument('--part', default='T1', choices=tuple(PRESETS) + ('none',),
+                        help='the part spawned in the gripper (default T1)')
+    parser.add_argument('--offset', type=float, default=0.03, metavar='A',
+                        help='its gap to the stop S, m (default 0.03)')
+    parser.add_argument('--design', default='adaptive', choices=('adaptive', 'rigid'))
+    parser.add_argument('--port', default='', metavar='PATH',
+                        help='the port path to serve (a symlink to the pty; default '
+                             '/tmp/adaptive_gripper_roboclaw_<pid>)')
+    parser.add_argument('--baud', type=int, default=0,
+                        help='emulated line speed, bit/s (default: config/roboclaw.yaml)')
+    parser.add_argument('--config', default='', metavar='FILE',
+                        help='RoboClaw wiring and units (default config/roboclaw.yaml)')
+    parser.add_argument('--fault', default='', choices=('', 'drop', 'crc', 'hangup'),
+                        help='a line fault injected after --fault-after s')
+    parser.add_argument('--fault-after', type=float, default=0.0, metavar='S')
+    parser.add_argument('--duration', type=float, default=math.inf, metavar='S',
+                        help='stop after S s (default: until Ctrl-C)')
+
+
+def run(args: argparse.Namespace) -> int:
+    """Serve until Ctrl-C; lines on stdin 'drop', 'crc', 'hangup', 'ok' set the line fault."""
+    from adaptive_gripper.hardware.roboclaw import load_config
+    from adaptive_gripper.sim.roboclaw_emulator import create_emulator
+    if not (math.isfinite(args.offset) and 0.0 <= args.offset <= 0.12):
+        raise ValueError(f'--offset must be within [0, 0.12] m, got {args.offset}')
+    if not (args.duration > 0 and args.fault_after >= 0) or args.baud < 0:
+        raise ValueError('--duration must be > 0, --fault-after and --baud >= 0')
+    config = load_config(args.config or None)
+    server = create_emulator('' if args.part == 'none' else args.part, args.offset,
+                             args.design, config, args.port, args.baud)
+    print(f'RoboClaw emulator on {server.port} at {server.baud} bit/s, address '
+          f'{config.address} ({args.part} at a = {args.offset * 1e3:.1f} mm); connect with\n'
+          f'  adaptive-gripper bringup --ros-args -p backend:=roboclaw '
+          f'-p serial.port:={server.port}\n'
+          'type drop, crc, hangup or ok + Enter to set the line; Ctrl-C to stop', flush=True)
+    start = time.monotonic()
+    fault_pending = bool(args.fault)
+    try:
+        while time.monotonic() - start < args.duration:
+            if fault_pending and time.monotonic() - start >= args.fault_after:
+                server.set_line_fault(args.fault)
+                fault_pending = False
+                print(f'line fault: {args.fault}', flush=True)
+            ready = select.select([sys.stdin], [], [], 0.1)[0] if sys.stdin.readable() else []
+            if ready:
+                line = sys.stdin.readline()
+                if not line:
+                    # stdin closed: keep serving without commands.
+                    sys.stdin = open('/dev/null')
+                    continue
+                word = line.strip()
+                if word in COMMANDS:
+                    server.set_line_fault(COMMANDS[word])
+                    print(f'line: {word}', flush=True)
+                elif word:
+                    print(f'unknown command {word!r}: drop, crc, hangup or ok', flush=True)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        server.stop()
+        counts = server.device.counts
+        print(f"served {counts['packets']} packets, {counts['bytes_in']} bytes in, "
+              f"{counts['bytes_out']} out; lag behind real time {server.lag:.3f} s", flush=True)
+    return 0

@@ -1,0 +1,440 @@
+"""
+The RoboClaw backend: a Basicmicro RoboClaw motor controller over packet serial.
+
+The gripper's gearmotor hangs on one channel of the controller (encoder on the motor shaft,
+current sensed and limited by the controller); joint B's brake solenoid, where the design has
+one, on the other channel (duty on: locked). Units and wiring come from config/roboclaw.yaml
+(:class:`RoboClawConfig`). The serial link is Basicmicro's ``basicmicro`` library over pyserial;
+:class:`RoboClawGripper` takes the link in its constructor (a test hands it one on any
+serial-like port: :func:`make_link`).
+
+A real controller senses no contacts: :attr:`HardwareState.contacts` is None and the
+capabilities say so, so a grasp on it needs the sensorless (model) estimator.
+
+Cycle: :meth:`RoboClawGripper.step` waits until one control period has passed since the last
+cycle, then reads encoder, speed, currents and applied duties (every ``status_every`` cycles also
+the supply and the error word). Writes go out when :meth:`~RoboClawGripper.write` is called, only
+for values that changed. Any communication error (no reply within ``read_timeout`` after
+``retries`` attempts, a bad CRC, the port gone) raises :class:`LinkError` naming the port; the
+link then counts as lost until :meth:`~RoboClawGripper.clear_faults` reconnects it. The controller
+itself stops the motor when no packet arrives for ``serial_timeout``.
+"""
+
+from dataclasses import dataclass, fields
+import logging
+import math
+from pathlib import Path
+import time
+from typing import Any, Callable
+
+from adaptive_gripper.documents import read_document
+from adaptive_gripper.hardware import roboclaw_protocol as rc
+from adaptive_gripper.hardware.config import config_path
+from adaptive_gripper.hardware.interface import (Capabilities, DriveCommand, GripperHardware,
+                                                 HardwareState, LinkError, MotorReading,
+                                                 UnsupportedCommand)
+from basicmicro import Basicmicro
+from basicmicro.exceptions import BasicmicroError
+import serial
+
+# The link's failures are raised as LinkError naming the port; the library's own log lines
+# (one per retry) would only repeat them.
+logging.getLogger('basicmicro').setLevel(logging.CRITICAL)
+
+
+@dataclass(frozen=True)
+class RoboClawConfig:
+    """
+    The controller, its wiring and units (the ``roboclaw:`` section of config/roboclaw.yaml).
+
+    :param port: serial device (or URL of pyserial's ``serial_for_url``)
+    :param baud: bit/s
+    :param address: packet-serial address, 0x80 to 0x87
+    :param read_timeout: s a reply byte is waited for
+    :param retries: attempts per command
+    :param serial_timeout: s without a packet after which the controller stops its channels
+    :param motor_channel: 1 or 2, the gearmotor's channel
+    :param invert: positive duty opens the jaws
+    :param encoder_counts_per_rev: quadrature counts per motor-shaft revolution
+    :param gear_ratio: motor turns per gear-output turn
+    :param supply_voltage: nominal supply, V
+    :param min_supply: supply below which power counts as lost, V
+    :param max_current: largest current limit of the motor channel, A
+    :param stroke: gear-output angle range open .. closed, rad
+    :param status_every: cycles between reads of supply and error word
+    :param brake_channel: joint B's brake channel (0: none)
+    :param lock_duty: duty fraction that engages the brake
+    """
+
+    port: str = '/dev/ttyACM0'
+    baud: int = 115200
+    address: int = rc.DEFAULT_ADDRESS
+    read_timeout: float = 0.01
+    retries: int = 2
+    serial_timeout: float = 0.2
+    motor_channel: int = 1
+    invert: bool = False
+    encoder_counts_per_rev: float = 48.0
+    gear_ratio: float = 750.0
+    supply_voltage: float = 12.0
+    min_supply: float = 6.0
+    max_current: float = 10.0
+    stroke: tuple[float, float] = (0.0, 1.2)
+    status_every: int = 10
+    brake_channel: int = 2
+    lock_duty: float = 1.0
+
+    def __post_init__(self) -> None:
+        """Validate every value (ValueError naming it)."""
+        checks = {
+            'baud': self.baud > 0, 'address': 0x80 <= self.address <= 0x87,
+            'read_timeout': 0 < self.read_timeout <= 1.0, 'retries': 1 <= self.retries <= 10,
+            'serial_timeout': 0 <= self.serial_timeout <= 25.5,
+            'motor_channel': self.motor_channel in (1, 2),
+            'encoder_counts_per_rev': self.encoder_counts_per_rev > 0,
+            'gear_ratio': self.gear_ratio > 0, 'supply_voltage': self.supply_voltage > 0,
+            'min_supply': 0 <= self.min_supply < self.supply_voltage,
+            'max_current': 0 < self.max_current <= 60.0,
+            'stroke': len(self.stroke) == 2 and self.stroke[0] < self.stroke[1],
+            'status_every': self.status_every >= 1,
+            'brake_channel': self.brake_channel in (0, 1, 2)
+            and self.brake_channel != self.motor_channel,
+            'lock_duty': 0 < self.lock_duty <= 1.0, 'port': bool(self.port)}
+        for name, ok in checks.items():
+            if not ok:
+                raise ValueError(f'roboclaw: bad {name}: {getattr(self, name)!r}')
+
+    @property
+    def radians_per_count(self) -> float:
+        """Return the gear-output angle of one encoder count, rad."""
+        return 2.0 * math.pi / (self.encoder_counts_per_rev * self.gear_ratio)
+
+
+def load_config(path: 'str | Path | None' = None, **overrides: Any) -> RoboClawConfig:
+    """
+    Load :class:`RoboClawConfig` from a YAML file (None or '': config/roboclaw.yaml).
+
+    :param overrides: values that replace the file's (e.g. ``port``, ``baud``); falsy ones
+        are ignored
+    :raises ValueError: unknown keys or bad values, naming them
+    """
+    file = Path(path) if path else config_path('roboclaw.yaml')
+    data = read_document(file) or {}
+    section = data.get('roboclaw', data) if isinstance(data, dict) else None
+    if not isinstance(section, dict):
+        raise ValueError(f'{file}: expected a mapping under roboclaw:')
+    values = dict(section)
+    brake = values.pop('joint_b', None) or {}
+    if not isinstance(brake, dict):
+        raise ValueError(f'{file}: joint_b must be a mapping')
+    if 'channel' in brake:
+        values['brake_channel'] = brake['channel']
+    if 'lock_duty' in brake:
+        values['lock_duty'] = brake['lock_duty']
+    known = {item.name for item in fields(RoboClawConfig)}
+    unknown = sorted(set(values) - known)
+    if unknown:
+        raise ValueError(f'{file}: unknown roboclaw key(s): {", ".join(unknown)}')
+    values.update({key: value for key, value in overrides.items() if value})
+    if 'stroke' in values:
+        values['stroke'] = tuple(float(v) for v in values['stroke'])
+    try:
+        return RoboClawConfig(**values)
+    except TypeError as error:
+        raise ValueError(f'{file}: {error}') from None
+
+
+class _Link(Basicmicro):
+    """Basicmicro's client on a port made by a factory (its own Open insists on a 1 s timeout)."""
+
+    def __init__(self, port_factory: Callable[[], Any], name: str, timeout: float,
+                 retries: int) -> None:
+        super().__init__(name, 0, timeout=timeout, retries=retries)
+        self._factory = port_factory
+
+    def Open(self) -> bool:  # noqa: N802 (Basicmicro's name)
+        """Open the port through the factory; return whether it is open."""
+        self.close()
+        try:
+            self._port = self._factory()
+        except (serial.SerialException, OSError, ValueError):
+            self._port = None
+            return False
+        self._connected = True
+        return True
+
+
+def make_link(config: RoboClawConfig,
+              port_factory: 'Callable[[], Any] | None' = None) -> Basicmicro:
+    """
+    Return a ``basicmicro`` client for ``config`` (not yet open).
+
+    :param port_factory: makes the serial-like port (None: pyserial's ``serial_for_url`` of
+        ``config.port`` at ``config.baud`` with ``config.read_timeout``)
+    """
+    def open_port() -> Any:
+        return serial.serial_for_url(config.port, baudrate=config.baud,
+                                     timeout=config.read_timeout,
+                                     write_timeout=max(0.05, config.read_timeout))
+    return _Link(port_factory or open_port, config.port, config.read_timeout, config.retries)
+
+
+class RoboClawGripper(GripperHardware):
+    """The gripper on a RoboClaw; see the module docstring."""
+
+    def __init__(self, link: Basicmicro, config: 'RoboClawConfig | None' = None,
+                 design: str = 'adaptive', reach: Any = None,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        """
+        Drive the controller behind ``link`` (a ``basicmicro.Basicmicro``; :meth:`open` opens it).
+
+        :param config: wiring and units (None: config/roboclaw.yaml)
+        :param design: the mechanism ('adaptive' has joint B, 'rigid' none)
+        :param reach: the jaws' workspace (:class:`~adaptive_gripper.hardware.interface.Reach`)
+        :param clock: wall clock in s (stamps are its time since :meth:`open`)
+        """
+        self.config = config or load_config()
+        self.link = link
+        self._design = design
+        self._reach = reach
+        self._clock = clock
+        self._origin = clock()
+        self._last_cycle: 'float | None' = None
+        self._cycles = 0
+        self._lost = ''
+        self._voltage = 0.0
+        self._sent_duty: 'int | None' = None
+        self._limit = min(2.0, self.config.max_current)
+        self._locked = False
+        self._opening = False
+        self._supply = self.config.supply_voltage
+        self._error_bits = 0
+        self.bytes_sent = 0
+        self._state = self._blank_state()
+
+    # -- connection ----------------------------------------------------------------------------
+
+    @property
+    def port(self) -> str:
+        """Return the port's name."""
+        return self.config.port
+
+    def open(self) -> None:  # noqa: A003 (the connection's verb)
+        """Open the port and set the controller up: serial timeout, current limit, motor off."""
+        if not self.link.Open():
+            raise LinkError(f'cannot open the RoboClaw port {self.port}')
+        self._lost = ''
+        self._origin = self._clock() - self._state.stamp
+        self._call('SetTimeout', self.config.serial_timeout)
+        self._send_limit(self._limit)
+        self._sent_duty = None
+        self._send_duty(0.0)
+        self._voltage = 0.0
+        if self._brake_channel:
+            self._send_brake(self._locked)
+        self._read_state(status=True)
+
+    def close(self) -> None:
+        """Stop the motor if the line allows, and close the port (idempotent)."""
+        if self.link.is_connected and not self._lost:
+            try:
+                self._send_duty(0.0)
+            except LinkError:
+                pass
+        self.link.close()
+
+    def clear_faults(self) -> None:
+        """Reconnect a lost link (LinkError if the line is still down); motor at 0 V."""
+        self._opening = False
+        self._voltage = 0.0
+        if self._lost or not self.link.is_connected:
+            self.link.close()
+            self.open()
+        else:
+            self._send_duty(0.0)
+            self._read_state(status=True)
+
+    def _call(self, name: str, *args: Any) -> Any:
+        """Run one ``basicmicro`` command; any failure of the line is a LinkError."""
+        if self._lost:
+            raise LinkError(f'the RoboClaw link on {self.port} is lost ({self._lost}): '
+                            'call reset once the line is back')
+        try:
+            result = getattr(self.link, name)(self.config.address, *args)
+        except (BasicmicroError, serial.SerialException, OSError) as error:
+            self._lost = f'{type(error).__name__}: {error}'
+        else:
+            ok = result if isinstance(result, bool) else bool(result[0])
+            if ok:
+                return result
+            self._lost = f'{name} failed'
+        raise LinkError(f'RoboClaw on {self.port}: no valid reply to {name} '
+                        f'({self._lost}); check the cable and power, then call reset')
+
+    # -- GripperHardware -----------------------------------------------------------------------
+
+    @property
+    def design(self) -> str:
+        """Return the mechanism's design name."""
+        return self._design
+
+    @property
+    def time_step(self) -> float:
+        """Return the smallest meaningful cycle, s (one status read at the baud rate)."""
+        return 100.0 / self.config.baud
+
+    @property
+    def capabilities(self) -> Capabilities:
+        """Return what a RoboClaw senses: no contacts; encoder, current, supply."""
+        config = self.config
+        return Capabilities(senses_contacts=False, joint_b_lock=bool(self._brake_channel),
+                            stroke=config.stroke, min_current=0.01,
+                            max_current=config.max_current,
+                            supply_voltage=config.supply_voltage, reach=self._reach)
+
+    @property
+    def _brake_channel(self) -> int:
+        return self.config.brake_channel if self._design == 'adaptive' else 0
+
+    def write(self, command: DriveCommand) -> None:
+        """Send what changed: current limit, brake, duty (values checked before any is sent)."""
+        config = self.config
+        if command.voltage is not None and not math.isfinite(command.voltage):
+            raise ValueError(f'voltage must be finite, got {command.voltage}')
+        if command.current_limit is not None:
+            limit = float(command.current_limit)
+            if not (math.isfinite(limit) and 0.0 < limit <= config.max_current):
+                raise ValueError(f'current limit must be within (0, {config.max_current:g}] A, '
+                                 f'got {command.current_limit}')
+        if command.joint_b_locked and not self._brake_channel:
+            raise UnsupportedCommand(f'the {self._design} gripper on this RoboClaw has no '
+                                     'joint B brake')
+        if command.current_limit is not None and command.current_limit != self._limit:
+            self._send_limit(float(command.current_limit))
+        if command.joint_b_locked is not None and self._brake_channel:
+            self._send_brake(bool(command.joint_b_locked))
+        if command.voltage is not None:
+            self._opening = False
+            self._send_duty(float(command.voltage))
+
+    def open_jaws(self) -> None:
+        """Drive back to the encoder's zero (open), then stop: a P law, one write a cycle."""
+        self._opening = True
+
+    def step(self, duration: float) -> HardwareState:
+        """Wait until ``duration`` s have passed since the last cycle (at once if late); read."""
+        if not (math.isfinite(duration) and duration >= 0):
+            raise ValueError(f'duration must be a non-negative number of s, got {duration}')
+        if self._last_cycle is not None:
+            wait = self._last_cycle + duration - self._clock()
+            if wait > 0:
+                time.sleep(wait)
+        self._last_cycle = self._clock()
+        if self._opening:
+            self._open_cycle()
+        self._cycles += 1
+        return self._read_state(status=self._cycles % self.config.status_every == 0)
+
+    def read(self) -> HardwareState:
+        """Read the controller now (encoder, speed, currents, duties, supply, errors)."""
+        return self._read_state(status=True)
+
+    # -- the wire ------------------------------------------------------------------------------
+
+    def _channel_command(self, channel: int, m1: str, m2: str) -> str:
+        return m1 if channel == 1 else m2
+
+    def _send_duty(self, voltage: float) -> None:
+        config = self.config
+        supply = max(self._supply, 1e-3)
+        volts = min(max(voltage, -config.supply_voltage), config.supply_voltage)
+        duty = int(round(min(max(volts / supply, -1.0), 1.0) * rc.MAX_DUTY))
+        duty = -duty if config.invert else duty
+        if duty != self._sent_duty:
+            self._call(self._channel_command(config.motor_channel, 'DutyM1', 'DutyM2'), duty)
+            self._sent_duty = duty
+        self._voltage = volts
+
+    def _send_limit(self, limit: float) -> None:
+        name = self._channel_command(self.config.motor_channel, 'SetM1MaxCurrent',
+                                     'SetM2MaxCurrent')
+        self._call(name, int(round(limit * 100)), 0)
+        self._limit = limit
+
+    def _send_brake(self, locked: bool) -> None:
+        duty = int(round(self.config.lock_duty * rc.MAX_DUTY)) if locked else 0
+        self._call(self._channel_command(self._brake_channel, 'DutyM1', 'DutyM2'), duty)
+        self._locked = locked
+
+    def _open_cycle(self) -> None:
+        position = self._state.motor.position
+        if position <= self.config.stroke[0] + 0.01:
+            self._opening = False
+            self._send_duty(0.0)
+        else:
+            self._send_duty(-min(self.config.supply_voltage, 40.0 * position))
+            self._opening = True
+
+    def _read_state(self, status: bool) -> HardwareState:
+        config = self.config
+        m1 = config.motor_channel == 1
+        sign = -1.0 if config.invert else 1.0
+        count = rc.signed32(self._call('ReadEncM1' if m1 else 'ReadEncM2')[1])
+        speed = rc.signed32(self._call('ReadSpeedM1' if m1 else 'ReadSpeedM2')[1])
+        currents = self._call('ReadCurrents')
+        pwms = self._call('ReadPWMs')
+        if status:
+            self._supply = self._call('ReadMainBatteryVoltage')[1] / 10.0
+            self._error_bits = self._call('ReadError')[1]
+        duty = (pwms[1] if m1 else pwms[2]) / rc.MAX_DUTY
+        current = (currents[1] if m1 else currents[2]) / 100.0
+        per_count = config.radians_per_count
+        applied = sign * duty * self._supply
+        reading = MotorReading(voltage=applied, current=sign * math.copysign(current, applied)
+                               if applied else current,
+                               velocity=sign * speed * per_count,
+                               position=sign * count * per_count, current_limit=self._limit,
+                               limiting=abs(applied) + 1e-6 < abs(self._voltage))
+        brake = self._brake_channel
+        locked = brake != 0 and abs(pwms[brake]) >= 0.5 * config.lock_duty * rc.MAX_DUTY
+        faults, kinds = self._faults()
+        self._state = HardwareState(
+            stamp=self._clock() - self._origin, motor=reading, joint_names=('joint_o',),
+            joint_positions=(reading.position,), joint_velocities=(reading.velocity,),
+            joint_b_locked=locked, contacts=None, faults=faults, fault_kinds=kinds,
+            supply_voltage=self._supply)
+        return self._state
+
+    def _faults(self) -> tuple[tuple[str, ...], tuple[str, ...]]:
+        bits = self._error_bits
+        found = []
+        if self._supply < self.config.min_supply or bits & rc.ERROR_MBATLOW:
+            found.append(('power_loss', f'power lost: the RoboClaw on {self.port} reads '
+                                        f'{self._supply:.1f} V'))
+        for bit, text in ((rc.ERROR_ESTOP, 'emergency stop'), (rc.ERROR_TEMP, 'overheated'),
+                          (rc.ERROR_MBATHIGH, 'supply too high'),
+                          (rc.ERROR_CURRENTM1 | rc.ERROR_CURRENTM2, 'current error')):
+            if bits & bit:
+                found.append(('drive', f'RoboClaw on {self.port}: {text} (error word '
+                                       f'0x{bits:08x})'))
+        return tuple(text for _, text in found), tuple(kind for kind, _ in found)
+
+    def _blank_state(self) -> HardwareState:
+        reading = MotorReading(0.0, 0.0, 0.0, 0.0, self._limit, False)
+        return HardwareState(stamp=0.0, motor=reading, joint_names=('joint_o',),
+                             joint_positions=(0.0,), joint_velocities=(0.0,),
+                             joint_b_locked=False, contacts=None,
+                             supply_voltage=self._supply)
+
+
+def create_backend(design: str, options: dict) -> RoboClawGripper:
+    """
+    Entry point ``roboclaw``: the backend of config/roboclaw.yaml (or ``options['config']``).
+
+    :param options: ``port`` and ``baud`` override the file's; ``config`` names another file
+    """
+    from adaptive_gripper.sim.model import build_model, load_config as load_design
+    config = load_config(options.get('config') or None, port=options.get('port'),
+                         baud=options.get('baud'))
+    reach = build_model(load_design(None, design), design).reach
+    return RoboClawGripper(make_link(config), config, design=design, reach=reach)

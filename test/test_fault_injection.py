@@ -1,0 +1,88 @@
+"""
+``sim/inject_fault`` through ROS: a bring-up in a child process, the test a client (two processes).
+
+Each injected fault ends a running grasp with its own error code and a message within 0.2 s of
+simulated time, leaves the motor at 0 V, shows on motor_state and /diagnostics, and ``reset``
+recovers: the next grasp succeeds.
+"""
+
+from adaptive_gripper.ros.client import client_session, make_goal, preset_part
+from adaptive_gripper.ros.conversions import seconds
+from adaptive_gripper.ros.process import BringupProcess
+from adaptive_gripper_interfaces.action import Grasp
+from adaptive_gripper_interfaces.msg import MotorState
+from adaptive_gripper_interfaces.srv import InjectFault
+from diagnostic_msgs.msg import DiagnosticArray
+import pytest
+
+RESULT = Grasp.Result
+FAULTS = [
+    (InjectFault.Request.FAULT_MOTOR_STALL, RESULT.ERROR_MOTOR_STALL, 'rotor is blocked'),
+    (InjectFault.Request.FAULT_ENCODER_LOSS, RESULT.ERROR_ENCODER_LOST, 'encoder lost'),
+    (InjectFault.Request.FAULT_POWER_LOSS, RESULT.ERROR_POWER_LOST, 'power lost'),
+    (InjectFault.Request.FAULT_PART_SLIP, RESULT.ERROR_PART_LOST, 'part slipped'),
+    (InjectFault.Request.FAULT_BACKEND_EXCEPTION, RESULT.ERROR_HARDWARE,
+     'injected backend exception'),
+    (InjectFault.Request.FAULT_STUCK_TICK, RESULT.ERROR_CONTROL_STUCK, 'control tick stuck'),
+]
+
+
+@pytest.fixture(scope='module')
+def client(module_ros_domain_id):
+    """Yield a client of one bring-up at real-time factor 0 for the module."""
+    bringup = BringupProcess(real_time_factor=0.0).start()
+    try:
+        with client_session('fault_client') as client:
+            assert client.wait_for_driver(30.0), bringup.log()
+            client.motor = []
+            client.diagnostics = []
+            client.node.create_subscription(MotorState, '/gripper/motor_state',
+                                            client.motor.append, 1000)
+            client.node.create_subscription(DiagnosticArray, '/diagnostics',
+                                            client.diagnostics.append, 10)
+            yield client
+    finally:
+        code = bringup.stop()
+    assert code == 0, f'bring-up exited with {code}:\n{bringup.log()}'
+
+
+def test_an_unknown_fault_is_refused_in_words_and_the_driver_goes_on(client):
+    answer = client.inject_fault('meteor')
+    assert not answer.success and 'motor_stall' in answer.message
+    answer = client.inject_fault('stuck_tick', duration=-1.0)
+    assert not answer.success and 'duration' in answer.message
+    assert client.trigger('reset').success
+
+
+@pytest.mark.parametrize('fault, code, words', FAULTS)
+def test_each_fault_ends_the_grasp_with_its_code_and_reset_recovers(client, fault, code, words):
+    assert client.spawn(preset_part('P'), 0.03).success
+    elapsed = []
+    handle = client.send_grasp(make_goal(preset_part('P')),
+                               lambda feedback: elapsed.append(feedback.elapsed))
+    assert client.spin_until(lambda: elapsed and elapsed[-1] >= 0.15, 20.0), elapsed
+    answer = client.inject_fault(fault)
+    assert answer.success, answer.message
+    result = client.grasp_result(handle, 30.0)
+    assert result.error_code == code, result.message
+    assert words in result.message and 'reset' in result.message
+    ended = seconds(result.final_state.header.stamp)
+    assert 0.0 <= ended - answer.stamp <= 0.2, (ended, answer.stamp)
+
+    def after_end():
+        return [m for m in client.motor if seconds(m.header.stamp) > ended]
+    # The motor is cut: the applied voltage reaches 0 V and stays there; the fault shows.
+    assert client.spin_until(lambda: any(m.voltage == 0.0 for m in after_end()), 10.0)
+    assert client.spin_until(lambda: len(after_end()) > 40, 10.0)
+    assert after_end()[-1].voltage == 0.0
+    assert all(m.fault for m in after_end())
+    client.diagnostics.clear()
+    assert client.spin_until(lambda: client.diagnostics, 5.0)
+    values = {kv.key: kv.value for kv in client.diagnostics[-1].status[0].values}
+    assert values['fault'] != 'none' and client.diagnostics[-1].status[0].level == b'\x02'
+    refused = client.grasp(make_goal(preset_part('T1')), timeout=30.0)
+    assert not refused.success and 'reset' in refused.message
+    assert client.trigger('reset').success
+    again = client.grasp(make_goal(preset_part('T1'), 'joint_b_fixed'), timeout=60.0)
+    assert again.success, again.message
+    assert client.trigger('release', 30.0).success
