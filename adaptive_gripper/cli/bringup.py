@@ -13,6 +13,7 @@ import threading
 from typing import Any
 
 from adaptive_gripper.cli.common import CliError
+from adaptive_gripper.hardware.interface import HardwareError
 from adaptive_gripper.nodes.driver import GripperDriver
 from adaptive_gripper.ros.config import node_parameter_args
 from adaptive_gripper.ros.spin import prefer_udp_transport
@@ -93,6 +94,9 @@ def run(args: argparse.Namespace) -> int:
     except ParameterException as error:
         # a bad value in a parameter file or on the command line: one line, exit status 2
         raise CliError(' '.join(str(error).split())) from None
+    except HardwareError as error:
+        # the backend's device cannot be reached (a serial port missing, no reply)
+        raise CliError(f'backend: {error}') from None
     finally:
         stop.set()
         executor.shutdown(timeout_sec=2.0)

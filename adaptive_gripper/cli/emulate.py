@@ -35,7 +35,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Serve until Ctrl-C; lines on stdin 'drop', 'crc', 'hangup', 'ok' set the line fault."""
+    """
+    Serve until Ctrl-C.
+
+    Lines on stdin: 'drop', 'crc', 'hangup', 'ok' set the line; 'status' prints the duties.
+    """
     from adaptive_gripper.hardware.roboclaw import load_config
     from adaptive_gripper.sim.roboclaw_emulator import create_emulator
     if not (math.isfinite(args.offset) and 0.0 <= args.offset <= 0.12):
@@ -49,7 +53,8 @@ def run(args: argparse.Namespace) -> int:
           f'{config.address} ({args.part} at a = {args.offset * 1e3:.1f} mm); connect with\n'
           f'  adaptive-gripper bringup --ros-args -p backend:=roboclaw '
           f'-p serial.port:={server.port}\n'
-          'type drop, crc, hangup or ok + Enter to set the line; Ctrl-C to stop', flush=True)
+          'type drop, crc, hangup or ok + Enter to set the line, status for the duties; '
+          'Ctrl-C to stop', flush=True)
     start = time.monotonic()
     fault_pending = bool(args.fault)
     try:
@@ -66,7 +71,13 @@ def run(args: argparse.Namespace) -> int:
                     sys.stdin = open('/dev/null')
                     continue
                 word = line.strip()
-                if word in COMMANDS:
+                if word == 'status':
+                    device = server.device
+                    line_state = device.line_fault or 'ok'
+                    print(f'status: duty M1 {device.duties[1]} M2 {device.duties[2]}, line '
+                          f"{line_state}, {device.counts['packets']} packets, "
+                          f"{device.counts['timeouts']} serial timeouts", flush=True)
+                elif word in COMMANDS:
                     server.set_line_fault(COMMANDS[word])
                     print(f'line: {word}', flush=True)
                 elif word:

@@ -163,6 +163,12 @@ class _Link(Basicmicro):
         self._connected = True
         return True
 
+    def send_raw(self, data: bytes) -> None:
+        """Write ``data`` as is, waiting for nothing (OSError, SerialException on failure)."""
+        if self._port is None:
+            raise OSError('port closed')
+        self._port.write(data)
+
 
 def make_link(config: RoboClawConfig,
               port_factory: 'Callable[[], Any] | None' = None) -> Basicmicro:
@@ -269,7 +275,7 @@ class RoboClawGripper(GripperHardware):
                 return result
             self._lost = f'{name} failed'
         raise LinkError(f'RoboClaw on {self.port}: no valid reply to {name} '
-                        f'({self._lost}); check the cable and power, then call reset')
+                        f'({self._lost}); check the cable and the power')
 
     # -- GripperHardware -----------------------------------------------------------------------
 
@@ -350,10 +356,29 @@ class RoboClawGripper(GripperHardware):
         volts = min(max(voltage, -config.supply_voltage), config.supply_voltage)
         duty = int(round(min(max(volts / supply, -1.0), 1.0) * rc.MAX_DUTY))
         duty = -duty if config.invert else duty
+        if self._lost and duty == 0:
+            self._stop_blind()
         if duty != self._sent_duty:
             self._call(self._channel_command(config.motor_channel, 'DutyM1', 'DutyM2'), duty)
             self._sent_duty = duty
         self._voltage = volts
+
+    def _stop_blind(self) -> None:
+        """
+        Send duty 0 once on a lost link without waiting for the acknowledgement.
+
+        A controller that still listens stops now; one that does not, stops on its serial
+        timeout.
+        """
+        command = rc.M1DUTY if self.config.motor_channel == 1 else rc.M2DUTY
+        packet = rc.with_crc(bytes([self.config.address, command, 0, 0]))
+        send = getattr(self.link, 'send_raw', None)
+        if send is None:
+            return
+        try:
+            send(packet)
+        except (serial.SerialException, OSError):
+            pass
 
     def _send_limit(self, limit: float) -> None:
         name = self._channel_command(self.config.motor_channel, 'SetM1MaxCurrent',

@@ -140,11 +140,11 @@ class GripperDriver(Node):
         self._frame = self._param('frame_id')
         self._prefix = self._param('joint_prefix')
         self._backend_name = self._param('backend')
-        self.estimator = LocatingEstimator(context=self.context, namespace=self.get_namespace(),
-                                           attached=True)
         options = {'port': self._param('serial.port'), 'baud': self._param('serial.baud'),
                    'config': self._param('backend_config')}
         backend = create_backend(self._backend_name, self._param('design'), options)
+        self.estimator = LocatingEstimator(context=self.context, namespace=self.get_namespace(),
+                                           attached=True)
         self.loop = DriverLoop(backend, self._settings(), self.estimator.new_locator)
         self._rigid_params = (rigid_jaw.load_params(self._param('rigid.params_file') or None)
                               if backend.design == 'rigid' else None)
@@ -201,6 +201,7 @@ class GripperDriver(Node):
         period = loop.settings.period
         idle_period = 1.0 / self._param('idle_rate')
         deadline = time.monotonic()
+        idle = True
         while not self._stopping.is_set():
             started = time.monotonic()
             loop.tick(self._publish)
@@ -217,8 +218,12 @@ class GripperDriver(Node):
                 continue
             if loop.mode == 'idle':
                 deadline = now + idle_period
+                idle = True
             else:
-                deadline += period / (self.real_time_factor or 1.0)
+                # Leaving idle (a goal woke the loop): tick on from now, not from the idle
+                # deadline (a real device's clock would see a late tick).
+                deadline = (now if idle else deadline) + period / (self.real_time_factor or 1.0)
+                idle = False
                 if deadline < now - period:
                     if loop.mode == 'grasping':
                         self._overruns += 1

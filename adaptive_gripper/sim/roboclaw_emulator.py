@@ -286,45 +286,53 @@ class EmulatorServer:
         dt = plant.time_step
         start = time.monotonic()
         steps = 0
+        # Replies on their way: (time they have fully crossed the wire, bytes).
+        pending: list[tuple[float, bytes]] = []
         while not self._stop.is_set():
             with self._lock:
                 master = self._master
+            now = time.monotonic()
+            due = start + (steps + 1) * dt
+            if pending:
+                due = min(due, pending[0][0])
             ready = []
             if master >= 0:
-                due = start + (steps + 1) * dt - time.monotonic()
                 try:
-                    ready, _, _ = select.select([master], [], [], max(0.0, due))
+                    ready, _, _ = select.select([master], [], [], max(0.0, due - now))
                 except (OSError, ValueError):
                     ready = []
             else:
+                pending.clear()
                 time.sleep(dt)
             if ready:
-                self._serve(master)
+                pending += self._serve(master)
+            while pending and pending[0][0] <= time.monotonic():
+                self._send(master, pending.pop(0)[1])
             self.device.check_timeout()
             behind = int((time.monotonic() - start) / dt) - steps
             if behind > 0:
-                # Catch up at most 20 ms at a time; beyond that the emulator lags real time.
-                chunk = min(behind, max(1, int(0.02 / dt)))
-                plant.step(chunk * dt)
-                steps += chunk
-                if behind > chunk:
-                    self.lag += (behind - chunk) * dt
+                # One physics step at a time, the line served between them: a reply waits at
+                # most one step's computation. Over 50 steps behind, the backlog is dropped.
+                plant.step(dt)
+                steps += 1
+                if behind > 50:
+                    self.lag += (behind - 1) * dt
                     steps = int((time.monotonic() - start) / dt)
 
-    def _serve(self, master: int) -> None:
+    def _serve(self, master: int) -> list[tuple[float, bytes]]:
+        """Read what the host sent; return the replies with the time they may leave."""
         received = time.monotonic()
         try:
             data = os.read(master, 4096)
         except OSError:
-            return
+            return []
         reply = self.device.feed(data)
         if not reply:
-            return
-        if self.line_time:
-            wire = (len(data) + len(reply)) * BITS_PER_BYTE / self.baud
-            wait = received + wire - time.monotonic()
-            if wait > 0:
-                time.sleep(wait)
+            return []
+        wire = (len(data) + len(reply)) * BITS_PER_BYTE / self.baud if self.line_time else 0.0
+        return [(received + wire, reply)]
+
+    def _send(self, master: int, reply: bytes) -> None:
         try:
             os.write(master, reply)
         except OSError:
@@ -348,3 +356,72 @@ def create_emulator(part: str = 'T1', offset: float = 0.03, design: str = 'adapt
     device = RoboClawDevice(plant, config)
     path = link_path or f'/tmp/adaptive_gripper_roboclaw_{os.getpid()}'
     return EmulatorServer(device, path, baud or device.config.baud).start()
+
+
+class EmulatorProcess:
+    """
+    ``adaptive-gripper emulate roboclaw`` in a child process; line faults through its stdin.
+
+    :param port: the port path it serves (a symlink to its pty)
+    :param arguments: further options of ``emulate`` (e.g. ['--part', 'P'])
+    """
+
+    def __init__(self, port: str, arguments: 'list[str] | None' = None) -> None:
+        """Prepare the command (nothing runs before :meth:`start`)."""
+        import sys
+        self.port = port
+        self.command = [sys.executable, '-m', 'adaptive_gripper.cli.main', 'emulate',
+                        'roboclaw', '--port', port, *(arguments or [])]
+        self.process = None
+        self.lines: list[str] = []
+
+    def start(self, timeout: float = 30.0) -> 'EmulatorProcess':
+        """Start it and wait (bounded) until its port exists; return self."""
+        import subprocess
+        self.process = subprocess.Popen(self.command, stdin=subprocess.PIPE,
+                                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                        text=True, bufsize=1)
+        deadline = time.monotonic() + timeout
+        while not os.path.exists(self.port):
+            if self.process.poll() is not None or time.monotonic() > deadline:
+                output = self.process.stdout.read() if self.process.poll() is not None else ''
+                self.stop()
+                raise RuntimeError(f'the emulator did not come up on {self.port}: {output}')
+            time.sleep(0.05)
+        return self
+
+    def line(self, mode: str) -> None:
+        """Set the line: 'drop', 'crc', 'hangup' or 'ok'."""
+        self.process.stdin.write(mode + '\n')
+        self.process.stdin.flush()
+
+    def status(self, timeout: float = 5.0) -> str:
+        """Ask for the duties and the line; return the 'status:' line it prints (bounded)."""
+        self.line('status')
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            ready = select.select([self.process.stdout], [], [], 0.1)[0]
+            if ready:
+                text = self.process.stdout.readline()
+                self.lines.append(text)
+                if text.startswith('status:'):
+                    return text.strip()
+        raise TimeoutError(f'no status from the emulator within {timeout:g} s')
+
+    def stop(self, grace: float = 10.0) -> str:
+        """Stop it (Ctrl-C, then kill after ``grace`` s); return what it printed."""
+        import signal
+        import subprocess
+        if self.process is None:
+            return ''
+        if self.process.poll() is None:
+            self.process.send_signal(signal.SIGINT)
+            try:
+                self.process.wait(grace)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait(grace)
+        output = self.process.stdout.read()
+        self.process.stdin.close()
+        self.process.stdout.close()
+        return output

@@ -1,0 +1,122 @@
+"""
+The RoboClaw backend through ROS: emulator and bring-up in child processes, the test a client.
+
+``adaptive-gripper emulate roboclaw`` serves a pty whose motor is the simulated gripper; the
+bring-up runs with ``backend:=roboclaw`` on that port. Line faults from the emulator end a running
+grasp with ERROR_HARDWARE naming the port, the controller's motor goes to duty 0, and ``reset``
+recovers once the line is back. The grasp to success needs the sensorless (model) estimator: the
+RoboClaw senses no contacts.
+"""
+
+import math
+import time
+
+from adaptive_gripper.ros.client import client_session, make_goal, preset_part
+from adaptive_gripper.ros.process import BringupProcess
+from adaptive_gripper.sim.roboclaw_emulator import EmulatorProcess
+from adaptive_gripper_interfaces.action import Grasp
+import pytest
+
+RESULT = Grasp.Result
+
+
+def start_rig(port, part='T1', offset=0.03):
+    """Start the emulator on ``port`` and a RoboClaw bring-up on it; return both."""
+    emulator = EmulatorProcess(port, ['--part', part, '--offset', repr(offset)]).start()
+    bringup = BringupProcess(['-p', 'backend:=roboclaw', '-p', f'serial.port:={port}',
+                              '-p', 'control_rate:=150.0'], real_time_factor=None).start()
+    return emulator, bringup
+
+
+@pytest.fixture
+def rig(ros_domain_id, tmp_path):
+    """Yield (client, emulator, port) of an emulator and a RoboClaw bring-up."""
+    port = str(tmp_path / 'roboclaw')
+    emulator, bringup = start_rig(port)
+    try:
+        with client_session('roboclaw_client') as client:
+            assert client.wait_for_driver(30.0), bringup.log()
+            yield client, emulator, port
+    finally:
+        code = bringup.stop()
+        emulator.stop()
+    assert code == 0, f'bring-up exited with {code}:\n{bringup.log()}'
+
+
+def running_grasp(client, part='T1', scheme='basic'):
+    """Send a goal and spin until its feedback shows it running; return the handle."""
+    elapsed = []
+    handle = client.send_grasp(make_goal(preset_part(part), scheme, timeout=20.0),
+                               lambda feedback: elapsed.append(feedback.elapsed))
+    running = client.spin_until(lambda: elapsed and elapsed[-1] >= 0.1, 20.0)
+    assert running, client.grasp_result(handle, 10.0).message
+    return handle
+
+
+def test_no_simulation_services_and_no_contacts_on_the_serial_backend(rig):
+    client, _, _ = rig
+    assert not client.spin_until(client.spawn_client.service_is_ready, 2.0)
+    assert not client.inject_client.service_is_ready()
+
+
+@pytest.mark.parametrize('mode', ['drop', 'crc', 'hangup'])
+def test_a_line_fault_ends_the_grasp_with_error_hardware_and_reset_recovers(rig, mode):
+    client, emulator, port = rig
+    handle = running_grasp(client)
+    start = time.monotonic()
+    emulator.line(mode)
+    result = client.grasp_result(handle, 10.0)
+    latency = time.monotonic() - start
+    print(f'{mode}: grasp ended {latency * 1e3:.0f} ms after the line fault (wall, two '
+          f'processes and a pipe): {result.message}')
+    assert result.error_code == RESULT.ERROR_HARDWARE, result.message
+    assert port in result.message and 'reset' in result.message
+    # The driver ends it within 0.1 s (test_roboclaw.py measures that in one process); this
+    # wall time adds the pipe to the emulator and DDS, and a loaded machine's scheduling.
+    assert latency < 0.25
+    # The controller's motor is stopped: by the backend's blind stop, or by its serial timeout.
+    assert client.spin_until(lambda: False, 0.4) is False
+    assert 'duty M1 0 ' in emulator.status()
+    # While the fault is latched, goals are refused; reset fails while the line is down.
+    refused = client.grasp(make_goal(preset_part('T1')), timeout=10.0)
+    assert refused.error_code == RESULT.ERROR_HARDWARE and 'reset' in refused.message
+    if mode == 'hangup':
+        answer = client.trigger('reset')
+        assert not answer.success and port in answer.message
+    emulator.line('ok')
+    assert client.trigger('reset').success
+    handle = running_grasp(client)
+    assert client.trigger('stop').success
+    assert client.grasp_result(handle, 10.0).error_code == RESULT.ERROR_STOPPED
+
+
+# One simulated grasp per case, in-process with the contact estimator: the reference.
+@pytest.mark.parametrize('part', ['T1', 'P'])
+@pytest.mark.parametrize('scheme', ['basic', 'joint_b_fixed'])
+def test_grasp_through_the_emulator_is_located_by_the_model_estimator(ros_domain_id, tmp_path,
+                                                                      part, scheme):
+    # The RoboClaw has no contacts: only the sensorless estimator (issue 8) can locate.
+    pytest.importorskip('adaptive_gripper.locating.model',
+                        reason='the sensorless (model) estimator of issue 8 has not landed')
+    from adaptive_gripper.hardware.sim_backend import create_simulation
+    from adaptive_gripper.parts import preset
+    from adaptive_gripper.sim.run import run_grasp
+    simulation = create_simulation()
+    try:
+        reference = run_grasp(simulation, preset(part), scheme, offset=0.03)
+    finally:
+        simulation.close()
+    assert reference.success
+    port = str(tmp_path / 'roboclaw')
+    emulator, bringup = start_rig(port, part)
+    try:
+        with client_session('roboclaw_client') as client:
+            assert client.wait_for_driver(30.0), bringup.log()
+            result = client.grasp(make_goal(preset_part(part), scheme), timeout=60.0)
+    finally:
+        bringup.stop()
+        emulator.stop()
+    assert result.success, result.message
+    assert result.final_state.source == 'model'
+    assert math.isclose(result.location_time, reference.location_time, rel_tol=0.1), (
+        result.location_time, reference.location_time)
