@@ -24,6 +24,8 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-pybullet-pip</exec_depend>
+  <!-- The RoboClaw backend: pyserial (rosdep key) and Basicmicro's library (PyPI only). -->
+  <exec_depend>python3-serial</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
