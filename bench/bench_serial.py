@@ -52,7 +52,7 @@ def rate(line_time: bool) -> None:
     print(f"{'paced at ' + str(server.baud) + ' bit/s' if line_time else 'unpaced':>22}: "
           f'{ticks / wall:6.1f} ticks/s, {per_tick:5.1f} bytes/tick '
           f'({line * 1e3:.2f} ms of line time: at most {1 / line:.0f} ticks/s), '
-          f'emulator lag {server.lag:.3f} s')
+          f'emulator at most {server.max_behind} physics steps behind the wall clock')
     backend.close()
     server.stop()
 

@@ -239,3 +239,50 @@ def test_over_the_pty_a_line_fault_ends_a_grasp_within_a_tenth_of_a_second(mode)
         backend.close()
     finally:
         server.stop()
+
+
+class LockstepRoboClaw(RoboClawGripper):
+    """The RoboClaw backend whose clock is its plant's: each cycle steps the plant first."""
+
+    def __init__(self, plant, link, config):
+        super().__init__(link, config, clock=lambda: plant.read().stamp)
+        self.plant = plant
+
+    def step(self, duration):
+        self.plant.step(duration)
+        self._last_cycle = None
+        return super().step(0.0)
+
+
+@pytest.mark.parametrize('part', ['T1', 'P'])
+@pytest.mark.parametrize('scheme', ['basic', 'joint_b_fixed'])
+def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulation(part, scheme):
+    """Bytes, CRC, units and quantisation of the line change the model's grasp by <= 2 ticks."""
+    pytest.importorskip('adaptive_gripper.locating.model',
+                        reason='the sensorless (model) estimator of issue 8 has not landed')
+    from adaptive_gripper.hardware.sim_backend import create_simulation
+    from adaptive_gripper.locating.sources import factory
+    from adaptive_gripper.sim.run import driver_settings, run_grasp
+    settings = driver_settings()
+    simulation = create_simulation()
+    plant = create_simulation()
+    try:
+        reference = run_grasp(simulation, preset(part), scheme, offset=0.03, source='model')
+        plant.spawn_part(preset(part), 0.03)
+        device = RoboClawDevice(plant)
+        config = RoboClawConfig(port='memory://roboclaw')
+        backend = LockstepRoboClaw(plant, make_link(config, lambda: DeviceTransport(device)),
+                                   config)
+        backend.open()
+        loop = DriverLoop(backend, settings, factory('model'))
+        future = loop.submit_grasp(GraspGoal(preset(part), scheme, 2.0, 30.0))
+        for _ in range(int(30.0 * settings.control_rate) + 100):
+            if future.done():
+                break
+            loop.tick()
+        outcome = future.result(0)
+    finally:
+        simulation.close()
+        plant.close()
+    assert reference.success and outcome.success, outcome.message
+    assert abs(outcome.location_time - reference.location_time) <= 2 * settings.period + 1e-9

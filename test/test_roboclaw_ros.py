@@ -90,12 +90,14 @@ def test_a_line_fault_ends_the_grasp_with_error_hardware_and_reset_recovers(rig,
     assert client.grasp_result(handle, 10.0).error_code == RESULT.ERROR_STOPPED
 
 
-# One simulated grasp per case, in-process with the contact estimator: the reference.
 @pytest.mark.parametrize('part', ['T1', 'P'])
 @pytest.mark.parametrize('scheme', ['basic', 'joint_b_fixed'])
 def test_grasp_through_the_emulator_is_located_by_the_model_estimator(ros_domain_id, tmp_path,
                                                                       part, scheme):
-    # The RoboClaw has no contacts: only the sensorless estimator (issue 8) can locate.
+    # The RoboClaw has no contacts: only the sensorless estimator (issue 8) can locate. The
+    # reference is the same estimator on the simulation backend, in process, same part and
+    # offset (the driver's estimator source 'auto' picks the model for a backend without
+    # contact sensing).
     pytest.importorskip('adaptive_gripper.locating.model',
                         reason='the sensorless (model) estimator of issue 8 has not landed')
     from adaptive_gripper.hardware.sim_backend import create_simulation
@@ -103,7 +105,7 @@ def test_grasp_through_the_emulator_is_located_by_the_model_estimator(ros_domain
     from adaptive_gripper.sim.run import run_grasp
     simulation = create_simulation()
     try:
-        reference = run_grasp(simulation, preset(part), scheme, offset=0.03)
+        reference = run_grasp(simulation, preset(part), scheme, offset=0.03, source='model')
     finally:
         simulation.close()
     assert reference.success

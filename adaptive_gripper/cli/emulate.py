@@ -88,5 +88,6 @@ def run(args: argparse.Namespace) -> int:
         server.stop()
         counts = server.device.counts
         print(f"served {counts['packets']} packets, {counts['bytes_in']} bytes in, "
-              f"{counts['bytes_out']} out; lag behind real time {server.lag:.3f} s", flush=True)
+              f"{counts['bytes_out']} out; physics at most {server.max_behind} steps behind the "
+              f'wall clock, {server.lag:.3f} s dropped', flush=True)
     return 0

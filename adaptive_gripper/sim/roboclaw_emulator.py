@@ -227,6 +227,8 @@ class EmulatorServer:
         self.baud = baud
         self.line_time = line_time
         self.lag = 0.0
+        #: The most physics steps the emulator was ever behind the wall clock.
+        self.max_behind = 0
         self._master = -1
         self._slave = -1
         self._lock = threading.Lock()
@@ -310,6 +312,7 @@ class EmulatorServer:
                 self._send(master, pending.pop(0)[1])
             self.device.check_timeout()
             behind = int((time.monotonic() - start) / dt) - steps
+            self.max_behind = max(self.max_behind, behind)
             if behind > 0:
                 # One physics step at a time, the line served between them: a reply waits at
                 # most one step's computation. Over 50 steps behind, the backlog is dropped.
