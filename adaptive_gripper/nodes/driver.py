@@ -34,7 +34,8 @@ from typing import Any
 
 from adaptive_gripper.control.loop import DriverLoop, DriverSettings, GraspOutcome, TickOutput
 from adaptive_gripper.grasp import ERROR_CANCELED, ERROR_HARDWARE
-from adaptive_gripper.hardware.interface import HardwareState, SIM_FAULTS, SimulationControls
+from adaptive_gripper.hardware.interface import (HardwareError, HardwareState, SIM_FAULTS,
+                                                 SimulationControls)
 from adaptive_gripper.locating.locator import LocatingSnapshot
 from adaptive_gripper.nodes.estimator import LocatingEstimator
 from adaptive_gripper.ros import conversions
@@ -463,6 +464,10 @@ class GripperDriver(Node):
         self._thread.join(timeout=5.0)
         try:
             self.loop.hardware.set_voltage(0.0)
+        except HardwareError as error:
+            # A lost link: the backend has sent its blind stop; the device's own timeout does
+            # the rest. Shutting down goes on.
+            self.get_logger().warning(f'could not stop the motor on shutdown: {error}')
         finally:
             self.loop.hardware.close()
             self.action_server.destroy()

@@ -377,38 +377,40 @@ class EmulatorProcess:
                         'roboclaw', '--port', port, *(arguments or [])]
         self.process = None
         self.lines: list[str] = []
+        self._pending = b''
 
     def start(self, timeout: float = 30.0) -> 'EmulatorProcess':
         """Start it and wait (bounded) until its port exists; return self."""
         import subprocess
+        # Unbuffered bytes: select() on a buffered reader misses lines already buffered.
         self.process = subprocess.Popen(self.command, stdin=subprocess.PIPE,
                                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                        text=True, bufsize=1)
+                                        bufsize=0)
         deadline = time.monotonic() + timeout
         while not os.path.exists(self.port):
             if self.process.poll() is not None or time.monotonic() > deadline:
-                output = self.process.stdout.read() if self.process.poll() is not None else ''
-                self.stop()
+                output = self.stop()
                 raise RuntimeError(f'the emulator did not come up on {self.port}: {output}')
             time.sleep(0.05)
         return self
 
     def line(self, mode: str) -> None:
         """Set the line: 'drop', 'crc', 'hangup' or 'ok'."""
-        self.process.stdin.write(mode + '\n')
-        self.process.stdin.flush()
+        self.process.stdin.write(mode.encode() + b'\n')
 
     def status(self, timeout: float = 5.0) -> str:
         """Ask for the duties and the line; return the 'status:' line it prints (bounded)."""
         self.line('status')
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            ready = select.select([self.process.stdout], [], [], 0.1)[0]
-            if ready:
-                text = self.process.stdout.readline()
+            while b'\n' in self._pending:
+                line, self._pending = self._pending.split(b'\n', 1)
+                text = line.decode(errors='replace')
                 self.lines.append(text)
                 if text.startswith('status:'):
                     return text.strip()
+            if select.select([self.process.stdout], [], [], 0.1)[0]:
+                self._pending += os.read(self.process.stdout.fileno(), 4096)
         raise TimeoutError(f'no status from the emulator within {timeout:g} s')
 
     def stop(self, grace: float = 10.0) -> str:
@@ -424,7 +426,7 @@ class EmulatorProcess:
             except subprocess.TimeoutExpired:
                 self.process.kill()
                 self.process.wait(grace)
-        output = self.process.stdout.read()
+        output = self._pending + self.process.stdout.read()
         self.process.stdin.close()
         self.process.stdout.close()
-        return output
+        return '\n'.join(self.lines + [output.decode(errors='replace')])
