@@ -3,9 +3,10 @@
 # defaults); override with `--ros-args -p name:=value`. Each value is checked when set; a bad one is refused with a reason.
 gripper_driver:
   ros__parameters:
-    backend: simulation        # hardware backend (read-only)
+    backend: simulation        # hardware backend: simulation, roboclaw, fake, or an entry point's (read-only)
+    backend_config: ''         # the backend's YAML file ('': its default, e.g. config/roboclaw.yaml) (read-only)
     design: adaptive           # adaptive (Section 3.2) or rigid (Section 3.1) (read-only)
-    control_rate: 250.0        # Hz, >= 200: backend steps per second of backend time (read-only)
+    control_rate: 250.0        # Hz, >= 100: backend steps per second of backend time (read-only)
     idle_rate: 10.0            # Hz of wall time: the topics while nothing moves (read-only)
     supply_voltage: 12.0       # V ("a DC motor (10A, 12V)")
     default_current: 2.0       # A, the current limit of a goal asking for 0
@@ -13,9 +14,13 @@ gripper_driver:
     default_timeout: 30.0      # s of backend time, for a goal asking for 0
     goal_policy: reject        # reject (ERROR_BUSY) or preempt (cancel the active grasp)
     stall_window: 0.3          # s at the current limit without progress before ERROR_STALLED
+    tick_watchdog: 0.1         # s of backend time: a later grasp tick ends it (ERROR_CONTROL_STUCK)
     feedback_rate: 25.0        # Hz of grasp action feedback (>= 20)
     frame_id: gripper          # frame of contacts and locating states (read-only)
     joint_prefix: ''           # prefix of the names on joint_states (read-only)
+    serial:
+      port: ''                 # serial backends: the device ('': the backend's config file) (read-only)
+      baud: 0                  # serial backends: bit/s (0: the backend's config file) (read-only)
     rigid:
       params_file: ''          # Section 3.1 design ('': config/rigid_jaw_example.yaml) (read-only)
     sim:

@@ -286,3 +286,20 @@ def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulatio
         plant.close()
     assert reference.success and outcome.success, outcome.message
     assert abs(outcome.location_time - reference.location_time) <= 2 * settings.period + 1e-9
+
+
+def test_emulate_prints_its_port_serves_it_and_stops_cleanly(tmp_path):
+    import subprocess
+    import sys
+    port = str(tmp_path / 'claw')
+    command = [sys.executable, '-m', 'adaptive_gripper.cli.main', 'emulate', 'roboclaw',
+               '--port', port, '--duration', '1.5', '--fault', 'drop', '--fault-after', '0.5']
+    done = subprocess.run(command, capture_output=True, text=True, timeout=60,
+                          stdin=subprocess.DEVNULL)
+    assert done.returncode == 0, done.stderr
+    assert f'serial.port:={port}' in done.stdout and 'line fault: drop' in done.stdout
+    assert not (tmp_path / 'claw').exists()
+    bad = subprocess.run(command[:5] + ['--offset', '0.5'], capture_output=True, text=True,
+                         timeout=60, stdin=subprocess.DEVNULL)
+    assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
+    assert '--offset' in bad.stderr

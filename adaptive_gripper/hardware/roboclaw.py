@@ -144,6 +144,11 @@ def load_config(path: 'str | Path | None' = None, **overrides: Any) -> RoboClawC
         raise ValueError(f'{file}: {error}') from None
 
 
+#: Bytes on the wire of one cycle's reads: encoder 2 + 7, speed 2 + 7, currents 2 + 6, duties
+#: 2 + 6 (request + reply with its CRC).
+CYCLE_BYTES = 34
+
+
 class _Link(Basicmicro):
     """Basicmicro's client on a port made by a factory (its own Open insists on a 1 s timeout)."""
 
@@ -286,8 +291,8 @@ class RoboClawGripper(GripperHardware):
 
     @property
     def time_step(self) -> float:
-        """Return the smallest meaningful cycle, s (one status read at the baud rate)."""
-        return 100.0 / self.config.baud
+        """Return the shortest cycle, s: the line time of one cycle's reads at the baud rate."""
+        return CYCLE_BYTES * 10.0 / self.config.baud
 
     @property
     def capabilities(self) -> Capabilities:
