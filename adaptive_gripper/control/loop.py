@@ -482,10 +482,11 @@ class DriverLoop:
             if gap > self.settings.tick_watchdog:
                 text = (f'control tick stuck: {gap:.3f} s of backend time since the last tick '
                         f'(watchdog {self.settings.tick_watchdog:g} s)')
+                # Kinds line up with the faults (a backend that names none: 'drive').
+                kinds = state.fault_kinds + ('drive',) * (len(state.faults)
+                                                          - len(state.fault_kinds))
                 state = replace(state, faults=state.faults + (text,),
-                                fault_kinds=(state.fault_kinds + ('drive',) * (
-                                    len(state.faults) - len(state.fault_kinds))
-                                    + ('stuck_tick',)))
+                                fault_kinds=kinds + ('stuck_tick',))
         if state.faults and not self.fault:
             self.fault = '; '.join(state.faults)
             self.last_error = f'hardware fault: {self.fault}'
