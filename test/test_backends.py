@@ -96,6 +96,7 @@ def test_each_injected_fault_ends_the_grasp_in_process_within_a_fifth_of_a_secon
     future = loop.submit_grasp(GraspGoal(preset('P'), 'basic', 2.0, 30.0))
     for _ in range(40):
         loop.tick()
+    assert loop.busy
     injected = loop.inject_fault(fault)
     loop.tick()
     what, stamp = injected.result(0)
@@ -113,6 +114,26 @@ def test_each_injected_fault_ends_the_grasp_in_process_within_a_fifth_of_a_secon
     reset = loop.reset()
     loop.tick()
     assert reset.result(0) and not loop.fault and not gripper.read().faults
+
+
+def test_an_armed_fault_lands_that_far_into_the_next_grasp(gripper):
+    loop = DriverLoop(gripper, DriverSettings())
+    loop.spawn(preset('T1'), 0.03)
+    armed = loop.inject_fault('power_loss', after=0.1)
+    loop.tick()
+    assert 'armed' in armed.result(0)[0] and not gripper.read().faults
+    future = loop.submit_grasp(GraspGoal(preset('T1'), 'basic', 2.0, 30.0))
+    while not future.done():
+        loop.tick()
+    outcome = future.result(0)
+    assert outcome.error_code == ERROR_POWER_LOST
+    assert 0.1 <= outcome.total_time <= 0.1 + 2 * loop.settings.period + 1e-9
+    bad = loop.inject_fault('stuck_tick', duration=-1.0, after=0.1)
+    loop.tick()
+    with pytest.raises(ValueError, match='duration'):
+        bad.result(0)
+    loop.reset()
+    loop.tick()
 
 
 def test_bad_fault_requests_are_refused_and_change_nothing(gripper):

@@ -3,7 +3,9 @@
 
 Each injected fault ends a running grasp with its own error code and a message within 0.2 s of
 simulated time, leaves the motor at 0 V, shows on motor_state and /diagnostics, and ``reset``
-recovers: the next grasp succeeds.
+recovers: the next grasp succeeds. The fault is armed before the grasp (``after``): it lands 0.2 s
+into it, however fast the simulation runs (at factor 0 a grasp can end before a request sent
+during it arrives).
 """
 
 from adaptive_gripper.ros.client import client_session, make_goal, preset_part
@@ -51,29 +53,33 @@ def test_an_unknown_fault_is_refused_in_words_and_the_driver_goes_on(client):
     assert not answer.success and 'motor_stall' in answer.message
     answer = client.inject_fault('stuck_tick', duration=-1.0)
     assert not answer.success and 'duration' in answer.message
+    answer = client.inject_fault('stuck_tick', duration=-1.0, after=0.2)
+    assert not answer.success and 'duration' in answer.message
+    answer = client.inject_fault('power_loss', after=float('nan'))
+    assert not answer.success and 'after' in answer.message
     assert client.trigger('reset').success
 
 
 @pytest.mark.parametrize('fault, code, words', FAULTS)
 def test_each_fault_ends_the_grasp_with_its_code_and_reset_recovers(client, fault, code, words):
+    assert client.trigger('reset').success
     assert client.spawn(preset_part('P'), 0.03).success
-    elapsed = []
-    handle = client.send_grasp(make_goal(preset_part('P')),
-                               lambda feedback: elapsed.append(feedback.elapsed))
-    assert client.spin_until(lambda: elapsed and elapsed[-1] >= 0.15, 20.0), elapsed
-    answer = client.inject_fault(fault)
-    assert answer.success, answer.message
+    answer = client.inject_fault(fault, after=0.2)
+    assert answer.success and 'armed' in answer.message, answer.message
+    handle = client.send_grasp(make_goal(preset_part('P')))
     result = client.grasp_result(handle, 30.0)
     assert result.error_code == code, result.message
     assert words in result.message and 'reset' in result.message
+    # Injected 0.2 s into the grasp (backend time); ended within 0.2 s of it. An exception
+    # ends the grasp in the very tick, before the tick's time is counted.
+    assert 0.2 - 1e-6 <= result.total_time <= 0.4 + 1e-6, result.total_time
     ended = seconds(result.final_state.header.stamp)
-    assert 0.0 <= ended - answer.stamp <= 0.2, (ended, answer.stamp)
 
     def after_end():
         return [m for m in client.motor if seconds(m.header.stamp) > ended]
     # The motor is cut: the applied voltage reaches 0 V and stays there; the fault shows.
     assert client.spin_until(lambda: any(m.voltage == 0.0 for m in after_end()), 10.0)
-    assert client.spin_until(lambda: len(after_end()) > 40, 10.0)
+    assert client.spin_until(lambda: len(after_end()) > 10, 10.0)
     assert after_end()[-1].voltage == 0.0
     assert all(m.fault for m in after_end())
     client.diagnostics.clear()

@@ -11,6 +11,7 @@ RoboClaw senses no contacts.
 import math
 import time
 
+from adaptive_gripper.hardware.config import config_path
 from adaptive_gripper.ros.client import client_session, make_goal, preset_part
 from adaptive_gripper.ros.process import BringupProcess
 from adaptive_gripper.sim.roboclaw_emulator import EmulatorProcess
@@ -20,19 +21,32 @@ import pytest
 RESULT = Grasp.Result
 
 
-def start_rig(port, part='T1', offset=0.03):
-    """Start the emulator on ``port`` and a RoboClaw bring-up on it; return both."""
+def start_rig(folder, part='T1', offset=0.03):
+    """
+    Start the emulator in ``folder`` and a RoboClaw bring-up on its port; return both and it.
+
+    The bring-up waits 60 ms three times for a reply instead of 30 ms twice: the emulator is a
+    process of its own on a machine the suite loads, not a controller that answers in 1 ms
+    (test_roboclaw.py holds the shipped timeouts to the 0.1 s).
+    """
+    port = str(folder / 'roboclaw')
+    config = folder / 'roboclaw.yaml'
+    shipped = config_path('roboclaw.yaml').read_text()
+    lenient = (shipped.replace('read_timeout: 0.03', 'read_timeout: 0.06')
+               .replace('retries: 2', 'retries: 3'))
+    assert 'read_timeout: 0.06' in lenient and 'retries: 3' in lenient
+    config.write_text(lenient)
     emulator = EmulatorProcess(port, ['--part', part, '--offset', repr(offset)]).start()
     bringup = BringupProcess(['-p', 'backend:=roboclaw', '-p', f'serial.port:={port}',
-                              '-p', 'control_rate:=150.0'], real_time_factor=None).start()
-    return emulator, bringup
+                              '-p', f'backend_config:={config}', '-p', 'control_rate:=150.0'],
+                             real_time_factor=None).start()
+    return emulator, bringup, port
 
 
 @pytest.fixture
 def rig(ros_domain_id, tmp_path):
     """Yield (client, emulator, port) of an emulator and a RoboClaw bring-up."""
-    port = str(tmp_path / 'roboclaw')
-    emulator, bringup = start_rig(port)
+    emulator, bringup, port = start_rig(tmp_path)
     try:
         with client_session('roboclaw_client') as client:
             assert client.wait_for_driver(30.0), bringup.log()
@@ -71,9 +85,9 @@ def test_a_line_fault_ends_the_grasp_with_error_hardware_and_reset_recovers(rig,
           f'processes and a pipe): {result.message}')
     assert result.error_code == RESULT.ERROR_HARDWARE, result.message
     assert port in result.message and 'reset' in result.message
-    # The driver ends it within 0.1 s (test_roboclaw.py measures that in one process); this
-    # wall time adds the pipe to the emulator and DDS, and a loaded machine's scheduling.
-    assert latency < 0.25
+    # With the shipped timeouts the driver ends it within 0.1 s (test_roboclaw.py measures that
+    # in one process); here the lenient timeouts (up to 3 x 60 ms), the pipe and DDS add to it.
+    assert latency < 0.4
     # The controller's motor is stopped: by the backend's blind stop, or by its serial timeout.
     assert client.spin_until(lambda: False, 0.4) is False
     assert 'duty M1 0 ' in emulator.status()
@@ -109,8 +123,7 @@ def test_grasp_through_the_emulator_is_located_by_the_model_estimator(ros_domain
     finally:
         simulation.close()
     assert reference.success
-    port = str(tmp_path / 'roboclaw')
-    emulator, bringup = start_rig(port, part)
+    emulator, bringup, _ = start_rig(tmp_path, part)
     try:
         with client_session('roboclaw_client') as client:
             assert client.wait_for_driver(30.0), bringup.log()

@@ -40,8 +40,8 @@ from adaptive_gripper.control.stall import StallDetector
 from adaptive_gripper.grasp import (ERROR_BUSY, ERROR_CANCELED, ERROR_HARDWARE,
                                     ERROR_INVALID_GOAL, ERROR_NONE, ERROR_STOPPED, GraspConfig,
                                     GraspController, GraspStatus)
-from adaptive_gripper.hardware.interface import (GripperHardware, HardwareState,
-                                                 SimulationControls)
+from adaptive_gripper.hardware.interface import (check_sim_fault, GripperHardware,
+                                                 HardwareState, SimulationControls)
 from adaptive_gripper.locating.locator import ContactLocator, LocatingSnapshot
 from adaptive_gripper.locating.stages import (APPROACH, FAILED, IDLE, RELEASING,
                                               stage_name)
@@ -254,6 +254,7 @@ class DriverLoop:
         self._stall = StallDetector(self.settings.stall_window, self.controller.config.stall_speed)
         self._ticks_in_grasp = 0
         self._last_grasp_stamp: 'float | None' = None
+        self._armed: 'tuple[str, float, float] | None' = None
         self._finished: 'list | None' = None
 
     def _grasp_config(self) -> GraspConfig:
@@ -350,6 +351,7 @@ class DriverLoop:
             # First reconnect a lost link (clear_faults), then the motor can be commanded.
             self.hardware.clear_faults()
             self._cut_motor()
+            self._armed = None
             if self.fault and isinstance(self.hardware, SimulationControls):
                 # After a fault the scene is suspect: the next goal spawns a fresh one.
                 self.spawned = None
@@ -357,19 +359,38 @@ class DriverLoop:
             return 'faults cleared, motor at 0 V'
         return self.submit(command)
 
-    def inject_fault(self, kind: str, duration: float = 0.0) -> Future:
+    def inject_fault(self, kind: str, duration: float = 0.0, after: float = 0.0) -> Future:
         """
         Inject a simulated fault at the next tick (simulation only); a future of the answer.
 
-        The future carries ``(what, stamp)``: the injection in words and the backend time at
-        which it took effect, s; or the ValueError of a bad request.
+        :param after: > 0: arm it instead, to be injected once the active (or next) grasp has
+            run this long, s of backend time (``reset`` disarms it)
+        :return: a future of ``(what, stamp)``: the injection in words and the backend time at
+            which it took effect (or was armed), s; or of the ValueError of a bad request
         """
         def command() -> tuple[str, float]:
-            if not isinstance(self.hardware, SimulationControls):
+            hardware = self.hardware
+            if not isinstance(hardware, SimulationControls):
                 raise ValueError('this backend cannot inject faults: it is not a simulation')
-            what = self.hardware.inject_fault(kind, duration)
-            return what, self.hardware.read().stamp
+            if not (math.isfinite(after) and 0.0 <= after <= 3600.0):
+                raise ValueError(f'after must be within [0, 3600] s, got {after}')
+            if after > 0.0:
+                check_sim_fault(kind, duration)
+                self._armed = (kind, float(duration), float(after))
+                return (f'{kind} armed: injected {after:g} s into the grasp',
+                        hardware.read().stamp)
+            return hardware.inject_fault(kind, duration), hardware.read().stamp
         return self.submit(command)
+
+    def _fire_armed(self) -> None:
+        """Inject an armed fault once the running grasp has run long enough."""
+        armed, job = self._armed, self._job
+        if armed is None or job is None or self.mode != 'grasping':
+            return
+        kind, duration, after = armed
+        if self._state.stamp - job.start_stamp >= after - 1e-9:
+            self._armed = None
+            self.hardware.inject_fault(kind, duration)
 
     def release(self) -> Future:
         """
@@ -449,6 +470,7 @@ class DriverLoop:
     def _tick(self) -> TickOutput:
         self._run_commands()
         self._take_job()
+        self._fire_armed()
         previous = self._locating.stage
         stepped = self.mode != 'idle'
         state = self.hardware.step(self.settings.period) if stepped else self.hardware.read()

@@ -268,3 +268,15 @@ class SimulationControls(ABC):
 #: The faults a simulation injects (:meth:`SimulationControls.inject_fault`).
 SIM_FAULTS = ('motor_stall', 'encoder_loss', 'power_loss', 'part_slip', 'backend_exception',
               'stuck_tick')
+
+
+def check_sim_fault(kind: str, duration: float) -> None:
+    """
+    Check a fault request: ``kind`` one of :data:`SIM_FAULTS`, ``duration`` within [0, 10] s.
+
+    :raises ValueError: naming what is wrong
+    """
+    if kind not in SIM_FAULTS:
+        raise ValueError(f"unknown fault '{kind}': use one of {', '.join(SIM_FAULTS)}")
+    if not (math.isfinite(duration) and 0.0 <= duration <= 10.0):
+        raise ValueError(f'duration must be within [0, 10] s, got {duration}')

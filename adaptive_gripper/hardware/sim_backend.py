@@ -34,10 +34,10 @@ import sys
 import tempfile
 from typing import Iterator, Optional
 
-from adaptive_gripper.hardware.interface import (Capabilities, Contact, DriveCommand,
-                                                 GripperHardware, HardwareError, HardwareState,
-                                                 MotorReading, SIM_FAULTS, SimulationControls,
-                                                 UnsupportedCommand)
+from adaptive_gripper.hardware.interface import (Capabilities, check_sim_fault, Contact,
+                                                 DriveCommand, GripperHardware, HardwareError,
+                                                 HardwareState, MotorReading,
+                                                 SimulationControls, UnsupportedCommand)
 from adaptive_gripper.hardware.motor import DCMotor, load_motor_params, MotorParams
 from adaptive_gripper.locating.observer import merge_contacts
 from adaptive_gripper.parts import PartSpec, polygon_area, polygon_centroid, section_inertia
@@ -372,10 +372,7 @@ class SimulatedGripper(GripperHardware, SimulationControls):
         :return: what was injected, in words
         :raises ValueError: an unknown kind, a bad duration, part_slip without a part
         """
-        if kind not in SIM_FAULTS:
-            raise ValueError(f"unknown fault '{kind}': use one of {', '.join(SIM_FAULTS)}")
-        if not (math.isfinite(duration) and 0.0 <= duration <= 10.0):
-            raise ValueError(f'duration must be within [0, 10] s, got {duration}')
+        check_sim_fault(kind, duration)
         if kind == 'part_slip' and self._part is None:
             raise ValueError('part_slip needs a part in the gripper: spawn one first')
         stamp = self._steps * self._dt

@@ -448,7 +448,8 @@ class GripperDriver(Node):
                                 f"{', '.join(SIM_FAULTS)}")
             return response
         try:
-            what, stamp = self._wait(self.loop.inject_fault(request.fault, request.duration),
+            what, stamp = self._wait(self.loop.inject_fault(request.fault, request.duration,
+                                                            request.after),
                                      COMMAND_TIMEOUT, 'inject the fault')
         except Exception as error:  # noqa: B902 (a refused request is answered in words)
             response.success, response.message = False, f'cannot inject: {error}'

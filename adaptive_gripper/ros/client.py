@@ -181,10 +181,16 @@ class GripperClient:
         request = SpawnPart.Request(part=part, offset=float(offset), yaw=float(yaw))
         return self.call(self.spawn_client, request, timeout)
 
-    def inject_fault(self, fault: str, duration: float = 0.0,
+    def inject_fault(self, fault: str, duration: float = 0.0, after: float = 0.0,
                      timeout: float = 10.0) -> InjectFault.Response:
-        """Inject a simulated fault (an ``InjectFault.FAULT_*`` name); ``duration`` in s."""
-        request = InjectFault.Request(fault=fault, duration=float(duration))
+        """
+        Inject a simulated fault (an ``InjectFault.FAULT_*`` name).
+
+        :param duration: stuck_tick: the tick's length, s
+        :param after: > 0: once the active (or next) grasp has run this long, s
+        """
+        request = InjectFault.Request(fault=fault, duration=float(duration),
+                                      after=float(after))
         return self.call(self.inject_client, request, timeout)
 
     def send_grasp(self, goal: Grasp.Goal, feedback: 'Callable[[Any], None] | None' = None,
