@@ -144,6 +144,8 @@ def load_config(path: 'str | Path | None' = None, **overrides: Any) -> RoboClawC
         raise ValueError(f'{file}: {error}') from None
 
 
+#: Tries of :meth:`RoboClawGripper.open` before it gives up.
+OPEN_ATTEMPTS = 3
 #: Bytes on the wire of one cycle's reads: encoder 2 + 7, speed 2 + 7, currents 2 + 6, duties
 #: 2 + 6 (request + reply with its CRC).
 CYCLE_BYTES = 34
@@ -231,7 +233,23 @@ class RoboClawGripper(GripperHardware):
         return self.config.port
 
     def open(self) -> None:  # noqa: A003 (the connection's verb)
-        """Open the port and set the controller up: serial timeout, current limit, motor off."""
+        """
+        Open the port and set the controller up: serial timeout, current limit, motor off.
+
+        Connecting is patient (a controller just powered up, or a busy host, may miss a
+        reply): up to OPEN_ATTEMPTS tries before the LinkError; once connected, one lost reply
+        (after ``retries`` attempts) is a fault.
+        """
+        for attempt in range(OPEN_ATTEMPTS):
+            try:
+                self._connect()
+                return
+            except LinkError:
+                self.link.close()
+                if attempt == OPEN_ATTEMPTS - 1:
+                    raise
+
+    def _connect(self) -> None:
         if not self.link.Open():
             raise LinkError(f'cannot open the RoboClaw port {self.port}')
         self._lost = ''
