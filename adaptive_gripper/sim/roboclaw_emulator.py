@@ -394,24 +394,32 @@ class EmulatorProcess:
             time.sleep(0.05)
         return self
 
-    def line(self, mode: str) -> None:
-        """Set the line: 'drop', 'crc', 'hangup' or 'ok'."""
-        self.process.stdin.write(mode.encode() + b'\n')
+    def line(self, mode: str, timeout: float = 5.0) -> None:
+        """Set the line: 'drop', 'crc', 'hangup' or 'ok'; return once the emulator has."""
+        self._send(mode)
+        self._expect(f'line: {mode}', timeout)
 
     def status(self, timeout: float = 5.0) -> str:
         """Ask for the duties and the line; return the 'status:' line it prints (bounded)."""
-        self.line('status')
+        self._send('status')
+        return self._expect('status:', timeout)
+
+    def _send(self, word: str) -> None:
+        self.process.stdin.write(word.encode() + b'\n')
+
+    def _expect(self, start: str, timeout: float) -> str:
+        """Return the next line it prints that starts with ``start`` (bounded wait)."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             while b'\n' in self._pending:
                 line, self._pending = self._pending.split(b'\n', 1)
                 text = line.decode(errors='replace')
                 self.lines.append(text)
-                if text.startswith('status:'):
+                if text.startswith(start):
                     return text.strip()
             if select.select([self.process.stdout], [], [], 0.1)[0]:
                 self._pending += os.read(self.process.stdout.fileno(), 4096)
-        raise TimeoutError(f'no status from the emulator within {timeout:g} s')
+        raise TimeoutError(f"no '{start}' from the emulator within {timeout:g} s")
 
     def stop(self, grace: float = 10.0) -> str:
         """Stop it (Ctrl-C, then kill after ``grace`` s); return what it printed."""
