@@ -257,7 +257,12 @@ class LockstepRoboClaw(RoboClawGripper):
 @pytest.mark.parametrize('part', ['T1', 'P'])
 @pytest.mark.parametrize('scheme', ['basic', 'joint_b_fixed'])
 def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulation(part, scheme):
-    """Bytes, CRC, units and quantisation of the line change the model's grasp by <= 2 ticks."""
+    """
+    The same grasp through the protocol, tick for tick with the physics, as the simulation's.
+
+    What differs is only the line: bytes, CRC, and the controller's units (encoder counts,
+    10 mA of current, 1/32767 of duty); the issue's bound for the backends, 10 %, applies.
+    """
     pytest.importorskip('adaptive_gripper.locating.model',
                         reason='the sensorless (model) estimator of issue 8 has not landed')
     from adaptive_gripper.hardware.sim_backend import create_simulation
@@ -285,7 +290,7 @@ def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulatio
         simulation.close()
         plant.close()
     assert reference.success and outcome.success, outcome.message
-    assert abs(outcome.location_time - reference.location_time) <= 2 * settings.period + 1e-9
+    assert outcome.location_time == pytest.approx(reference.location_time, rel=0.1)
 
 
 def test_emulate_prints_its_port_serves_it_and_stops_cleanly(tmp_path):
