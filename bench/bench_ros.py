@@ -19,6 +19,7 @@ from adaptive_gripper.ros.client import client_session, make_goal, preset_part
 from adaptive_gripper.ros.process import BringupProcess, private_domain_id
 from adaptive_gripper.sim.run import driver_settings, run_grasp
 from adaptive_gripper_interfaces.msg import LocatingState, MotorState
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 CONTROL_PERIOD = driver_settings().period
@@ -42,62 +43,67 @@ def bench_bringup(runs: int = 3) -> None:
           f'(runs: {", ".join(f"{t:.2f}" for t in times)})')
 
 
-def in_process_walls() -> dict:
-    """Return the in-process wall time (s) and simulated time (s) of each grasp, median of 3."""
+def diagnostics_value(messages: list, key: str) -> float:
+    """Return a value of the driver's latest /diagnostics message, as a float."""
+    return float({item.key: item.value for item in messages[-1].status[0].values}[key])
+
+
+def bench_grasps(real_time_factor: float, runs: int = 3) -> None:
+    """
+    Wall time per grasp through the action vs in-process; locating_state seen outside.
+
+    For each preset and scheme the in-process grasp and the ROS grasp alternate ``runs`` times
+    (medians), so that the machine's load meets both alike. The driver's own loop time of the
+    grasp (``last_grasp_wall_time`` on /diagnostics) splits the ROS wall time into the ticks and
+    the round trips of goal and result.
+    """
     sim = create_simulation('adaptive')
-    try:
-        walls = {}
-        for part in PARTS:
-            for scheme in SCHEMES:
-                runs = [run_grasp(sim, preset(part), scheme, OFFSET) for _ in range(3)]
-                walls[part, scheme] = (statistics.median(run.wall_time for run in runs),
-                                       runs[0].sim_time)
-        return walls
-    finally:
-        sim.close()
-
-
-def bench_grasps(real_time_factor: float, walls: dict) -> None:
-    """Wall time per grasp through the action vs in-process; locating_state seen outside."""
     domain = private_domain_id()
     with BringupProcess(real_time_factor=real_time_factor, domain_id=domain), \
             client_session('bench_grasp', domain_id=domain) as client:
         client.wait_for_driver(60.0)
         states: list = []
+        diagnostics: list = []
         best_effort = QoSProfile(depth=10000, reliability=ReliabilityPolicy.BEST_EFFORT)
         client.node.create_subscription(LocatingState, '/gripper/locating_state',
                                         states.append, best_effort)
+        client.node.create_subscription(DiagnosticArray, '/diagnostics', diagnostics.append, 10)
         ratios = []
         print(f'grasps through the action at sim.real_time_factor {real_time_factor:g} '
-              '(wall per grasp, goal sent to result; in-process: median of 3):')
+              f'(medians of {runs}; ROS: goal sent to result received; loop: the driver\'s own '
+              'ticks of the grasp):')
         for part in PARTS:
             for scheme in SCHEMES:
-                client.spawn(preset_part(part), OFFSET)
-                client.spin_until(lambda: False, 0.1)
-                states.clear()
-                start = time.perf_counter()
-                result = client.grasp(make_goal(preset_part(part), scheme, timeout=10.0),
-                                      timeout=300.0)
-                wall = time.perf_counter() - start
-                client.spin_until(lambda: False, 0.2)
-                samples = [state for state in states
-                           if state.stage not in (LocatingState.STAGE_IDLE,)
-                           and state.header.stamp.sec * 10**9 + state.header.stamp.nanosec
-                           <= result.final_state.header.stamp.sec * 10**9
-                           + result.final_state.header.stamp.nanosec]
+                core, ros, loop, seen = [], [], [], []
+                for _ in range(runs):
+                    core.append(run_grasp(sim, preset(part), scheme, OFFSET).wall_time)
+                    client.spawn(preset_part(part), OFFSET)
+                    client.spin_until(lambda: False, 0.05)
+                    states.clear()
+                    start = time.perf_counter()
+                    result = client.grasp(make_goal(preset_part(part), scheme, timeout=10.0),
+                                          timeout=300.0)
+                    ros.append(time.perf_counter() - start)
+                    count = len(diagnostics)
+                    client.spin_until(lambda: len(diagnostics) > count, 3.0)
+                    loop.append(diagnostics_value(diagnostics, 'last_grasp_wall_time'))
+                    end = result.final_state.header.stamp
+                    stamps = [state.header.stamp for state in states]
+                    seen.append(stamps.index(end) + 1 if end in stamps else 0)
                 ticks = round(result.total_time / CONTROL_PERIOD)
-                core, sim_time = walls[part, scheme]
-                ratio = wall / core
+                core_wall, ros_wall = statistics.median(core), statistics.median(ros)
+                ratio = ros_wall / core_wall
                 ratios.append(ratio)
                 print(f'  {part:2} {scheme:13} {"located" if result.success else "FAILED"}: '
-                      f'ROS {wall:6.3f} s, in-process {core:6.3f} s, ratio {ratio:5.2f}x, '
-                      f'overhead {1e3 * (wall - core) / max(1, ticks):5.2f} ms/tick; '
-                      f'locating_state {len(samples)}/{ticks} samples, '
-                      f'{len(samples) / max(result.total_time, 1e-9):.0f} Hz of sim time, '
-                      f'{len(samples) / wall:.0f} Hz of wall time; sim {result.total_time:.3f} s '
-                      f'= {result.total_time / wall:.2f}x real time')
+                      f'ROS {ros_wall:6.3f} s (loop {statistics.median(loop):6.3f} s), '
+                      f'in-process {core_wall:6.3f} s, ratio {ratio:5.2f}x, '
+                      f'{1e3 * (ros_wall - core_wall) / max(1, ticks):5.2f} ms/tick more; '
+                      f'locating_state {min(seen)}/{ticks} samples seen, '
+                      f'sim {result.total_time:.3f} s = {result.total_time / ros_wall:.2f}x '
+                      'real time')
         print(f'  ratio ROS / in-process: median {statistics.median(ratios):.2f}x, '
               f'max {max(ratios):.2f}x (at factor 1 the pace is real time by design)')
+    sim.close()
 
 
 def cpu_seconds(pid: int) -> float:
@@ -163,9 +169,8 @@ def bench_cancel(real_time_factor: float, runs: int = 3) -> None:
 def main() -> None:
     """Run every measurement."""
     bench_bringup()
-    walls = in_process_walls()
-    bench_grasps(0.0, walls)
-    bench_grasps(1.0, walls)
+    bench_grasps(0.0)
+    bench_grasps(1.0, runs=1)
     bench_idle()
     bench_cancel(1.0)
     bench_cancel(0.0)

@@ -185,6 +185,7 @@ class GripperDriver(Node):
         deadline = time.monotonic()
         while not self._stopping.is_set():
             started = time.monotonic()
+            paced_from_idle = loop.mode == 'idle'
             loop.tick(self._publish)
             self._tick_wall = time.monotonic() - started
             if started >= self._next_diagnostics:
@@ -200,6 +201,9 @@ class GripperDriver(Node):
             if loop.mode == 'idle':
                 deadline = now + idle_period
             else:
+                if paced_from_idle:
+                    # the first tick after idle (woken early by a request) starts the schedule
+                    deadline = started
                 deadline += period / (self.real_time_factor or 1.0)
                 if deadline < now - period:
                     if loop.mode == 'grasping':
