@@ -70,8 +70,8 @@ def bench_grasps(real_time_factor: float, runs: int = 3) -> None:
         client.node.create_subscription(DiagnosticArray, '/diagnostics', diagnostics.append, 10)
         ratios = []
         print(f'grasps through the action at sim.real_time_factor {real_time_factor:g} '
-              f'(medians of {runs}; ROS: goal sent to result received; loop: the driver\'s own '
-              'ticks of the grasp):')
+              f'(medians of {runs}; ROS: goal sent to result received; loop: the ticks of the '
+              'grasp in the driver):')
         for part in PARTS:
             for scheme in SCHEMES:
                 core, ros, loop, seen = [], [], [], []
