@@ -20,6 +20,6 @@ def ros_domain_id(monkeypatch: pytest.MonkeyPatch) -> int:
     """Set a fresh ROS_DOMAIN_ID in the environment (also inherited by subprocesses)."""
     domain = next_domain_id()
     monkeypatch.setenv('ROS_DOMAIN_ID', str(domain))
-    monkeypatch.setenv('ROS_LOCALHOST_ONLY', '0')
+    monkeypatch.delenv('ROS_LOCALHOST_ONLY', raising=False)
     monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     return domain

@@ -109,3 +109,28 @@ def test_bringup_refuses_a_bad_parameter_in_one_line(ros_domain_id):
     assert done.returncode == 2
     error = [line for line in done.stderr.splitlines() if 'error' in line]
     assert len(error) == 1 and 'goal_policy' in error[0] and 'Traceback' not in done.stderr
+
+
+@pytest.mark.parametrize(('arguments', 'named'), [
+    (['--params-file', '/nonexistent/params.yaml'], 'params file'),
+    (['--params-file', 'MALFORMED'], 'params file'),
+    (['-p', 'gripper_driver:goal_policy:=foo'], 'goal_policy'),
+    (['-p', '/gripper/gripper_driver:goal_policy:=foo'], 'goal_policy'),
+    (['-p', 'nobody:goal_policy:=preempt'], "no node 'nobody'"),
+    (['-p', 'gripper_driver:no_such_parameter:=1'], 'no_such_parameter'),
+    (['-p', 'default_current:=20.0'], 'default_current 20 A exceeds max_current 10 A'),
+    (['-p', 'sim.default_offset:=0.5'], "beyond the jaws' reach"),
+    (['-p', 'sim.default_yaw:=1.0'], 'sim.default_yaw'),
+    (['-r', '__ns:=/bad-ns'], 'remap rule'),
+])
+def test_bringup_bad_ros_arguments_are_one_line_exit_2(ros_domain_id, tmp_path, arguments,
+                                                      named):
+    if 'MALFORMED' in arguments:
+        bad = tmp_path / 'bad.yaml'
+        bad.write_text('gripper_driver:\n  ros__parameters: [1, 2\n')
+        arguments = [str(bad) if item == 'MALFORMED' else item for item in arguments]
+    done = cli('bringup', '--ros-args', *arguments, timeout=60)
+    assert done.returncode == 2, done.stderr
+    lines = [line for line in done.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and named in lines[0], done.stderr
+    assert '/project/src' not in lines[0]

@@ -8,20 +8,29 @@ the process cleanly (motor to 0 V, nodes destroyed, context shut down).
 """
 
 import argparse
+import contextlib
+import os
+from pathlib import Path
+import re
 import signal
+import sys
+import tempfile
 import threading
-from typing import Any
+from typing import Any, Iterator
 
 from adaptive_gripper.cli.common import CliError
-from adaptive_gripper.nodes.driver import GripperDriver
+from adaptive_gripper.nodes import driver, estimator
+from adaptive_gripper.nodes.driver import GripperDriver, NAMESPACE
 from adaptive_gripper.ros.config import node_parameter_args
 from adaptive_gripper.ros.spin import prefer_udp_transport
 import rclpy
+from rclpy._rclpy_pybind11 import RCLError
 from rclpy.context import Context
-from rclpy.exceptions import ParameterException
 from rclpy.executors import Executor, ExternalShutdownException, MultiThreadedExecutor
+from rclpy.exceptions import ParameterException
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
+import yaml
 
 
 HELP = 'both ROS nodes in one process on the simulation backend'
@@ -38,11 +47,76 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='ROS arguments (remappings, -p name:=value, --params-file FILE)')
 
 
-def ros_arguments(args: argparse.Namespace) -> list[str]:
-    """Return the full ROS argument list: the config files, the options, then the user's."""
+NODES = ('gripper_driver', 'locating_estimator')
+
+
+def ros_arguments(args: argparse.Namespace, folder: str) -> list[str]:
+    """
+    Return the full ROS argument list: the config files, the options, then the user's.
+
+    A ``-p`` rule that names a node (``gripper_driver:goal_policy:=preempt``, also with the
+    namespace, ``/gripper/gripper_driver:...``) goes into a parameter file under ``folder``
+    keyed by the node's full name, which is how rcl matches it (rcl ignores a bare
+    ``gripper_driver:`` prefix and refuses a namespaced one).
+
+    :raises CliError: a ``-p`` rule for a node or a parameter the bring-up does not have
+    """
     files = node_parameter_args('gripper_driver.yaml', 'locating_estimator.yaml')
     user = [item for item in args.ros_args if item != '--ros-args']
-    return ['--ros-args', *files, *user]
+    rest: list[str] = []
+    per_node: dict[str, dict] = {}
+    index = 0
+    while index < len(user):
+        item = user[index]
+        if item in ('-p', '--param') and index + 1 < len(user):
+            node, name, value = _parameter_rule(user[index + 1])
+            if node is None:
+                rest += [item, user[index + 1]]
+            else:
+                section = per_node.setdefault(node, {})
+                *groups, last = name.split('.')
+                for group in groups:
+                    section = section.setdefault(group, {})
+                section[last] = value
+            index += 2
+            continue
+        rest.append(item)
+        index += 1
+    if per_node:
+        path = Path(folder) / 'node_parameters.yaml'
+        path.write_text(yaml.safe_dump({f'{NAMESPACE}/{node}': {'ros__parameters': section}
+                                        for node, section in per_node.items()}))
+        files += ['--params-file', str(path)]
+    return ['--ros-args', *files, *rest]
+
+
+def _parameter_rule(rule: str) -> 'tuple[str | None, str, Any]':
+    """
+    Check a ``-p`` rule's node and parameter names.
+
+    :return: (the node's short name or None, the parameter name, its value as YAML reads it)
+    :raises CliError: an unknown node or parameter, or no ``:=``
+    """
+    names, separator, text = rule.partition(':=')
+    if not separator:
+        raise CliError(f'-p {rule}: expected name:=value or node:name:=value')
+    node, _, name = names.rpartition(':')
+    known = {'gripper_driver': {spec.name for spec in driver.PARAMETERS},
+             'locating_estimator': {spec.name for spec in estimator.PARAMETERS}}
+    if not node:
+        if not any(name in parameters for parameters in known.values()):
+            raise CliError(f"-p {rule}: no node of the bring-up has a parameter '{name}'")
+        return None, name, text
+    short = node.strip('/').split('/')[-1]
+    if short not in known:
+        raise CliError(f"-p {rule}: no node '{node}' in the bring-up: use {' or '.join(NODES)}")
+    if name not in known[short]:
+        raise CliError(f"-p {rule}: {short} has no parameter '{name}'")
+    try:
+        value = yaml.safe_load(text) if text else ''
+    except yaml.YAMLError:
+        value = text
+    return short, name, value
 
 
 def driver_overrides(args: argparse.Namespace) -> 'list[Parameter]':
@@ -57,6 +131,45 @@ def driver_overrides(args: argparse.Namespace) -> 'list[Parameter]':
     return overrides
 
 
+@contextlib.contextmanager
+def _stderr_kept() -> Iterator[list]:
+    """
+    Hold what C code writes on stderr meanwhile; write it out after, unless the list is cleared.
+
+    rcl logs its own line before it raises on a bad argument; the command's one line says it.
+    """
+    sys.stderr.flush()
+    saved = os.dup(2)
+    kept = ['keep']
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield kept
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            if kept:
+                sink.seek(0)
+                sys.stderr.write(sink.read().decode(errors='replace'))
+
+
+def _parameter_message(error: Exception) -> str:
+    """Return a refused parameter value in one line: its name, the value and the reason."""
+    text = ' '.join(str(error).split())
+    match = re.fullmatch(r'Invalid parameter value \((.*)\) for parameter\. Reason: (.*): (\S+)',
+                         text)
+    if match is None:
+        return text
+    value, reason, name = match.groups()
+    return f'parameter {name} = {value} refused: {reason}'
+
+
+def _rcl_message(error: Exception) -> str:
+    """Return rcl's error in one line, without the C source locations it appends."""
+    text = ' '.join(str(error).split())
+    return re.sub(r',? at /\S+:\d+', '', text)
+
+
 def _spin_until(executor: Executor, stop: threading.Event, context: Context) -> None:
     try:
         while not stop.is_set() and context.ok():
@@ -68,10 +181,21 @@ def _spin_until(executor: Executor, stop: threading.Event, context: Context) -> 
 def run(args: argparse.Namespace) -> int:
     """Run both nodes until SIGINT or SIGTERM."""
     overrides = driver_overrides(args)
+    folder = tempfile.TemporaryDirectory(prefix='adaptive-gripper-')
+    with folder:
+        return _run(overrides, ros_arguments(args, folder.name))
+
+
+def _run(overrides: list, arguments: list[str]) -> int:
     prefer_udp_transport()
     context = Context()
-    rclpy.init(args=['adaptive-gripper', *ros_arguments(args)], context=context,
-               signal_handler_options=SignalHandlerOptions.NO)
+    with _stderr_kept() as kept:
+        try:
+            rclpy.init(args=['adaptive-gripper', *arguments], context=context,
+                       signal_handler_options=SignalHandlerOptions.NO)
+        except RCLError as error:
+            kept.clear()
+            raise CliError(_rcl_message(error)) from None
     stop = threading.Event()
 
     def on_signal(signum: int, frame: Any) -> None:
@@ -90,9 +214,9 @@ def run(args: argparse.Namespace) -> int:
         _spin_until(executor, stop, context)
     except ExternalShutdownException:
         pass
-    except ParameterException as error:
+    except (ParameterException, ValueError) as error:
         # a bad value in a parameter file or on the command line: one line, exit status 2
-        raise CliError(' '.join(str(error).split())) from None
+        raise CliError(_parameter_message(error)) from None
     finally:
         stop.set()
         executor.shutdown(timeout_sec=2.0)

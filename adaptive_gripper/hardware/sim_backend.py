@@ -93,6 +93,9 @@ _OPEN_TOLERANCE = 0.01
 class SimulatedGripper(GripperHardware):
     """A simulated gripper (adaptive or rigid design) with its DC motor, in one pybullet client."""
 
+    #: A part is spawned turned by less than this about Z, rad (exclusive).
+    max_yaw = math.pi / 4
+
     def __init__(self, client: int, model: GripperModel,
                  motor_params: 'MotorParams | None' = None) -> None:
         """
@@ -425,7 +428,7 @@ class SimulatedGripper(GripperHardware):
         reach = self.reach
         if not (math.isfinite(offset) and 0.0 <= offset <= reach.max_offset):
             raise ValueError(f'offset {offset} m is outside [0, {reach.max_offset:.3f}] m')
-        if not (math.isfinite(yaw) and abs(yaw) < math.pi / 4):
+        if not (math.isfinite(yaw) and abs(yaw) < self.max_yaw):
             raise ValueError(f'yaw {yaw} rad is outside (-pi/4, pi/4)')
         if part.height > reach.max_height:
             raise ValueError(f'part height {part.height:.4f} m exceeds the open jaw clearance '

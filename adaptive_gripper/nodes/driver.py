@@ -34,7 +34,7 @@ from adaptive_gripper.hardware.interface import HardwareState
 from adaptive_gripper.locating.locator import LocatingSnapshot
 from adaptive_gripper.nodes.estimator import LocatingEstimator
 from adaptive_gripper.ros import conversions
-from adaptive_gripper.ros.backend import create_backend, goal_limits, max_offset
+from adaptive_gripper.ros.backend import create_backend, goal_limits, max_offset, max_yaw
 from adaptive_gripper.ros.goals import GoalRefused, part_extent, validate_goal, ValidGoal
 from adaptive_gripper.ros.parameters import declare_all, ParameterSpec, values
 from adaptive_gripper.ros.spin import spin_node
@@ -43,6 +43,7 @@ from adaptive_gripper_interfaces.action import Grasp
 from adaptive_gripper_interfaces.msg import ContactArray, MotorState
 from adaptive_gripper_interfaces.srv import Locate, SpawnPart
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
@@ -132,6 +133,13 @@ class GripperDriver(Node):
         self.loop = DriverLoop(backend, self._settings(), self.estimator.new_locator)
         self._rigid_params = (rigid_jaw.load_params(self._param('rigid.params_file') or None)
                               if backend.design == 'rigid' else None)
+        self.add_on_set_parameters_callback(self._check_against_backend)
+        reason = self._backend_reason({name: self._param(name)
+                                       for name in ('sim.default_offset', 'sim.default_yaw')})
+        if reason is not None:
+            backend.close()
+            self.estimator.destroy_node()
+            raise ValueError(f'gripper_driver: {reason}')
         self.add_post_set_parameters_callback(self._on_parameters_set)
 
         self.joint_pub = self.create_publisher(JointState, 'joint_states', 10)
@@ -171,6 +179,26 @@ class GripperDriver(Node):
 
     def _settings(self) -> DriverSettings:
         return DriverSettings.from_values(values(self, PARAMETERS))
+
+    def _backend_reason(self, values: dict) -> 'str | None':
+        """Return why spawn defaults are beyond what the backend takes, or None."""
+        backend = self.loop.hardware if hasattr(self, 'loop') else None
+        if backend is None or not hasattr(backend, 'spawn_part'):
+            return None
+        offset, yaw = values.get('sim.default_offset'), values.get('sim.default_yaw')
+        reach = max_offset(backend)
+        if offset is not None and offset > reach:
+            return (f'sim.default_offset {offset:g} m is beyond the jaws\' reach: at most '
+                    f'{reach:g} m')
+        limit = max_yaw(backend)
+        if yaw is not None and not abs(yaw) < limit:
+            return f'sim.default_yaw {yaw:g} rad is outside (-{limit:g}, {limit:g}) rad'
+        return None
+
+    def _check_against_backend(self, parameters: list) -> SetParametersResult:
+        reason = self._backend_reason({parameter.name: parameter.value
+                                       for parameter in parameters})
+        return SetParametersResult(successful=reason is None, reason=reason or '')
 
     def _on_parameters_set(self, parameters: list) -> None:
         self.loop.settings = self._settings()

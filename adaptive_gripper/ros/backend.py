@@ -42,3 +42,8 @@ def max_offset(backend: GripperHardware) -> float:
     """Return the largest gap a (m) between a part and the stop S the jaws reach (inf: unknown)."""
     reach = getattr(getattr(backend, 'model', None), 'reach', None)
     return reach.max_offset if reach is not None else math.inf
+
+
+def max_yaw(backend: GripperHardware) -> float:
+    """Return the largest turn psi (rad, exclusive) a part may be spawned with (inf: no limit)."""
+    return float(getattr(backend, 'max_yaw', math.inf))

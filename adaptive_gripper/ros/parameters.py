@@ -98,15 +98,19 @@ def declare_all(node: Node, specs: 'list[ParameterSpec]',
             if reason is not None:
                 return SetParametersResult(successful=False, reason=reason)
             values[parameter.name] = parameter.value
-        if cross_check is not None and len(values) == len(by_name):
+        # While declaring, a combination is judged once all are declared (below), so that the
+        # error names the values at fault, not the last one declared.
+        if cross_check is not None and len(values) == len(by_name) and declared:
             reason = cross_check(values)
             if reason is not None:
                 return SetParametersResult(successful=False, reason=reason)
         return SetParametersResult(successful=True)
 
+    declared = False
     node.add_on_set_parameters_callback(on_set)
     for spec in specs:
         node.declare_parameter(spec.name, spec.default, spec.descriptor())
+    declared = True
     if cross_check is not None:
         reason = cross_check({spec.name: node.get_parameter(spec.name).value for spec in specs})
         if reason is not None:
