@@ -235,6 +235,11 @@ class GraspController:
                 self._fail(stamp, ERROR_OUTSIDE_ADAPTIVITY_AREA, 'no_contact',
                            'no contact within reach: the jaw closed to its end stop without '
                            'touching the part; check the part size and its position')
+            elif getattr(locating, 'distance_to_stop', math.nan) == 0.0:
+                self._fail(stamp, ERROR_STALLED, 'stalled',
+                           f'stalled on the stop S but not located: the supports leave '
+                           f'{6 - int(locating.rank)} free motion(s); check the shape and size '
+                           'of the part in the goal')
             else:
                 self._fail(stamp, ERROR_STALLED, 'stalled',
                            'stalled before the stop: the motor stalled in contact but the part '

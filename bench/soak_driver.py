@@ -56,9 +56,10 @@ def main() -> int:
         alive = bringup.alive()
     finally:
         code = bringup.stop()
+    per_grasp = (time.perf_counter() - start) / count
     print(f'{count} grasps: {located} located; RSS after {WARM_UP}: {warm} KiB, at the end: {end}'
-          f' KiB, growth {(end - warm) / 1024:.1f} MiB; {(time.perf_counter() - start) / count:.2f}'
-          f' s per grasp (spawn, grasp, release); bring-up alive {alive}, exit {code}')
+          f' KiB, growth {(end - warm) / 1024:.1f} MiB; {per_grasp:.2f} s per grasp (spawn, '
+          f'grasp, release); bring-up alive {alive}, exit {code}')
     for failure in failures[:10]:
         print(f'  failed: {failure}')
     return 0 if located == count and alive else 1

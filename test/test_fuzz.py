@@ -1,4 +1,4 @@
-"""Random requests against one bring-up: every one answered, the driver alive, grasps still work."""
+"""Random requests against one bring-up: all answered, the driver alive, grasps still work."""
 
 from adaptive_gripper.ros.client import client_session, make_goal, preset_part
 from adaptive_gripper.ros.process import BringupProcess

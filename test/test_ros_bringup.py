@@ -189,6 +189,7 @@ def test_locate_service_and_diagnostics(gripper):
     (make_goal(Part(preset='C'), timeout=-1.0), 'timeout'),
     (make_goal(Part(preset='C'), max_current=1e6), 'max_current'),
     (Grasp.Goal(part=Part(preset='C'), scheme=7), 'scheme'),
+    (make_goal(Part(shape=Part.SHAPE_CYLINDER, radius=1e-300, length=0.04)), 'radius'),
 ])
 def test_invalid_goals_are_aborted_with_a_reason(gripper, goal, words):
     handle = gripper.send_grasp(goal)
@@ -199,6 +200,16 @@ def test_invalid_goals_are_aborted_with_a_reason(gripper, goal, words):
     assert handle.status == 6  # GoalStatus.STATUS_ABORTED
     # the node is still up and answers
     assert gripper.trigger('reset').success
+
+
+def test_a_spawn_of_a_part_too_small_is_refused_and_the_driver_goes_on(gripper):
+    tiny = Part(shape=Part.SHAPE_CYLINDER, radius=1e-300, length=0.04)
+    answer = gripper.spawn(tiny, 0.03)
+    assert not answer.success and 'radius' in answer.message
+    answer = gripper.spawn(preset_part('T1'), 0.5)
+    assert not answer.success and 'offset' in answer.message
+    assert gripper.spawn(preset_part('T1'), 0.03).success
+    assert gripper.grasp(make_goal(preset_part('T1'), timeout=10.0), timeout=60.0).success
 
 
 def test_busy_then_cancel_cuts_the_motor(gripper):

@@ -119,12 +119,12 @@ def test_bringup_refuses_a_bad_parameter_in_one_line(ros_domain_id):
     (['-p', 'nobody:goal_policy:=preempt'], "no node 'nobody'"),
     (['-p', 'gripper_driver:no_such_parameter:=1'], 'no_such_parameter'),
     (['-p', 'default_current:=20.0'], 'default_current 20 A exceeds max_current 10 A'),
-    (['-p', 'sim.default_offset:=0.5'], "beyond the jaws' reach"),
+    (['-p', 'sim.default_offset:=0.5'], 'beyond the reach of the jaws'),
     (['-p', 'sim.default_yaw:=1.0'], 'sim.default_yaw'),
     (['-r', '__ns:=/bad-ns'], 'remap rule'),
 ])
 def test_bringup_bad_ros_arguments_are_one_line_exit_2(ros_domain_id, tmp_path, arguments,
-                                                      named):
+                                                       named):
     if 'MALFORMED' in arguments:
         bad = tmp_path / 'bad.yaml'
         bad.write_text('gripper_driver:\n  ros__parameters: [1, 2\n')

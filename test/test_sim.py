@@ -10,6 +10,7 @@ import math
 from adaptive_gripper.cli.main import main
 from adaptive_gripper.hardware.config import share_path
 from adaptive_gripper.hardware.sim_backend import create_simulation
+from adaptive_gripper.locating.locator import part_symmetry
 from adaptive_gripper.locating.stages import STAGE_NAMES
 from adaptive_gripper.parts import make_part, preset
 from adaptive_gripper.sim.model import build_model
@@ -172,3 +173,15 @@ def test_simulate_bad_input_is_one_line_and_status_two(capsys) -> None:
     assert main(['simulate', '--part', 'T1', '--offset', '0.2']) == 2
     assert main(['simulate', '--part', 'T1', '--design', 'rigid',
                  '--scheme', 'joint_b_fixed']) == 2
+
+
+def test_a_round_prism_locates_like_a_cylinder(gripper) -> None:
+    # 100 points on a circle of 10 mm (the part keeps at most 64 of them): the locator takes
+    # its free turn about its own axis from the goal's section, as for a cylinder
+    angles = np.linspace(0.0, 2.0 * np.pi, 100, endpoint=False)
+    points = 0.01 * np.column_stack([np.cos(angles), np.sin(angles)])
+    part = make_part('', 'prism', length=0.038, section=(points - points.min(axis=0)).tolist())
+    assert part_symmetry(part) is not None
+    assert part_symmetry(preset('T1')) is None
+    run = run_grasp(gripper, part, 'basic', 0.03)
+    assert run.success, run.message

@@ -25,7 +25,7 @@ from adaptive_gripper.hardware.interface import Contact
 from adaptive_gripper.locating.observer import (cluster_contacts, ContactObserver, Observation,
                                                 ObserverConfig)
 from adaptive_gripper.locating.stages import stage_name, StageConfig, StageMachine
-from adaptive_gripper.parts import PartSpec
+from adaptive_gripper.parts import PartSpec, polygon_centroid
 import numpy as np
 from numpy.typing import NDArray
 
@@ -67,6 +67,10 @@ class LocatingSnapshot:
     observation: Optional[Observation] = None
 
 
+#: A prism section whose vertices lie within this fraction of one circle's radius is round.
+ROUND_TOLERANCE = 0.02
+
+
 def contact_gap(contacts: Sequence[Contact],
                 support_bodies: Sequence[str] = ('guide', 'wall', 'stop')) -> float:
     """
@@ -92,11 +96,21 @@ def part_symmetry(part: 'PartSpec | None'
 
     :param part: the goal's part (None: unknown)
     :return: (a point [x, y, z] in m, a unit direction) of a cylinder's axis when it lies on the
-        guide against the stop S (x = z = R, along +Y); None for a prism or an unknown part
+        guide against the stop S (x = z = R, along +Y), also for a prism whose section is round
+        (see ROUND_TOLERANCE); None for any other prism or an unknown part
     """
-    if part is None or part.shape != 'cylinder':
+    if part is None:
         return None
-    radius = float(part.radius)
+    if part.shape == 'cylinder':
+        radius = float(part.radius)
+    else:
+        # A round prism (vertices within ROUND_TOLERANCE of one circle) turns like a cylinder.
+        section = np.asarray(part.section, dtype=float)
+        distances = np.linalg.norm(section - polygon_centroid(section), axis=1)
+        spread = distances.max() - distances.min()
+        if len(section) < 8 or spread > ROUND_TOLERANCE * distances.max():
+            return None
+        radius = float(distances.mean())
     return np.array([radius, 0.0, radius]), np.array([0.0, 1.0, 0.0])
 
 

@@ -59,6 +59,9 @@ ERROR = Grasp.Result
 # Wall time a request waits for the control loop to take it (a stuck loop answers with this).
 COMMAND_TIMEOUT = 5.0
 RELEASE_TIMEOUT = 20.0
+# A finished goal's result stays available this long, s (rclpy's default, 900 s, holds every
+# goal of a long run in memory).
+RESULT_KEPT = 60
 
 PARAMETERS = [
     ParameterSpec('backend', 'simulation', 'hardware backend', choices=('simulation',),
@@ -152,7 +155,8 @@ class GripperDriver(Node):
         self.action_server = ActionServer(
             self, Grasp, 'grasp', execute_callback=self._execute,
             goal_callback=lambda goal: GoalResponse.ACCEPT,
-            cancel_callback=self._on_cancel, callback_group=requests)
+            cancel_callback=self._on_cancel, callback_group=requests,
+            result_timeout=RESULT_KEPT)
         self.create_service(Locate, 'locate', self._on_locate, callback_group=requests)
         self.create_service(Trigger, 'stop', self._on_stop, callback_group=requests)
         self.create_service(Trigger, 'release', self._on_release, callback_group=requests)
@@ -188,7 +192,7 @@ class GripperDriver(Node):
         offset, yaw = values.get('sim.default_offset'), values.get('sim.default_yaw')
         reach = max_offset(backend)
         if offset is not None and offset > reach:
-            return (f'sim.default_offset {offset:g} m is beyond the jaws\' reach: at most '
+            return (f'sim.default_offset {offset:g} m is beyond the reach of the jaws: at most '
                     f'{reach:g} m')
         limit = max_yaw(backend)
         if yaw is not None and not abs(yaw) < limit:
@@ -333,6 +337,15 @@ class GripperDriver(Node):
                 'a part inside the area')
 
     def _run_goal(self, message: Any, feedback: Any = None) -> Grasp.Result:
+        """Run a goal; an unexpected error is the goal's answer (ERROR_HARDWARE), not a crash."""
+        try:
+            return self._run_valid_goal(message, feedback)
+        except Exception as error:  # noqa: B902 (no exception may leave a callback)
+            self.get_logger().error(f'goal failed inside the driver: {error!r}')
+            return Grasp.Result(success=False, error_code=ERROR_HARDWARE,
+                                message=f'internal error in the driver: {error}; call reset')
+
+    def _run_valid_goal(self, message: Any, feedback: Any) -> Grasp.Result:
         """Validate a goal, hand it to the loop and wait (bounded) until the loop ends it."""
         future: Future = Future()
         try:
@@ -423,7 +436,7 @@ class GripperDriver(Node):
                 raise ValueError(f'offset must be within [0, {reach:g}] m, got {request.offset}')
             if not math.isfinite(request.yaw):
                 raise ValueError(f'yaw must be finite, got {request.yaw}')
-        except ValueError as error:
+        except Exception as error:  # noqa: B902 (any bad request is answered, in words)
             response.success, response.message = False, str(error)
             return response
         if loop.busy:
