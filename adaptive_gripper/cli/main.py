@@ -21,6 +21,7 @@ SUBCOMMANDS = {
     'grasp': ('grasp', 'grasp a part through the ROS action, with live progress', 5),
     'monitor': ('monitor', 'print each locating stage change published on ROS', 5),
     'experiment': ('experiment', "the paper's Table I in simulation through ROS", 5),
+    'record': ('record', 'record every topic of a running gripper into an MCAP file', 13),
     'demo': ('demo', 'the main job: show what the package does', 2),
 }
 

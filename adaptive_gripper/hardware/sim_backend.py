@@ -34,7 +34,8 @@ from adaptive_gripper.hardware.interface import (Contact, GripperHardware, Hardw
 from adaptive_gripper.hardware.motor import DCMotor, load_motor_params, MotorParams
 from adaptive_gripper.locating.observer import merge_contacts
 from adaptive_gripper.parts import PartSpec, polygon_area, polygon_centroid, section_inertia
-from adaptive_gripper.sim.model import build_model, GripperModel, load_config, Reach
+from adaptive_gripper.sim.model import (build_model, description_urdf, GripperModel,
+                                        load_config, Reach)
 import numpy as np
 from numpy.typing import NDArray
 
@@ -495,6 +496,10 @@ class SimulatedGripper(GripperHardware):
         self._part = None
         self._part_spec = None
         self._state = self._read_state()
+
+    def robot_description(self) -> str:
+        """Return the URDF of this design rooted at the gripper frame (see description_urdf)."""
+        return description_urdf(self.model)
 
     @property
     def part(self) -> Optional[PartSpec]:

@@ -48,9 +48,10 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile
 from rosgraph_msgs.msg import Clock as ClockMessage
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Header
+from std_msgs.msg import Header, String
 from std_srvs.srv import Trigger
 
 
@@ -150,6 +151,11 @@ class GripperDriver(Node):
         self.contacts_pub = self.create_publisher(ContactArray, 'contacts', 1000)
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.clock_pub = self.create_publisher(ClockMessage, '/clock', 10) if self.fast else None
+        describe = getattr(backend, 'robot_description', None)
+        if describe is not None:
+            latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+            self.description_pub = self.create_publisher(String, 'robot_description', latched)
+            self.description_pub.publish(String(data=describe()))
 
         requests = ReentrantCallbackGroup()
         self.action_server = ActionServer(

@@ -19,12 +19,14 @@ machine (with hysteresis) gives the stage. The node holds the locator's paramete
 """
 
 import threading
+import time
 from typing import Any
 
 from adaptive_gripper.locating.locator import ContactLocator, LocatingSnapshot
 from adaptive_gripper.locating.observer import ObserverConfig
 from adaptive_gripper.locating.stages import StageConfig
 from adaptive_gripper.ros import conversions
+from adaptive_gripper.ros.markers import locating_markers
 from adaptive_gripper.ros.parameters import declare_all, ParameterSpec, values
 from adaptive_gripper.ros.spin import spin_node
 from adaptive_gripper_interfaces.msg import ContactArray, LocatingState
@@ -32,9 +34,12 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from std_msgs.msg import Header
 from std_srvs.srv import Trigger
+from visualization_msgs.msg import MarkerArray
 
 
 NAMESPACE = '/gripper'
+#: Largest rate of locating_markers, Hz of wall time (RViz and Foxglove draw at screen rate).
+MARKER_RATE = 30.0
 
 OBSERVER_PARAMETERS = {'cluster_distance': 'cluster_distance', 'cluster_angle': 'cluster_angle',
                        'rank_tolerance': 'rtol', 'min_force': 'min_force'}
@@ -98,6 +103,8 @@ class LocatingEstimator(Node):
         self._settings = values(self, PARAMETERS)
         self.add_post_set_parameters_callback(self._on_parameters_set)
         self.state_pub = self.create_publisher(LocatingState, 'locating_state', 1000)
+        self.markers_pub = self.create_publisher(MarkerArray, 'locating_markers', 10)
+        self._markers_due = 0.0
         if attached:
             return
         self._locator = self.new_locator()
@@ -117,9 +124,18 @@ class LocatingEstimator(Node):
         return conversions.locating_to_msg(snapshot, header)
 
     def publish(self, snapshot: LocatingSnapshot, header: Header) -> None:
-        """Publish a snapshot on ``locating_state`` (built only when someone listens)."""
+        """
+        Publish a snapshot on ``locating_state``, and at most MARKER_RATE Hz as markers.
+
+        Each is built only when someone listens.
+        """
         if self.state_pub.get_subscription_count():
             self.state_pub.publish(conversions.locating_to_msg(snapshot, header))
+        if self.markers_pub.get_subscription_count():
+            now = time.monotonic()
+            if now >= self._markers_due:
+                self._markers_due = now + 1.0 / MARKER_RATE
+                self.markers_pub.publish(locating_markers(snapshot, header))
 
     def _on_parameters_set(self, parameters: list) -> None:
         with self._lock:
@@ -145,7 +161,7 @@ class LocatingEstimator(Node):
         for phase in phases:
             self._apply(phase, stamp)
         snapshot = self._locator.update(stamp, contacts)
-        self.state_pub.publish(conversions.locating_to_msg(snapshot, message.header))
+        self.publish(snapshot, message.header)
 
     def _apply(self, phase: str, stamp: float) -> None:
         if phase == 'start':

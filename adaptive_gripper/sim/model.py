@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import math
 from pathlib import Path
 from typing import Any, Optional
+from xml.etree import ElementTree
 
 from adaptive_gripper.documents import read_document
 from adaptive_gripper.hardware.config import config_path
@@ -449,3 +450,28 @@ def _rigid_model(data: dict) -> GripperModel:
         points={'N': (float(hinge[0]), float(hinge[1]))}, reach=reach,
         surface_boxes={name: _box_extent(box) for name, box in fixed.items()},
         extra={'params': params, 'alpha_open': alpha0})
+
+
+def description_urdf(model: GripperModel) -> str:
+    """
+    Return the design's URDF for viewers (``robot_description``): rooted at the gripper frame.
+
+    The model's tree starts at jaw 1, which sits at the gripper frame's origin; this document
+    adds the root link ``gripper`` (the frame of contacts and markers) with a fixed joint to
+    jaw 1. URDF describes trees only: the linkage's closed loops are listed in a comment, one
+    per loop-closure pin (links and the pin's point in the open pose), and drawn open (each
+    link hangs from its tree parent); the simulation closes them with constraints.
+    """
+    root = ElementTree.fromstring(model.urdf)
+    gripper = ElementTree.Element('link', name='gripper')
+    joint = ElementTree.Element('joint', name='gripper_to_jaw_1', type='fixed')
+    ElementTree.SubElement(joint, 'parent', link='gripper')
+    ElementTree.SubElement(joint, 'child', link='jaw_1')
+    ElementTree.SubElement(joint, 'origin', xyz='0 0 0', rpy='0 0 0')
+    closures = ' '.join(f'[{a} - {b} at ({x:.4f}, {y:.4f}, {z:.4f}) m]'
+                        for a, b, (x, y, z) in model.closures)
+    root.insert(0, ElementTree.Comment(
+        f' Closed loops (not expressible in URDF; the simulation pins them): {closures or "none"} '))
+    root.insert(1, gripper)
+    root.insert(2, joint)
+    return ElementTree.tostring(root, encoding='unicode')

@@ -1,0 +1,67 @@
+"""Recording a grasp to MCAP: every topic with its schema, the counts match the grasp's samples."""
+
+import signal
+
+from adaptive_gripper.ros.client import client_session, make_goal, preset_part
+from adaptive_gripper.ros.process import BringupProcess
+from adaptive_gripper.ros.recording import schema_text, TOPICS
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
+import pytest
+
+from test_ros_cli import running
+
+
+def test_schema_text_holds_every_type_it_uses_once():
+    text = schema_text('adaptive_gripper_interfaces/msg/LocatingState')
+    assert text.startswith('# ') or 'uint8 stage' in text.split('MSG:')[0]
+    for used in ('std_msgs/Header', 'builtin_interfaces/Time', 'geometry_msgs/Twist',
+                 'geometry_msgs/Vector3'):
+        assert text.count(f'MSG: {used}\n') == 1, used
+
+
+@pytest.fixture
+def bringup(ros_domain_id):
+    process = BringupProcess(real_time_factor=0.0).start()
+    yield process
+    assert process.stop() == 0, process.log()
+
+
+def test_a_recorded_grasp_has_every_topic_and_every_sample(bringup, tmp_path):
+    path = tmp_path / 'grasp.mcap'
+    with client_session('record_test') as client, \
+            running('record', str(path), '--duration', '60') as recorder:
+        assert client.wait_for_driver(30.0), bringup.log()
+        assert recorder.stdout.readline().startswith('recording')
+        # the recorder's subscriptions are matched before the grasp starts
+        assert client.spin_until(lambda: client.node.count_subscribers(
+            '/gripper/motor_state') >= 1 and client.node.count_subscribers(
+            '/gripper/locating_state') >= 1, 20.0)
+        client.spin_until(lambda: False, 0.5)
+        assert client.spawn(preset_part('T1'), 0.03).success
+        result = client.grasp(make_goal(preset_part('T1'), timeout=10.0), timeout=60.0)
+        assert result.success
+        client.spin_until(lambda: False, 1.5)
+        recorder.send_signal(signal.SIGINT)
+        out, _ = recorder.communicate(timeout=20)
+    assert recorder.returncode == 0 and 'wrote' in out, out
+    counts: dict = {}
+    schemas: dict = {}
+    stages = []
+    end = result.final_state.header.stamp
+    with open(path, 'rb') as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        for schema, channel, message, decoded in reader.iter_decoded_messages():
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+            schemas[channel.topic] = schema.name
+            if channel.topic == '/gripper/locating_state' and decoded.stage != 0:
+                stamp = decoded.header.stamp
+                if (stamp.sec, stamp.nanosec) <= (end.sec, end.nanosec):
+                    stages.append(decoded.stage)
+    for topic, type_name in TOPICS.items():
+        name = topic if topic.startswith('/') else f'/gripper/{topic}'
+        assert counts.get(name, 0) > 0, (name, counts)
+        assert schemas[name] == type_name.replace('/msg/', '/')
+    assert counts['/gripper/robot_description'] == 1
+    # every control sample of the grasp: as many locating states as ticks
+    assert len(stages) == round(result.total_time / 0.004)
