@@ -470,8 +470,9 @@ def description_urdf(model: GripperModel) -> str:
     ElementTree.SubElement(joint, 'origin', xyz='0 0 0', rpy='0 0 0')
     closures = ' '.join(f'[{a} - {b} at ({x:.4f}, {y:.4f}, {z:.4f}) m]'
                         for a, b, (x, y, z) in model.closures)
+    loops = closures or 'none'
     root.insert(0, ElementTree.Comment(
-        f' Closed loops (not expressible in URDF; the simulation pins them): {closures or "none"} '))
+        f' Closed loops (not expressible in URDF; the simulation pins them): {loops} '))
     root.insert(1, gripper)
     root.insert(2, joint)
     return ElementTree.tostring(root, encoding='unicode')
