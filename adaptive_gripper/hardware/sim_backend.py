@@ -107,6 +107,7 @@ class SimulatedGripper(GripperHardware):
         :param motor_params: the DC motor (None: config/motor.yaml)
         """
         self._client = client
+        self._urdf_path: 'str | None' = None
         self.model = model
         self.motor = DCMotor(motor_params or load_motor_params())
         self._steps = 0
@@ -184,16 +185,17 @@ class SimulatedGripper(GripperHardware):
     # --- construction -------------------------------------------------------------------------
 
     def _load_urdf(self, text: str) -> int:
-        handle, path = tempfile.mkstemp(suffix='.urdf', prefix='adaptive_gripper_')
-        try:
+        # One file per gripper, written once: pybullet keeps what it read from a file path for
+        # the life of the client, so a new path at every reset would grow it by ~7 kB a grasp.
+        if self._urdf_path is None:
+            handle, path = tempfile.mkstemp(suffix='.urdf', prefix='adaptive_gripper_')
             with os.fdopen(handle, 'w', encoding='utf-8') as stream:
                 stream.write(text)
-            with _quiet_output():
-                return pybullet.loadURDF(path, useFixedBase=True,
-                                         flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
-                                         physicsClientId=self._client)
-        finally:
-            os.unlink(path)
+            self._urdf_path = path
+        with _quiet_output():
+            return pybullet.loadURDF(self._urdf_path, useFixedBase=True,
+                                     flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
+                                     physicsClientId=self._client)
 
     def _com_frame(self, link: int) -> tuple:
         state = pybullet.getLinkState(self.body, link, physicsClientId=self._client)
@@ -373,9 +375,13 @@ class SimulatedGripper(GripperHardware):
         return self._state
 
     def close(self) -> None:
-        """Disconnect the pybullet client (idempotent)."""
+        """Disconnect the pybullet client and remove its URDF file (idempotent)."""
         if self._client is not None and pybullet.isConnected(self._client):
             pybullet.disconnect(self._client)
+        if self._urdf_path is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(self._urdf_path)
+            self._urdf_path = None
 
     # --- state --------------------------------------------------------------------------------
 
