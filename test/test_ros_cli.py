@@ -134,3 +134,12 @@ def test_bringup_bad_ros_arguments_are_one_line_exit_2(ros_domain_id, tmp_path, 
     lines = [line for line in done.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and named in lines[0], done.stderr
     assert '/project/src' not in lines[0]
+
+
+def test_grasp_command_plots_its_timeline(bringup, tmp_path):
+    picture = tmp_path / 'timeline.png'
+    done = cli('grasp', '--part', 'T2', '--offset', '0.03', '--timeout', '10', '--wait', '30',
+               '--plot', str(picture))
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert f'timeline written to {picture}' in done.stdout
+    assert picture.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and picture.stat().st_size > 20000

@@ -185,3 +185,12 @@ def test_a_round_prism_locates_like_a_cylinder(gripper) -> None:
     assert part_symmetry(preset('T1')) is None
     run = run_grasp(gripper, part, 'basic', 0.03)
     assert run.success, run.message
+
+
+def test_simulate_plots_the_timeline(tmp_path, capsys) -> None:
+    picture = tmp_path / 'timeline.png'
+    assert main(['simulate', '--part', 'T1', '--scheme', 'joint_b_fixed', '--plot',
+                 str(picture)]) == 0
+    assert picture.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and picture.stat().st_size > 20000
+    assert main(['simulate', '--part', 'T1', '--plot', str(tmp_path / 'timeline.jpg')]) == 2
+    assert 'must end in .png' in capsys.readouterr().err

@@ -41,14 +41,55 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='how long to wait for the driver to appear, s')
     parser.add_argument('--result-wait', type=float, default=600.0, metavar='S',
                         help='how long to wait for the result, s of wall time (default 600)')
+    parser.add_argument('--plot', metavar='FILE.png', default=None,
+                        help='write the grasp timeline (stages, rank, current, position, gap)')
 
 
 def progress_line(feedback: Any) -> str:
     """Return the one-line progress of a Grasp feedback: stage, rank, a, current, time."""
     state = feedback.state
+    gap = state.distance_to_stop
+    shown = f'{gap * 1e3:6.1f}' if math.isfinite(gap) else '     -'
     return (f'{state.stage_name or "-":<9} rank {state.rank}  '
-            f'a {state.distance_to_stop * 1e3:6.1f} mm  current {feedback.motor.current:5.2f} A  '
+            f'a {shown} mm  current {feedback.motor.current:5.2f} A  '
             f't {feedback.elapsed:6.2f} s')
+
+
+class TimelineRecorder:
+    """Collects the locating_state and motor_state samples of one grasp for ``--plot``."""
+
+    def __init__(self, node: Any, namespace: str) -> None:
+        """Subscribe to both topics (every sample)."""
+        from adaptive_gripper_interfaces.msg import LocatingState, MotorState
+        self.states: dict = {}
+        self.motors: dict = {}
+        prefix = namespace.rstrip('/')
+        node.create_subscription(LocatingState, f'{prefix}/locating_state',
+                                 lambda message: self.states.setdefault(_key(message), message),
+                                 1000)
+        node.create_subscription(MotorState, f'{prefix}/motor_state',
+                                 lambda message: self.motors.setdefault(_key(message), message),
+                                 1000)
+
+    def plot(self, path: str, result: Any, title: str) -> None:
+        """Write the timeline of the grasp that ended with ``result``."""
+        from adaptive_gripper.timeline import plot_timeline, TimelineSample
+        end = _key(result.final_state)
+        keys = sorted(key for key in self.states if key <= end and key in self.motors
+                      and self.states[key].stage != 0)
+        if not keys:
+            raise CliError('no samples of the grasp arrived: nothing to plot')
+        samples = [TimelineSample(time=(key - keys[0]) * 1e-9, stage=self.states[key].stage,
+                                  rank=self.states[key].rank,
+                                  current=self.motors[key].current,
+                                  position=self.motors[key].position,
+                                  distance=self.states[key].distance_to_stop) for key in keys]
+        plot_timeline(samples, path, title)
+
+
+def _key(message: Any) -> int:
+    stamp = message.header.stamp
+    return stamp.sec * 10**9 + stamp.nanosec
 
 
 class Progress:
@@ -85,6 +126,8 @@ def check_arguments(args: argparse.Namespace) -> None:
             raise CliError(f'--{name.replace("_", "-")} must be finite and >= 0, got {value}')
     if args.offset is not None and not (math.isfinite(args.offset) and args.offset >= 0.0):
         raise CliError(f'--offset must be finite and >= 0 m, got {args.offset}')
+    if args.plot is not None and not args.plot.endswith('.png'):
+        raise CliError(f'--plot {args.plot!r}: the file name must end in .png')
     if args.radius and PRESETS[args.part].shape != 'cylinder':
         raise CliError(f'--radius applies to the cylinder preset C, not {args.part}')
 
@@ -101,6 +144,10 @@ def grasp(client: GripperClient, args: argparse.Namespace) -> int:
         if not spawned.success:
             raise CliError(f'cannot place the part: {spawned.message}')
     goal = make_goal(part, args.scheme, args.max_current, args.timeout)
+    timeline = TimelineRecorder(client.node, args.namespace) if args.plot else None
+    if timeline is not None:
+        # the samples of the grasp's first ticks arrive only once the subscriptions matched
+        client.spin_until(lambda: False, 0.5)
     progress = Progress(sys.stdout)
     handle = client.send_grasp(goal, progress.update)
     try:
@@ -113,6 +160,11 @@ def grasp(client: GripperClient, args: argparse.Namespace) -> int:
         return 130
     finally:
         progress.end()
+    if timeline is not None:
+        client.spin_until(lambda: _key(result.final_state) in timeline.states, 2.0)
+        timeline.plot(args.plot, result, f'{args.part} ({args.scheme}) through ROS: '
+                      f'{result.message}')
+        print(f'timeline written to {args.plot}')
     if result.success:
         print(f'located {args.part} ({args.scheme}): location time {result.location_time:.3f} s, '
               f'total {result.total_time:.3f} s, final stage {result.final_state.stage_name}')

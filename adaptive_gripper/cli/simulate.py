@@ -38,6 +38,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--config', default=None, help='simulation YAML (config/sim_*.yaml)')
     parser.add_argument('--render', metavar='DIR', default=None,
                         help='write PNG frames: first contact, mid-location, on the stop')
+    parser.add_argument('--plot', metavar='FILE.png', default=None,
+                        help='write the grasp timeline (stages, rank, current, position, gap)')
     parser.add_argument('--json', action='store_true', help='print the result as JSON')
 
 
@@ -71,6 +73,8 @@ def run(args: argparse.Namespace) -> int:
         raise CliError('--max-current and --timeout must not be negative')
     if args.render == '':
         raise CliError('--render needs a folder name, got an empty one')
+    if args.plot is not None and not args.plot.endswith('.png'):
+        raise CliError(f'--plot {args.plot!r}: the file name must end in .png')
     design, config = _design(args)
     if args.scheme == 'joint_b_fixed' and design == 'rigid':
         raise CliError('--scheme joint_b_fixed needs joint B: the rigid design has none')
@@ -84,11 +88,16 @@ def run(args: argparse.Namespace) -> int:
     gripper = create_simulation(design, config)
     try:
         on_frame = _frame_writer(render_dir) if render_dir is not None else None
+        progress = _Progress()
         outcome = run_grasp(gripper, part, args.scheme, args.offset, args.yaw,
                             args.max_current, args.timeout, GraspConfig(),
-                            on_frame=on_frame, on_progress=_Progress())
+                            on_frame=on_frame, on_progress=progress)
     finally:
         gripper.close()
+    if args.plot is not None:
+        from adaptive_gripper.timeline import plot_timeline
+        plot_timeline(progress.samples, args.plot, f'{design} gripper, {args.part} '
+                      f'({args.scheme}), a = {args.offset * 1e3:g} mm: {outcome.message}')
     result = outcome.as_dict()
     result.update(part=args.part, scheme=args.scheme, design=design, offset=args.offset)
     if args.json:
@@ -113,12 +122,25 @@ def _frame_writer(folder: Path):
 
 
 class _Progress:
-    """Writes one progress line on stderr per second of wall time once a run is long."""
+    """
+    Writes one progress line on stderr per second of wall time once a run is long.
+
+    It also keeps every sample for ``--plot``.
+    """
 
     def __init__(self) -> None:
         self.next = PROGRESS_AFTER
+        self.samples: list = []
+        self._start: 'float | None' = None
 
     def __call__(self, wall: float, state, snapshot) -> None:
+        from adaptive_gripper.timeline import TimelineSample
+        if self._start is None:
+            self._start = state.stamp
+        self.samples.append(TimelineSample(
+            time=state.stamp - self._start, stage=snapshot.stage, rank=snapshot.rank,
+            current=state.motor.current, position=state.motor.position,
+            distance=snapshot.distance_to_stop))
         if wall >= self.next:
             self.next = wall + 1.0
             sys.stderr.write(f'simulate: {state.stamp:.2f} s simulated in {wall:.1f} s, '

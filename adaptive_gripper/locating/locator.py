@@ -71,22 +71,46 @@ class LocatingSnapshot:
 ROUND_TOLERANCE = 0.02
 
 
-def contact_gap(contacts: Sequence[Contact],
-                support_bodies: Sequence[str] = ('guide', 'wall', 'stop')) -> float:
+def contact_gap(contacts: Sequence[Contact], setback: float = 0.0,
+                centred: bool = False) -> float:
     """
-    Estimate a, the part's gap to the stop S, from its contacts alone (m; nan without support).
+    Estimate a, the part's gap to the stop S, from its contacts (m; nan without a guide contact).
 
-    0 while the part touches the stop; else the smallest x of its supports, which is the gap for
-    a part whose nearest point rests on the guide or the wall (an upper bound otherwise, e.g.
-    a cylinder's guide contact lies under its axis).
+    0 while the part touches the stop. Else, from the part's contacts with the guide: their
+    smallest x (a prism's face on the guide begins there), or with ``centred`` the middle of
+    their extent along x (a round part touches the guide under its axis, on a line or a narrow
+    flat), less ``setback``: how far behind the part's nearest point that is (from the goal's
+    shape, see :func:`guide_setback`). Contacts with the wall are not used: they lie anywhere
+    on the part's end face.
     """
-    gap = math.inf
+    low, high = math.inf, -math.inf
     for contact in contacts:
-        if contact.body in support_bodies:
-            if contact.body == 'stop':
-                return 0.0
-            gap = min(gap, float(contact.position[0]))
-    return gap if math.isfinite(gap) else math.nan
+        if contact.body == 'stop':
+            return 0.0
+        if contact.body == 'guide':
+            x = float(contact.position[0])
+            low, high = min(low, x), max(high, x)
+    if not math.isfinite(low):
+        return math.nan
+    return max(0.0, (0.5 * (low + high) if centred else low) - setback)
+
+
+def guide_setback(part: 'PartSpec | None') -> float:
+    """
+    Return how far along X the part's contact with the guide starts behind its nearest point, m.
+
+    A cylinder touches the guide under its axis (R behind its nearest point); a prism resting on
+    the face it is spawned on (its lowest edge) touches it from that face's nearest vertex. 0 for
+    an unknown part.
+    """
+    if part is None:
+        return 0.0
+    symmetry = part_symmetry(part)
+    if symmetry is not None:
+        return float(symmetry[0][0])
+    section = np.asarray(part.section, dtype=float)
+    lowest = section[:, 1] <= section[:, 1].min() + 1e-6
+    return float(section[lowest, 0].min() - section[:, 0].min())
 
 
 def part_symmetry(part: 'PartSpec | None'
@@ -138,6 +162,7 @@ class ContactLocator:
         self.match_distance = 1e-3
         self._recent: list[tuple[float, Contact]] = []
         self._symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
+        self._setback = 0.0
 
     def start(self, stamp: float, part: 'PartSpec | None' = None) -> None:
         """
@@ -149,6 +174,7 @@ class ContactLocator:
         self.machine.start(stamp)
         self._recent = []
         self._symmetry = part_symmetry(part)
+        self._setback = guide_setback(part)
 
     def _remembered(self, stamp: float, contacts: Sequence[Contact]) -> list[Contact]:
         """Return the contacts now plus the supports of the recent past, moved with the part."""
@@ -216,7 +242,7 @@ class ContactLocator:
             none, as no contact)
         """
         contacts = contacts or ()
-        gap = contact_gap(contacts, self.observer.config.support_bodies)
+        gap = contact_gap(contacts, self._setback, self._symmetry is not None)
         remembered = self._remembered(stamp, contacts)
         observation = self.observer.observe(stamp, remembered, gap, symmetry=self._symmetry)
         stage = self.machine.update(stamp, observation)
