@@ -87,6 +87,10 @@ def test_monitor_prints_stage_changes(bringup):
     names = [line.split()[2] for line in lines]
     assert 'APPROACH' in names and all('rank' in line and 'free motions' in line
                                        for line in lines)
+    # times count from the grasp's start: 0 at APPROACH, then the grasp's own seconds
+    times = [float(line.split()[0]) for line in lines]
+    assert times[names.index('APPROACH')] == 0.0
+    assert all(0.0 <= time < 30.0 for time in times[names.index('APPROACH'):])
 
 
 def test_experiment_json_through_the_action(bringup):

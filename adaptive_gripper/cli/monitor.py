@@ -1,4 +1,9 @@
-"""``adaptive-gripper monitor``: each locating stage change with its time, rank, free motions."""
+"""
+``adaptive-gripper monitor``: each locating stage change with its time, rank, free motions.
+
+Times are seconds since the start of the grasp (its first APPROACH state; before any grasp,
+since the first state seen), or the messages' ROS time with ``--ros-time``.
+"""
 
 import argparse
 import math
@@ -19,14 +24,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='stop after S s of wall time (default: until Ctrl-C)')
     parser.add_argument('--changes', type=int, default=0, metavar='N',
                         help='stop after N stage changes (default 0: never)')
+    parser.add_argument('--ros-time', action='store_true',
+                        help='print the ROS time of each state, not the time since its grasp')
 
 
-def describe(state: LocatingState) -> str:
-    """Return the line printed for a stage change."""
+def describe(state: LocatingState, origin: float = 0.0) -> str:
+    """Return the line printed for a stage change; its time counts from ``origin`` (s)."""
     motions = ' '.join('[' + ', '.join(f'{value:+.3f}' for value in twist_values(motion)) + ']'
                        for motion in state.free_motions)
-    return (f'{seconds(state.header.stamp):10.3f} s  {state.stage_name:<9} rank {state.rank} '
-            f'dof {state.dof}  a {state.distance_to_stop * 1e3:6.1f} mm  '
+    gap = state.distance_to_stop
+    shown = f'{gap * 1e3:6.1f}' if math.isfinite(gap) else '     -'
+    return (f'{seconds(state.header.stamp) - origin:10.3f} s  {state.stage_name:<9} rank '
+            f'{state.rank} dof {state.dof}  a {shown} mm  '
             f'contacts {state.contact_count}  free motions: {motions or "none"}')
 
 
@@ -37,12 +46,17 @@ def run(args: argparse.Namespace) -> int:
     with client_session('adaptive_gripper_monitor', args.namespace) as client:
         last: list = [None]
         changes = [0]
+        origin: list = [None]
 
         def on_state(state: LocatingState) -> None:
-            if state.stage != last[0]:
-                print(describe(state), flush=True)
-                last[0] = state.stage
-                changes[0] += 1
+            if state.stage == last[0]:
+                return
+            stamp = seconds(state.header.stamp)
+            if origin[0] is None or state.stage == LocatingState.STAGE_APPROACH:
+                origin[0] = stamp
+            print(describe(state, 0.0 if args.ros_time else origin[0]), flush=True)
+            last[0] = state.stage
+            changes[0] += 1
 
         topic = f'{args.namespace.rstrip("/")}/locating_state'
         client.node.create_subscription(LocatingState, topic, on_state, 100)
