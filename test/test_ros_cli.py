@@ -93,8 +93,9 @@ def test_monitor_prints_stage_changes(bringup):
     assert all(0.0 <= time < 30.0 for time in times[names.index('APPROACH'):])
 
 
-def test_experiment_json_through_the_action(bringup):
-    done = cli('experiment', '--json', '--attach', '--timeout', '10', timeout=600)
+def test_experiment_json_through_the_action(bringup, tmp_path):
+    done = cli('experiment', '--json', '--attach', '--timeout', '10', '--record', str(tmp_path),
+               timeout=600)
     assert done.returncode in (0, 1), done.stderr
     data = json.loads(done.stdout)
     rows = data['rows']
@@ -105,6 +106,15 @@ def test_experiment_json_through_the_action(bringup):
         assert (row['location_time'] is not None and row['location_time'] > 0) == row['success']
     assert 'mean_reduction' in data
     assert done.returncode == (0 if all(row['success'] for row in rows) else 1)
+    # one recording per grasp, each with its grasp's locating states
+    from mcap.reader import make_reader
+    for part in PARTS:
+        for scheme in ('basic', 'joint_b_fixed'):
+            with open(tmp_path / f'{part}_{scheme}.mcap', 'rb') as stream:
+                summary = make_reader(stream).get_summary()
+            counts = {summary.channels[key].topic: count
+                      for key, count in summary.statistics.channel_message_counts.items()}
+            assert counts.get('/gripper/locating_state', 0) > 50, (part, scheme, counts)
     assert '[8/8]' in done.stderr
 
 

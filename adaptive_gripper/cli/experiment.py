@@ -12,6 +12,7 @@ import argparse
 from dataclasses import dataclass
 import math
 import os
+from pathlib import Path
 import sys
 from typing import Callable
 
@@ -50,6 +51,8 @@ class Row:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``experiment``."""
     parser.add_argument('--json', action='store_true', help='print the result as JSON')
+    parser.add_argument('--record', metavar='DIR', default=None,
+                        help='record each grasp into DIR/<part>_<scheme>.mcap (Foxglove)')
     add_experiment_arguments(parser)
 
 
@@ -96,10 +99,21 @@ def summary(rows: 'list[Row]') -> dict:
 
 
 def run_rows(client: GripperClient, offset: float, timeout: float,
-             progress: Callable[[str], None]) -> 'list[Row]':
-    """Grasp every preset under both schemes through the action; return the rows in order."""
+             progress: Callable[[str], None], record: 'Path | None' = None) -> 'list[Row]':
+    """
+    Grasp every preset under both schemes through the action; return the rows in order.
+
+    :param record: a folder: each grasp is recorded into ``<part>_<scheme>.mcap`` there
+    """
     rows = []
     total = len(PARTS) * len(SCHEMES)
+    current: list = [None]
+    if record is not None:
+        from adaptive_gripper.ros.recording import subscribe_all
+        subscribe_all(client.node, lambda topic, data, stamp: current[0] is not None
+                      and current[0].write(topic, data, stamp), client.namespace)
+        # the recorder's subscriptions match before the first grasp
+        client.spin_until(lambda: False, 1.0)
     for part_name in PARTS:
         for scheme in SCHEMES:
             progress(f'[{len(rows) + 1}/{total}] {part_name} {scheme}: ')
@@ -110,7 +124,19 @@ def run_rows(client: GripperClient, offset: float, timeout: float,
             spawned = client.spawn(part, offset)
             if not spawned.success:
                 raise CliError(f'cannot place {part_name}: {spawned.message}')
-            result = client.grasp(make_goal(part, scheme, timeout=timeout), timeout=600.0)
+            stream = recorder = None
+            if record is not None:
+                from adaptive_gripper.ros.recording import McapRecorder
+                stream = open(record / f'{part_name}_{scheme}.mcap', 'wb')
+                recorder = current[0] = McapRecorder(stream, client.namespace)
+            try:
+                result = client.grasp(make_goal(part, scheme, timeout=timeout), timeout=600.0)
+            finally:
+                if recorder is not None:
+                    client.spin_until(lambda: False, 0.2)
+                    current[0] = None
+                    recorder.finish()
+                    stream.close()
             error = '' if result.success else (
                 f'{ERROR_NAMES.get(result.error_code, result.error_code)}: {result.message}')
             rows.append(Row(part_name, scheme, bool(result.success), result.location_time,
@@ -141,6 +167,9 @@ def run_experiment(args: argparse.Namespace, progress: Callable[[str], None]) ->
         raise CliError(f'--offset must be within [0, 1] m, got {args.offset}')
     if not (math.isfinite(args.timeout) and args.timeout >= 0.0):
         raise CliError(f'--timeout must be finite and >= 0 s, got {args.timeout}')
+    record = getattr(args, 'record', None)
+    if record is not None and not (record and Path(record).is_dir()):
+        raise CliError(f'--record {record!r}: no such folder')
     user_domain = user_domain_id()
     domain = bringup = None
     if not args.attach:
@@ -161,7 +190,8 @@ def run_experiment(args: argparse.Namespace, progress: Callable[[str], None]) ->
                 detail = bringup.log().strip().splitlines()[-1:] if bringup else []
                 raise CliError('no gripper_driver answered within 30 s'
                                + (f': {detail[0]}' if detail else ''))
-            return run_rows(client, args.offset, args.timeout, progress)
+            return run_rows(client, args.offset, args.timeout, progress,
+                            Path(record) if record else None)
         finally:
             if bringup is not None:
                 bringup.stop()

@@ -31,8 +31,8 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(f'{args.file}: no folder {path.parent}')
     with open(path, 'wb') as stream, \
             client_session('adaptive_gripper_record', args.namespace) as client:
-        recorder = McapRecorder(stream)
-        subscribe_all(client.node, recorder, args.namespace)
+        recorder = McapRecorder(stream, args.namespace)
+        subscribe_all(client.node, recorder.write, args.namespace)
         print(f'recording {len(TOPICS)} topics of {args.namespace} into {path} '
               '(Ctrl-C to stop)', flush=True)
         deadline = time.monotonic() + args.duration

@@ -13,7 +13,7 @@ from pathlib import Path
 import re
 import sys
 import threading
-from typing import Any, BinaryIO, Optional
+from typing import Any, BinaryIO, Callable, Optional
 
 from mcap.writer import Writer
 
@@ -93,16 +93,18 @@ def schema_text(type_name: str) -> str:
 
 
 class McapRecorder:
-    """Writes raw ROS 2 messages into one MCAP file; thread-safe."""
+    """Writes raw ROS 2 messages of a gripper's topics into one MCAP file; thread-safe."""
 
-    def __init__(self, stream: BinaryIO) -> None:
-        """Start an MCAP file on ``stream`` (binary, writable)."""
+    def __init__(self, stream: BinaryIO, namespace: str = '/gripper') -> None:
+        """Start an MCAP file on ``stream`` (binary, writable) with a channel per topic."""
         self._writer = Writer(stream)
         self._writer.start(profile='ros2', library='adaptive_gripper')
         self._channels: dict[str, int] = {}
         self._sequence = 0
         self._lock = threading.Lock()
         self.counts: dict[str, int] = {}
+        for topic, type_name in TOPICS.items():
+            self.add_topic(full_topic(namespace, topic), type_name)
 
     def add_topic(self, topic: str, type_name: str) -> None:
         """Declare a channel for ``topic`` (its full name) with the schema of ``type_name``."""
@@ -135,19 +137,23 @@ def full_topic(namespace: str, topic: str) -> str:
     return topic if topic.startswith('/') else f'{namespace.rstrip("/")}/{topic}'
 
 
-def subscribe_all(node: Any, recorder: McapRecorder, namespace: str) -> None:
-    """Subscribe ``node`` to every gripper topic, raw, and write what arrives to ``recorder``."""
+def subscribe_all(node: Any, write: Callable[[str, bytes, int], None], namespace: str) -> None:
+    """
+    Subscribe ``node`` to every gripper topic, raw; hand each message to ``write``.
+
+    :param write: called with (full topic name, CDR bytes, receive time in ns), e.g. a
+        :meth:`McapRecorder.write`
+    """
     from rclpy.qos import DurabilityPolicy, QoSProfile
+    clock = node.get_clock()
     for topic, type_name in TOPICS.items():
         name = full_topic(namespace, topic)
-        recorder.add_topic(name, type_name)
         durability = (DurabilityPolicy.TRANSIENT_LOCAL if topic == 'robot_description'
                       else DurabilityPolicy.VOLATILE)
         qos = QoSProfile(depth=1000, durability=durability)
-        clock = node.get_clock()
 
         def on_message(data: bytes, name: str = name) -> None:
-            recorder.write(name, data, clock.now().nanoseconds)
+            write(name, data, clock.now().nanoseconds)
         node.create_subscription(message_class(type_name), name, on_message, qos, raw=True)
 
 
