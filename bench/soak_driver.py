@@ -3,7 +3,8 @@ Soak: hundreds of consecutive grasps through the action in one bring-up, and its
 
 Run: ``.venv/bin/python bench/soak_driver.py [COUNT]`` (default 500). Presets and schemes rotate;
 each grasp is spawned, grasped and released. Prints how many were located, the bring-up's RSS
-after a warm-up of 50 grasps and at the end, and its wall time per grasp.
+after a warm-up of 150 grasps (the action server keeps each result for 60 s: about 100 grasps
+at this pace) and at the end, and its wall time per grasp.
 """
 
 import sys
@@ -14,7 +15,7 @@ from adaptive_gripper.ros.process import BringupProcess, private_domain_id
 
 PARTS = ('T1', 'T2', 'C', 'P')
 SCHEMES = ('basic', 'joint_b_fixed')
-WARM_UP = 50
+WARM_UP = 150
 
 
 def rss_kib(pid: int) -> int:
