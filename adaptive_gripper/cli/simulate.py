@@ -114,10 +114,25 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _frame_writer(folder: Path):
-    import matplotlib.image
+    """Return an on_frame callback writing each frame as a PNG labelled with time and stage."""
+    import matplotlib
+    matplotlib.use('Agg')
+    from matplotlib import pyplot
+    start: list = []
 
-    def write(name: str, gripper) -> None:
-        matplotlib.image.imsave(folder / f'{name}.png', gripper.render())
+    def write(name: str, gripper, snapshot) -> None:
+        image = gripper.render()
+        start.append(start[0] if start else snapshot.stamp)
+        figure = pyplot.figure(figsize=(image.shape[1] / 100, image.shape[0] / 100 + 0.35),
+                               dpi=100)
+        axes = figure.add_axes((0, 0, 1, image.shape[0] / (image.shape[0] + 35)))
+        axes.imshow(image)
+        axes.axis('off')
+        figure.text(0.01, 0.99, f'{name.replace("_", " ")}: {snapshot.stamp - start[0]:.3f} s '
+                    f'after the first contact, {snapshot.stage_name}, rank {snapshot.rank}',
+                    va='top', fontsize=10)
+        figure.savefig(folder / f'{name}.png')
+        pyplot.close(figure)
     return write
 
 

@@ -86,6 +86,9 @@ _DRIVE_MARGIN = 1.5
 # Within this angle (rad) of a motor end stop the jaw counts as on it.
 _END_STOP_BAND = 1e-3
 
+# Vertical field of view of the rendering camera, deg.
+_FIELD_OF_VIEW = 40.0
+
 # Opening: voltage per rad of remaining travel, and the angle (rad) counted as open.
 _OPEN_GAIN = 40.0
 _OPEN_TOLERANCE = 0.01
@@ -634,12 +637,28 @@ class SimulatedGripper(GripperHardware):
 
         :param distance: camera distance from the target in m (0: the design's default)
         """
-        target = (0.05, 0.0, 0.07) if self.design == 'adaptive' else (0.04, 0.0, 0.035)
-        distance = distance or (0.45 if self.design == 'adaptive' else 0.3)
-        view = pybullet.computeViewMatrix((target[0], target[1] - distance, target[2]), target,
-                                          (0, 0, 1))
-        projection = pybullet.computeProjectionMatrixFOV(40, width / height, 0.01, 2.0)
+        low, high = self._scene_box()
+        target = 0.5 * (low + high)
+        if not distance:
+            # The mechanism and the part fill about 85 % of the frame (seen along Y).
+            half_height = math.tan(math.radians(_FIELD_OF_VIEW / 2))
+            needed = max((high[2] - low[2]) / 2, (high[0] - low[0]) / 2 * height / width)
+            distance = needed / (0.85 * half_height) + (high[1] - low[1]) / 2
+        view = pybullet.computeViewMatrix((target[0], target[1] - distance, target[2]),
+                                          target.tolist(), (0, 0, 1))
+        projection = pybullet.computeProjectionMatrixFOV(_FIELD_OF_VIEW, width / height, 0.01,
+                                                         2.0)
         return view, projection
+
+    def _scene_box(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Return the corners (m) of the box around every link of the gripper and the part."""
+        client = self._client
+        boxes = [pybullet.getAABB(self.body, link, physicsClientId=client)
+                 for link in range(-1, pybullet.getNumJoints(self.body, physicsClientId=client))]
+        if self._part is not None:
+            boxes.append(pybullet.getAABB(self._part, physicsClientId=client))
+        corners = np.array([corner for box in boxes for corner in box])
+        return corners.min(axis=0), corners.max(axis=0)
 
 
 def _spring_torque(spring: tuple[float, ...], angle: float, velocity: float) -> float:

@@ -60,7 +60,7 @@ def linkage_picture(path: 'str | Path') -> Path:
     frames = {}
     try:
         run_grasp(gripper, preset('T1'), 'basic', 0.03,
-                  on_frame=lambda name, sim: frames.setdefault(
+                  on_frame=lambda name, sim, _: frames.setdefault(
                       name, (sim.render(*SIZE, DISTANCE), joint_points(sim),
                              sim.part_pose()[0])))
         image, points, part = frames['first_contact']
@@ -116,8 +116,8 @@ def fig10_picture(path: 'str | Path', parts: tuple[str, ...] = ('C', 'T2'),
         frames = {}
         try:
             run = run_grasp(gripper, preset(name), scheme, 0.03,
-                            on_frame=lambda frame, sim: frames.setdefault(frame,
-                                                                          sim.render(640, 480)))
+                            on_frame=lambda frame, sim, _: frames.setdefault(
+                                frame, sim.render(640, 480)))
         finally:
             gripper.close()
         for column, frame in enumerate(FRAME_NAMES):

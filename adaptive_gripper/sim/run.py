@@ -83,7 +83,7 @@ class GraspRun:
                 'adaptation_time': self.adaptation_time}
 
 
-FrameCallback = Callable[[str, SimulatedGripper], None]
+FrameCallback = Callable[[str, SimulatedGripper, LocatingSnapshot], None]
 ProgressCallback = Callable[[float, HardwareState, LocatingSnapshot], None]
 
 
@@ -104,8 +104,8 @@ def run_grasp(gripper: SimulatedGripper, part: PartSpec, scheme: Union[str, int]
     :param max_current: driver current limit, A (0: the driver's default current)
     :param timeout: time limit, s (0: the driver's default timeout)
     :param config: grasp configuration (None: the driver's, from ``settings``)
-    :param on_frame: called with a name of :data:`FRAME_NAMES` at first contact, at half the
-        way to the stop and when located
+    :param on_frame: called with a name of :data:`FRAME_NAMES`, the gripper and the locating
+        state at first contact, at half the way to the stop and when located
     :param on_progress: called every control period with (wall time so far, state, locating)
     :param settings: the driver's settings (None: ``config/gripper_driver.yaml``)
     :raises ValueError: a bad part placement or goal (nothing is run then)
@@ -161,15 +161,15 @@ def _frames(on_frame: FrameCallback, gripper: SimulatedGripper, snapshot: Locati
     """Hand the Fig. 10 frames to the callback once each; return the gap at first contact."""
     if snapshot.stage >= ADAPTING and 'first_contact' not in frames:
         frames.add('first_contact')
-        on_frame('first_contact', gripper)
+        on_frame('first_contact', gripper, snapshot)
         contact_gap = gap
     if ('mid_location' not in frames and math.isfinite(contact_gap)
             and (gap <= contact_gap / 2 or snapshot.stage >= LOCATED)):
         frames.add('mid_location')
-        on_frame('mid_location', gripper)
+        on_frame('mid_location', gripper, snapshot)
     if snapshot.stage >= LOCATED and 'on_stop' not in frames:
         frames.add('on_stop')
-        on_frame('on_stop', gripper)
+        on_frame('on_stop', gripper, snapshot)
     return contact_gap
 
 
