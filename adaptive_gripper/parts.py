@@ -8,7 +8,7 @@ yaw psi is 0) and v its height above the guide (gripper +Z). Prism sections are 
 counter-clockwise, normalised so that min u = min v = 0: the part rests on the guide and its
 nearest point to the basing stop S is at u = 0. All lengths in m, masses in kg.
 
-The presets follow Section 5 of the paper (THEORY.md): the stated angles and sizes of the two
+The presets follow Section 5 of the paper: the stated angles and sizes of the two
 triangles do not describe one triangle each, so the height and base are kept and the triangles are
 taken right-angled, lying on the base with the vertical leg at the back (away from S): the contact
 link presses on the top corner, and the line of that force meets the base inside it, so the

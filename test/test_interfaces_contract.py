@@ -62,3 +62,19 @@ def test_fields(message, fields):
 def test_constants(holder, constants):
     for name, value in constants.items():
         assert getattr(holder, name) == value, f'{holder.__name__}.{name}'
+
+
+def test_the_pure_core_uses_the_messages_codes():
+    # The core (grasp executor, stage machine, schemes) has no message imports: its constants
+    # are copies, kept equal to the interfaces' here.
+    from adaptive_gripper import grasp
+    from adaptive_gripper.locating import stages
+    for name in ERRORS:
+        assert getattr(grasp, name) == getattr(Grasp.Result, name), name
+    for name in STAGES:
+        assert getattr(stages, name[len('STAGE_'):]) == getattr(LocatingState, name), name
+        assert stages.STAGE_NAMES[getattr(LocatingState, name)] == name[len('STAGE_'):]
+    assert grasp.SCHEMES == {'basic': Grasp.Goal.SCHEME_BASIC,
+                             'joint_b_fixed': Grasp.Goal.SCHEME_JOINT_B_FIXED}
+    assert {getattr(Part, f'SHAPE_{name.upper()}') for name in ('unset', 'cylinder', 'prism')} \
+        == {0, 1, 2}

@@ -16,6 +16,7 @@ from pathlib import Path
 import sys
 from typing import Callable
 
+from adaptive_gripper import paper
 from adaptive_gripper.cli.common import CliError, print_json
 from adaptive_gripper.ros.client import (client_session, DriverGone, ERROR_NAMES, GripperClient,
                                          make_goal, preset_part, SCHEMES)
@@ -25,9 +26,8 @@ HELP = "the paper's Table I in simulation through ROS"
 
 PARTS = ('T1', 'T2', 'C', 'P')
 # Table I of the paper: location time in s on the plastic prototype.
-PAPER_TABLE = {'basic': {'T1': 15.0, 'T2': 14.0, 'C': 7.0, 'P': 11.0},
-               'joint_b_fixed': {'T1': 8.0, 'T2': 10.0, 'C': 5.0, 'P': 8.0}}
-PAPER_MEAN_REDUCTION = 0.34
+PAPER_TABLE = paper.TABLE_I
+PAPER_MEAN_REDUCTION = paper.MEAN_REDUCTION
 
 # Largest ROS_DOMAIN_ID that Fast DDS maps to valid UDP ports on Linux.
 MAX_DOMAIN_ID = 232

@@ -18,6 +18,7 @@ import contextlib
 import time
 from typing import Any, Callable, Iterator
 
+from adaptive_gripper.grasp import SCHEMES
 from adaptive_gripper.ros.action_client import SafeActionClient
 from adaptive_gripper.ros.spin import prefer_udp_transport
 from adaptive_gripper_interfaces.action import Grasp
@@ -33,7 +34,7 @@ from rclpy.task import Future
 from std_srvs.srv import Trigger
 
 
-SCHEMES = {'basic': Grasp.Goal.SCHEME_BASIC, 'joint_b_fixed': Grasp.Goal.SCHEME_JOINT_B_FIXED}
+# The scheme names and codes are the grasp executor's (test_interfaces_contract: equal to Grasp's).
 SCHEME_NAMES = {value: name for name, value in SCHEMES.items()}
 
 # Grasp result error codes by value, for messages: {1: 'ERROR_INVALID_GOAL', ...}

@@ -10,12 +10,13 @@ import math
 from typing import Any
 
 from adaptive_gripper.control.loop import GraspGoal
+from adaptive_gripper.grasp import SCHEMES
 from adaptive_gripper.parts import PartSpec
 from adaptive_gripper.ros.conversions import part_from_msg
 from adaptive_gripper_interfaces.action import Grasp
 
 
-SCHEME_NAMES = {Grasp.Goal.SCHEME_BASIC: 'basic', Grasp.Goal.SCHEME_JOINT_B_FIXED: 'joint_b_fixed'}
+SCHEME_NAMES = {code: name for name, code in SCHEMES.items()}
 
 
 class GoalRefused(Exception):

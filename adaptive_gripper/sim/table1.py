@@ -9,13 +9,13 @@ a per-part or per-scheme constant.
 
 import sys
 
+from adaptive_gripper import paper
 from adaptive_gripper.hardware.sim_backend import create_simulation
 from adaptive_gripper.parts import preset
 from adaptive_gripper.sim.run import GraspRun, run_grasp
 
 #: The paper's Table I, location time in s.
-PAPER = {'basic': {'T1': 15.0, 'T2': 14.0, 'C': 7.0, 'P': 11.0},
-         'joint_b_fixed': {'T1': 8.0, 'T2': 10.0, 'C': 5.0, 'P': 8.0}}
+PAPER = paper.TABLE_I
 PARTS = ('T1', 'T2', 'C', 'P')
 SCHEMES = ('basic', 'joint_b_fixed')
 

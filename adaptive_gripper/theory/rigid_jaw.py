@@ -8,7 +8,8 @@ active link 7 is at height H and a horizontal distance b1 behind S; the active f
 the angle ``alpha`` with the base. Walls 8 and 9, ``2 b`` apart, bound the part's length l.
 
 Everything is in SI units (m, rad) unless a name ends in ``_deg``. The paper's numerical example
-(mm) is ``config/rigid_jaw_example.yaml`` in m. THEORY.md lists the misprints corrected here.
+(mm) is ``config/rigid_jaw_example.yaml`` in m. docs/theory/README.md lists the misprints
+corrected here.
 """
 
 from dataclasses import asdict, dataclass, fields
@@ -313,7 +314,7 @@ def k_ext_psi(d: float, l: float, f: float) -> float:  # noqa: E741
     Return the external adaptive factor on the angle psi, ``2 l tan(psi_max) / d``.
 
     In closed form ``2 (d - f l) / (d + f d^2 / l)`` (the printed simplification is wrong, see
-    THEORY.md). Example: d = 20, l = 38 (mm), f = 0.2 give 1.122.
+    docs/theory/README.md). Example: d = 20, l = 38 (mm), f = 0.2 give 1.122.
 
     :param d: cross dimension, m, > 0
     :param l: length, m, > 0
@@ -435,7 +436,7 @@ def moves_toward_stop(alpha: ArrayLike, params: RigidJawParams) -> NDArray[np.bo
     Test eq. (11) with P3 = 0: ``P1 - k_f f2 P2 > 0``, i.e. ``tan(alpha) > k_f f2``.
 
     The part slides toward the stop S when (9) and (10) keep the walls free of friction (the
-    printed ``P2 f2 - P3 f3`` should be a sum, see THEORY.md; with P3 = 0 both agree).
+    printed ``P2 f2 - P3 f3`` should be a sum, see docs/theory/README.md; with P3 = 0 both agree).
 
     :param alpha: angle(s) of link 7, rad
     :param params: the design (uses k_f and f2)

@@ -7,7 +7,7 @@ matrix ``R_d`` (eq. 6). A small motion of the part ``Delta = (delta, omega)`` mo
 points along the supports by ``d = R_d Delta`` (eq. 7), so the part is located when ``R_d`` has
 rank 6 (eq. 8) and otherwise keeps ``6 - rank`` free motions, the null space of ``R_d``. The
 reactions ``P`` of the supports to a clamping wrench ``F`` satisfy ``R_d^T P + F = 0`` (the paper
-prints ``R_d P``; see THEORY.md) and hold the part when every ``p_i > 0``.
+prints ``R_d P``; see docs/theory/README.md) and hold the part when every ``p_i > 0``.
 
 All vectors are in one frame (the gripper frame of :mod:`adaptive_gripper.hardware.interface`
 in the package), SI units: points in m, moments in m, forces in N, moments of force in N m. A
