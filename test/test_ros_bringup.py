@@ -7,6 +7,7 @@ fast as possible); this test is a client written from the contract.
 
 import math
 
+from adaptive_gripper.control.loop import SETTLE_LIMIT
 from adaptive_gripper.ros.client import client_session, make_goal, preset_part
 from adaptive_gripper.ros.process import BringupProcess
 from adaptive_gripper_interfaces.action import Grasp
@@ -151,9 +152,10 @@ def test_grasp_each_preset_stages_and_ranks(gripper, part):
 
     released = gripper.trigger('release', timeout=30.0)
     assert released.success, released.message
-    gripper.spin_until(lambda: False, 0.3)
-    # open: the unpowered linkage then relaxes a little on its springs
-    assert abs(recorder.motor[-1].position) < 0.2 and recorder.motor[-1].voltage == 0.0
+    # open, the motor at 0 V: the unpowered linkage then creeps back a little on its springs
+    # (about 0.04 rad/s) until the loop stops stepping it, SETTLE_LIMIT after the cut
+    assert gripper.spin_until(lambda: recorder.motor[-1].voltage == 0.0, 20.0)
+    assert abs(recorder.motor[-1].position) < 0.1 + 0.05 * SETTLE_LIMIT
 
 
 def test_locate_service_and_diagnostics(gripper):
@@ -230,6 +232,8 @@ def test_busy_then_cancel_cuts_the_motor(gripper):
 
 def test_stop_ends_the_grasp_and_cuts_the_motor(gripper):
     recorder = gripper.recorder
+    # a first stop while idle: the service's reply path is discovered before the one timed
+    assert gripper.trigger('stop').success
     assert gripper.spawn(preset_part('P'), 0.04).success
     handle = grasp_until_stage(gripper, make_goal(preset_part('P'), timeout=60.0),
                                STAGE.STAGE_APPROACH)

@@ -37,6 +37,9 @@ from std_srvs.srv import Trigger
 # The scheme names and codes are the grasp executor's (test_interfaces_contract: equal to Grasp's).
 SCHEME_NAMES = {value: name for name, value in SCHEMES.items()}
 
+# Wall time given to discovery before a service client's first request, s.
+FIRST_CALL_SETTLE = 0.2
+
 # Grasp result error codes by value, for messages: {1: 'ERROR_INVALID_GOAL', ...}
 ERROR_NAMES = {getattr(Grasp.Result, name): name for name in dir(Grasp.Result)
                if name.startswith('ERROR_')}
@@ -95,6 +98,7 @@ class GripperClient:
         prefix = namespace.rstrip('/')
         self.node = node
         self.executor = executor
+        self._called: set = set()
         self.namespace = prefix or '/'
         self.alive_timeout = float(alive_timeout)
         self._heard = time.monotonic()
@@ -167,6 +171,12 @@ class GripperClient:
         """Call a service and wait for its response (TimeoutError past ``timeout`` s)."""
         if not self.spin_until(client.service_is_ready, timeout):
             raise TimeoutError(f'service {client.srv_name} not available within {timeout:g} s')
+        if client not in self._called:
+            # Ready means the server reads requests; its replies reach this client once the
+            # reply topic is matched too, which discovery may finish a moment later (a reply
+            # sent before that is lost). Give it that moment before the first request.
+            self._called.add(client)
+            self.spin_until(lambda: False, FIRST_CALL_SETTLE)
         return self.wait_future(client.call_async(request), timeout, client.srv_name)
 
     def trigger(self, name: str, timeout: float = 10.0) -> Trigger.Response:
