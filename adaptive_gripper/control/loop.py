@@ -208,13 +208,16 @@ class DriverLoop:
     """Runs the gripper one control tick at a time; see the module docstring."""
 
     def __init__(self, hardware: GripperHardware, settings: 'DriverSettings | None' = None,
-                 locator_factory: 'Callable[[], ContactLocator] | None' = None,
+                 locator_factory: 'Callable[[], Any] | None' = None,
                  grasp_config: 'GraspConfig | None' = None) -> None:
         """
         Drive ``hardware``.
 
         :param settings: the driver's settings (None: the defaults)
-        :param locator_factory: makes the locator of each grasp (None: default tuning)
+        :param locator_factory: makes the locator of each grasp: a
+            :class:`~adaptive_gripper.locating.locator.ContactLocator` or a
+            :class:`~adaptive_gripper.locating.model.ModelLocator` (None: contacts, default
+            tuning); its ``start(stamp, part)`` may refuse a goal with ValueError
         :param grasp_config: the grasp executor's configuration (None: from ``settings``)
         """
         self.hardware = hardware
@@ -482,6 +485,10 @@ class DriverLoop:
             self._end_opening('the opening was interrupted by a grasp')
             self.controller.config = self._grasp_config()
             stamp = self._state.stamp
+            # The locator first: a source that cannot follow this goal (a model source given a
+            # part its geometry cannot hold) refuses it before the motor moves.
+            locator = self.locator_factory()
+            locator.start(stamp, goal.part)
             job.status = self.controller.start(goal.scheme, goal.max_current, goal.timeout,
                                                stamp=stamp)
         except ValueError as error:
@@ -492,8 +499,7 @@ class DriverLoop:
             return
         job.start_stamp = stamp
         self._grasp_wall_start = time.perf_counter()
-        self.locator = self.locator_factory()
-        self.locator.start(stamp, goal.part)
+        self.locator = locator
         self._locating = idle_snapshot(stamp, APPROACH)
         self._ticks_in_grasp = 0
         with self._lock:
@@ -565,7 +571,9 @@ class DriverLoop:
 
     def _hold_tick(self, state: HardwareState) -> None:
         """Keep the located state while the part is held; a part pulled out ends the hold."""
-        if state.contacts:
+        # The grasp's source judges: contacts where they are sensed, the motor for a model.
+        judge = getattr(self.locator, 'part_lost', None)
+        if not (judge(state) if judge is not None else not state.contacts):
             self._held_contactless_since = None
             return
         if self._held_contactless_since is None:

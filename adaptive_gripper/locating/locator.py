@@ -48,7 +48,9 @@ class LocatingSnapshot:
     :param distance_to_stop: a in m
     :param contact_count: merged contacts on the part
     :param source: 'contacts' or 'model'
-    :param observation: the full observation behind it (None for a model)
+    :param observation: the full observation behind it (for a model: of the supports it placed)
+    :param model_residual: the model source's measured minus predicted stop angle, rad (nan:
+        not felt yet, or the contact source)
     """
 
     stamp: float
@@ -65,6 +67,20 @@ class LocatingSnapshot:
     contact_count: int
     source: str = 'contacts'
     observation: Optional[Observation] = None
+    model_residual: float = math.nan
+
+
+def snapshot_of(stamp: float, stage: int, observation: Observation, source: str = 'contacts',
+                model_residual: float = math.nan) -> LocatingSnapshot:
+    """Return the snapshot of an observation at ``stamp`` (s) in ``stage``."""
+    reactions = observation.reactions if observation.reactions is not None else np.zeros(0)
+    return LocatingSnapshot(
+        stamp=float(stamp), stage=stage, stage_name=stage_name(stage), rank=observation.rank,
+        dof=observation.dof, determinant=observation.determinant,
+        condition_number=observation.condition_number, free_motions=observation.free_motions,
+        reactions=reactions, reactions_positive=observation.reactions_positive,
+        distance_to_stop=observation.distance_to_stop, contact_count=observation.contact_count,
+        source=source, observation=observation, model_residual=model_residual)
 
 
 def contact_gap(contacts: Sequence[Contact],
@@ -136,6 +152,10 @@ class ContactLocator:
         self._recent = []
         self._symmetry = part_symmetry(part)
 
+    def part_lost(self, state: Any) -> bool:
+        """Whether a held part is gone: no contact with it any more."""
+        return not state.contacts
+
     def _remembered(self, stamp: float, contacts: Sequence[Contact]) -> list[Contact]:
         """Return the contacts now plus the supports of the recent past, moved with the part."""
         config = self.observer.config
@@ -206,13 +226,4 @@ class ContactLocator:
         remembered = self._remembered(stamp, contacts)
         observation = self.observer.observe(stamp, remembered, gap, symmetry=self._symmetry)
         stage = self.machine.update(stamp, observation)
-        reactions = (observation.reactions if observation.reactions is not None
-                     else np.zeros(0))
-        return LocatingSnapshot(
-            stamp=float(stamp), stage=stage, stage_name=stage_name(stage),
-            rank=observation.rank, dof=observation.dof, determinant=observation.determinant,
-            condition_number=observation.condition_number,
-            free_motions=observation.free_motions, reactions=reactions,
-            reactions_positive=observation.reactions_positive,
-            distance_to_stop=observation.distance_to_stop,
-            contact_count=observation.contact_count, observation=observation)
+        return snapshot_of(stamp, stage, observation)

@@ -152,17 +152,23 @@ class StageMachine:
             return LOCATING
         return ADAPTING
 
-    def update(self, stamp: float, observation: Any) -> int:
+    def update(self, stamp: float, observation: Any, contact_onset: Optional[float] = None) -> int:
         """
         Feed one observation (at time ``stamp`` in s); return the stage.
 
         IDLE, RELEASING and FAILED are left only by :meth:`start`.
+
+        :param contact_onset: when the clamping contact began, s, if before ``stamp`` (a source
+            that could not read it earlier: the model during the drive's start transient);
+            None: at ``stamp``
         """
         if self.stage in (IDLE, RELEASING, FAILED):
             return self.stage
         self._track_gap(stamp, observation.distance_to_stop)
         if observation.clamp_touching and self.contact_time is None:
-            self.contact_time = stamp
+            self.contact_time = stamp if contact_onset is None else min(contact_onset, stamp)
+            if contact_onset is not None and self.stage < ADAPTING:
+                self._onsets.setdefault(ADAPTING, self.contact_time)
         candidate = self._candidate(observation)
         if self.stage >= LOCATED and candidate < LOCATED:
             self._lost_since = stamp if self._lost_since is None else self._lost_since

@@ -5,21 +5,23 @@ This is what ``adaptive-gripper simulate``, the tests, the benches and the sweep
 ROS driver's path without ROS: the same :class:`~adaptive_gripper.control.loop.DriverLoop` at
 the same control rate (``config/gripper_driver.yaml``) steps the backend, turns its contacts
 into a locating state and ticks the grasp executor, until the executor ends the grasp (it always
-does: its timeout bounds the run). The locator sees the contacts and the goal's part only; the
-true gap recorded in :attr:`GraspRun.gaps` is for reports and pictures, never an input.
+does: its timeout bounds the run). The locator (``source``: the contacts, or the motor alone
+for the model) sees the goal's part and what its source reads, nothing else; the true gap
+recorded in :attr:`GraspRun.gaps` is for reports and pictures, never an input.
 """
 
 from dataclasses import dataclass, field
 import math
 import time
-from typing import Callable, Optional, Union
+from typing import Any, Callable, Optional, Union
 
 from adaptive_gripper.control.loop import DriverLoop, DriverSettings, GraspGoal, GraspOutcome
 from adaptive_gripper.grasp import ERROR_STOPPED, GraspConfig, scheme_code, SCHEMES
 from adaptive_gripper.hardware.config import config_path
 from adaptive_gripper.hardware.interface import HardwareState
 from adaptive_gripper.hardware.sim_backend import SimulatedGripper
-from adaptive_gripper.locating.locator import LocatingSnapshot
+from adaptive_gripper.locating import sources
+from adaptive_gripper.locating.locator import ContactLocator, LocatingSnapshot
 from adaptive_gripper.locating.stages import ADAPTING, LOCATED, stage_name
 from adaptive_gripper.parts import PartSpec
 import numpy as np
@@ -59,6 +61,9 @@ class GraspRun:
     :param cpu_time: CPU time of this process while the grasp was simulated, s
     :param samples: (time since the start, stage) of every control sample, as published on
         ``locating_state`` during a grasp
+    :param source: the locating source the grasp decided on
+    :param compare: with ``compare``: the other source's stages, location time, the share of
+        samples on which both agree and each one's cost per sample (s)
     """
 
     success: bool
@@ -73,6 +78,8 @@ class GraspRun:
     adaptation_time: float = 0.0
     cpu_time: float = 0.0
     samples: list[tuple[float, int]] = field(default_factory=list)
+    source: str = 'contacts'
+    compare: Optional[dict] = None
 
     def as_dict(self) -> dict:
         """Return the contract's JSON keys of ``simulate`` plus the extras."""
@@ -80,7 +87,8 @@ class GraspRun:
                 'sim_time': self.sim_time, 'wall_time': self.wall_time,
                 'stages': [[round(t, 6), name] for t, name in self.stages],
                 'error': self.error, 'message': self.message, 'error_code': self.error_code,
-                'adaptation_time': self.adaptation_time}
+                'adaptation_time': self.adaptation_time, 'estimator': self.source,
+                **({'compare': self.compare} if self.compare is not None else {})}
 
 
 FrameCallback = Callable[[str, SimulatedGripper], None]
@@ -92,7 +100,9 @@ def run_grasp(gripper: SimulatedGripper, part: PartSpec, scheme: Union[str, int]
               timeout: float = 0.0, config: 'GraspConfig | None' = None,
               on_frame: 'FrameCallback | None' = None,
               on_progress: 'ProgressCallback | None' = None,
-              settings: 'DriverSettings | None' = None) -> GraspRun:
+              settings: 'DriverSettings | None' = None, source: str = 'contacts',
+              compare: bool = False, locator_factory: 'Callable[[], Any] | None' = None,
+              goal_part: 'PartSpec | None' = None) -> GraspRun:
     """
     Spawn ``part`` and grasp it once, through the driver's loop; return the outcome.
 
@@ -108,15 +118,30 @@ def run_grasp(gripper: SimulatedGripper, part: PartSpec, scheme: Union[str, int]
         way to the stop and when located
     :param on_progress: called every control period with (wall time so far, state, locating)
     :param settings: the driver's settings (None: ``config/gripper_driver.yaml``)
+    :param source: the locating source the grasp decides on: 'contacts' or 'model'
+    :param compare: run the other source beside it (its stages in :attr:`GraspRun.compare`)
+    :param locator_factory: makes the grasp's locator instead (None: from ``source`` and
+        ``compare``)
+    :param goal_part: the part the goal names when it is not the one spawned (validation of a
+        wrong goal: the gripper holds ``part``, the goal says ``goal_part``); None: ``part``
     :raises ValueError: a bad part placement or goal (nothing is run then)
     """
     settings = settings or driver_settings()
     code = scheme_code(scheme)
     names = {value: name for name, value in SCHEMES.items()}
-    loop = DriverLoop(gripper, settings, grasp_config=config)
+    made: list = []
+    build = locator_factory or sources.factory(source, compare)
+
+    def tracked() -> Any:
+        made.append(build())
+        return made[-1]
+    loop = DriverLoop(gripper, settings, locator_factory=tracked, grasp_config=config)
     grasp_config = config or settings.grasp_config()
     loop.spawn(part, offset, yaw)
-    goal = GraspGoal(part=part, scheme=names[code],
+    if goal_part is not None:
+        # The goal names another part than the one lying there: start on it all the same.
+        loop.spawned = (goal_part, float(offset), float(yaw))
+    goal = GraspGoal(part=goal_part or part, scheme=names[code],
                      max_current=float(max_current) or grasp_config.current_limit,
                      timeout=float(timeout) or grasp_config.timeout)
     future = loop.submit_grasp(goal)
@@ -153,7 +178,28 @@ def run_grasp(gripper: SimulatedGripper, part: PartSpec, scheme: Union[str, int]
     run = _outcome(outcome, start, wall, gaps)
     run.cpu_time = cpu
     run.samples = samples
+    run.source = source
+    locator = made[-1] if made else None
+    if isinstance(locator, sources.CompareLocator):
+        run.compare = _comparison(locator, start)
     return run
+
+
+def _comparison(locator: 'sources.CompareLocator', start: float) -> dict:
+    """Return the shadow source's view of a grasp beside the selected one's."""
+    shadow = locator.shadow
+    ticks = len(locator.samples)
+    history = [(round(t - start, 6), stage_name(stage)) for t, stage in shadow.machine.history]
+    return {'source': 'model' if isinstance(locator.primary, ContactLocator) else 'contacts',
+            'error': locator.shadow_error, 'stages': history,
+            'location_time': shadow.machine.location_time,
+            'selected_location_time': locator.primary.machine.location_time,
+            'stage_agreement': sources.stage_agreement(locator.samples),
+            'ticks': ticks,
+            'cost_per_tick': {'selected': locator.cost['primary'] / max(1, ticks),
+                              'other': locator.cost['shadow'] / max(1, ticks)},
+            'model_residual': getattr(locator.primary if not isinstance(
+                locator.primary, ContactLocator) else shadow, 'residual', math.nan)}
 
 
 def _frames(on_frame: FrameCallback, gripper: SimulatedGripper, snapshot: LocatingSnapshot,

@@ -1,0 +1,551 @@
+"""
+The sensorless locating-state estimator (source 'model'): the stages and the rank from the motor.
+
+Pure: no rclpy, no pybullet. The inputs are what a real drive measures (the motor's encoder
+angle, its current, whether joint B is locked, the time; see :meth:`ModelLocator.step`), what
+the goal says (the part's shape and size) and the gripper's own design: the linkage's points
+and the rubber plate of contact link 6 (``config/sim_adaptive.yaml``, the same numbers the
+mechanism is built from) and the drive's free-running current, recorded once without a part
+(``config/sensorless.yaml``, see :mod:`adaptive_gripper.validation.sensorless`). No contact,
+no part pose, no simulator state reaches it.
+
+How (docs/sim/sensorless.md gives the why and the limits):
+
+- **First contact**: the current rises above the free-running current at that motor angle by
+  ``contact_current`` for ``contact_time`` (the springs of the class-IV group then carry a load).
+  The kinematics of the linkage with the contour at rest (it is unloaded until that instant)
+  place the rubber plate at the contact angle; the part of the goal's section touching it
+  there lies at the gap :meth:`LinkageGeometry.touch_gap`: the estimate of the initial a.
+- **Stage 2**: the part is dragged toward the stop S. Its predicted gap is the initial one less
+  the travel of the contour (of pin E along the guide) times the scheme's travel ratio (1.2
+  with joint B locked: the contour is carried by the parallelogram and conforms to the part;
+  0.6 with joint B free: the group lags behind link 3).
+- **On the stop**: a step of the current above its recent level (``stop_current``), or the
+  drive at its current limit, while the predicted gap is within the bounds the scheme's
+  travel ratios allow (``travel_ratios``, ``gap_tolerance``). A step or a stall outside those
+  bounds is not the part on the stop (a jam, a wrong size in the goal): the model stays in
+  LOCATING and the grasp ends by its stall rule with a named error, never located. The
+  residual between the predicted and the measured stop angle is the estimate's confidence
+  (:attr:`ModelLocator.residual`, in the snapshot's ``model_residual``).
+
+From the estimated gap the model places the supports of the paper's scheme: the guide under
+the part's lowest face, the wall at its end face, the contact link at its top and the stop S
+once felt; the theory library gives the rank, the free motions and the reactions
+(:class:`~adaptive_gripper.locating.observer.ContactObserver` on those placed supports), and
+the same :class:`~adaptive_gripper.locating.stages.StageMachine` as the contact source gives
+the stage.
+"""
+
+from bisect import bisect_right
+from dataclasses import dataclass, field, replace
+import math
+from typing import Any, Optional, Sequence
+
+from adaptive_gripper.documents import read_document
+from adaptive_gripper.hardware.config import config_path
+from adaptive_gripper.hardware.interface import Contact
+from adaptive_gripper.locating.locator import LocatingSnapshot, part_symmetry, snapshot_of
+from adaptive_gripper.locating.observer import ContactObserver, Observation, ObserverConfig
+from adaptive_gripper.locating.stages import StageConfig, StageMachine
+from adaptive_gripper.parts import PartSpec
+import numpy as np
+from numpy.typing import NDArray
+
+#: Outline vertices of a cylinder's section in the model (the goal's circle, finely polygonal).
+CYLINDER_SIDES = 64
+#: The drive's schemes, by the joint-B lock state the drive reports.
+SCHEME_OF_LOCK = {False: 'basic', True: 'joint_b_fixed'}
+
+
+def _turn(angle: float, vector: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Turn [x, z] vectors (shape (..., 2)) by ``angle`` rad about +Y (x' = x c + z s)."""
+    c, s = math.cos(angle), math.sin(angle)
+    vector = np.asarray(vector, dtype=float)
+    return np.stack([c * vector[..., 0] + s * vector[..., 1],
+                     -s * vector[..., 0] + c * vector[..., 1]], axis=-1)
+
+
+def _circles(c1: NDArray[np.float64], r1: float, c2: NDArray[np.float64], r2: float,
+             guess: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Return the intersection of two circles in the XZ plane nearest to ``guess`` (m)."""
+    delta = c2 - c1
+    d = float(np.hypot(*delta))
+    along = (r1 * r1 - r2 * r2 + d * d) / (2 * d)
+    h = math.sqrt(max(r1 * r1 - along * along, 0.0))
+    middle = c1 + along * delta / d
+    normal = np.array([-delta[1], delta[0]]) / d
+    first, second = middle + h * normal, middle - h * normal
+    return first if np.hypot(*(first - guess)) <= np.hypot(*(second - guess)) else second
+
+
+@dataclass(frozen=True)
+class LinkageGeometry:
+    """
+    The adaptive linkage's design (Figs. 7-8): points in the XZ plane of the gripper frame, m.
+
+    :param points: O, Q, B, E, F, G, H in the open pose (motor angle 0), each [x, z]
+    :param pad: the two ends of the rubber plate's lower face in the open pose, shape (2, 2)
+    :param motor_range: the motor joint's end stops, rad
+    :param max_height: tallest section under the open contact link, m
+    :param max_width: widest section, m
+    :param max_offset: largest gap a the guide holds, m
+    :param rest_beta: joint B's angle at rest, rad: its upper end stop, on which the group
+        hangs under its own weight (the gripper is tilted); joint B is locked there
+    """
+
+    points: dict
+    pad: NDArray[np.float64]
+    motor_range: tuple[float, float]
+    max_height: float
+    max_width: float
+    max_offset: float
+    rest_beta: float = 0.0
+
+    @classmethod
+    def from_config(cls, config: 'dict | None' = None) -> 'LinkageGeometry':
+        """Return the geometry of an adaptive design's configuration (None: the packaged one)."""
+        if config is None:
+            config = read_document(config_path('sim_adaptive.yaml'))
+        if config.get('design', 'adaptive') != 'adaptive':
+            raise ValueError('the model source needs the adaptive design (a linkage with '
+                             f'joint B), not {config.get("design")!r}')
+        linkage = config['linkage']
+        points = {name: np.asarray(value, dtype=float)
+                  for name, value in linkage['points'].items()}
+        reach = config['reach']
+        return cls(points=points, pad=np.asarray(linkage['pad'], dtype=float),
+                   motor_range=tuple(float(v) for v in linkage['motor_range']),
+                   max_height=float(reach['max_height']), max_width=float(reach['max_width']),
+                   max_offset=float(reach['max_offset']),
+                   rest_beta=float(linkage['springs']['joint_b']['range'][1]))
+
+    def carrier(self, theta: float) -> NDArray[np.float64]:
+        """Return pin E, the contour's carrier, at motor angle ``theta`` (joint B at rest), m."""
+        p = self.points
+        pin_b = p['O'] + _turn(theta, p['B'] - p['O'])
+        return pin_b + _turn(theta + self.rest_beta, p['E'] - p['B'])
+
+    def pad_segment(self, theta: float, beta: 'float | None' = None) -> NDArray[np.float64]:
+        """
+        Return the rubber plate's lower face at motor angle ``theta``, shape (2, 2) [x, z] in m.
+
+        Link 3 turns by ``theta`` about O and link 9 by ``beta`` (None: :attr:`rest_beta`)
+        more at B; pin F closes the
+        loop on link 8 about Q; the contour 4-5-6-7 keeps its rest shape (its spring at F
+        unloaded), so the plate moves with link 5.
+        """
+        p = self.points
+        beta = self.rest_beta if beta is None else beta
+        pin_b = p['O'] + _turn(theta, p['B'] - p['O'])
+        pin_e = pin_b + _turn(theta + beta, p['E'] - p['B'])
+        guess = p['Q'] + _turn(theta, p['F'] - p['Q'])
+        pin_f = _circles(pin_e, float(np.hypot(*(p['F'] - p['E']))), p['Q'],
+                         float(np.hypot(*(p['F'] - p['Q']))), guess)
+        rest, now = p['F'] - p['E'], pin_f - pin_e
+        psi = math.atan2(rest[1], rest[0]) - math.atan2(now[1], now[0])
+        return pin_e + _turn(psi, self.pad - p['E'])
+
+    def touch_gap(self, theta: float, outline: NDArray[np.float64],
+                  beta: 'float | None' = None) -> float:
+        """
+        Return the gap a at which a part of section ``outline`` touches the plate at ``theta``.
+
+        The part lies on the guide, its section (u, v) at x = a + u, z = v; the plate at the
+        motor angle ``theta`` (:meth:`pad_segment`). The largest a for which they do not
+        overlap is the one at which they touch: the part's corners against the plate's face and
+        the plate's ends against the part's far side.
+
+        :param outline: convex section, counter-clockwise, min u = min v = 0, shape (K, 2), m
+        :return: a in m (negative: a part of this section cannot be there; inf: the plate is
+            above the part at any gap)
+        """
+        (x1, z1), (x2, z2) = self.pad_segment(theta, beta)
+        low, high = min(z1, z2), max(z1, z2)
+        candidates = []
+        if z2 != z1:
+            for u, v in outline:
+                if low <= v <= high:
+                    candidates.append(x1 + (v - z1) * (x2 - x1) / (z2 - z1) - u)
+        top = float(outline[:, 1].max())
+        count = len(outline)
+        for x, z in ((x1, z1), (x2, z2)):
+            if not 0.0 <= z <= top:
+                continue
+            far = -math.inf
+            for k in range(count):
+                (ua, va), (ub, vb) = outline[k], outline[(k + 1) % count]
+                if min(va, vb) <= z <= max(va, vb) and va != vb:
+                    far = max(far, ua + (z - va) * (ub - ua) / (vb - va))
+            if math.isfinite(far):
+                candidates.append(x - far)
+        return min(candidates) if candidates else math.inf
+
+
+def part_outline(part: PartSpec) -> NDArray[np.float64]:
+    """Return the goal's section as the model sees it: (u, v) in m, min u = min v = 0."""
+    outline = part.polygon(CYLINDER_SIDES)
+    return outline - outline.min(axis=0)
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    """
+    Tuning of the model source (the ``model_*`` parameters of ``locating_estimator``), SI units.
+
+    :param contact_current: first contact: the current exceeds the free-running current by
+        this, A, keyed by scheme ...
+    :param contact_time: ... for this long, s
+    :param blank_time: the start of the stroke (the drive accelerating at its current limit)
+        is not read for contact, s
+    :param stop_current: on the stop: the current steps this far above its recent level, A,
+        keyed by scheme (inf: only the drive reaching its current limit)
+    :param level_time: time constant of that recent level, s
+    :param travel_ratios: part travel per travel of pin E along the guide, (least, nominal,
+        most), keyed by scheme
+    :param gap_tolerance: the stop is accepted within this of the predicted gap range, m
+    :param residual_window: ... and when the measured minus the predicted (nominal ratio) stop
+        angle lies in (low, high), rad, keyed by scheme
+    :param free_current: the drive's free-running current: scheme -> ((angle rad, current A),
+        ...) in increasing angle
+    :param free_start: ... and during its start transient: scheme -> ((time since the start
+        s, current A), ...)
+    :param end_margin: a load this close to the motor's end stop is the end stop, rad
+    """
+
+    contact_current: dict = field(default_factory=lambda: {'basic': 0.004,
+                                                           'joint_b_fixed': 0.006})
+    contact_time: float = 0.012
+    blank_time: float = 0.03
+    stop_current: dict = field(default_factory=lambda: {'basic': math.inf,
+                                                        'joint_b_fixed': 0.08})
+    level_time: float = 0.1
+    travel_ratios: dict = field(default_factory=lambda: {'basic': (0.4, 0.6, 0.9),
+                                                         'joint_b_fixed': (1.0, 1.2, 1.45)})
+    gap_tolerance: float = 0.004
+    residual_window: dict = field(default_factory=lambda: {
+        'basic': (-math.inf, math.inf), 'joint_b_fixed': (-0.06, 0.04)})
+    free_current: dict = field(default_factory=dict)
+    free_start: dict = field(default_factory=dict)
+    end_margin: float = 0.05
+
+    def __post_init__(self) -> None:
+        """Validate: positive times and currents, ordered ratios, a table per scheme."""
+        for name in ('contact_time', 'blank_time', 'level_time',
+                     'gap_tolerance', 'end_margin'):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f'{name} must be a non-negative number, got {value}')
+        for scheme in SCHEME_OF_LOCK.values():
+            least, nominal, most = self.travel_ratios[scheme]
+            if not 0 < least <= nominal <= most:
+                raise ValueError(f'travel_ratios[{scheme}] must be 0 < least <= nominal <= '
+                                 f'most, got {self.travel_ratios[scheme]}')
+            if not self.contact_current[scheme] > 0:
+                raise ValueError(f'contact_current[{scheme}] must be positive')
+            if not self.stop_current[scheme] > 0:
+                raise ValueError(f'stop_current[{scheme}] must be positive (inf: the limit)')
+
+    @classmethod
+    def from_file(cls, path: 'str | None' = None, **overrides: Any) -> 'ModelConfig':
+        """Return the packaged tuning and calibration (``config/sensorless.yaml``)."""
+        document = read_document(path or config_path('sensorless.yaml'))
+        section = dict(document['sensorless'])
+        values: dict = {}
+        for name in ('free_current', 'free_start'):
+            table = section.pop(name, None) or {}
+            values[name] = {scheme: tuple((float(a), float(i)) for a, i in rows)
+                            for scheme, rows in table.items()}
+        for name in ('contact_current', 'stop_current', 'travel_ratios', 'residual_window'):
+            if name in section:
+                values[name] = {k: (tuple(float(x) for x in v) if isinstance(v, list)
+                                    else float(v)) for k, v in section.pop(name).items()}
+        values.update({k: float(v) for k, v in section.items()})
+        values.update(overrides)
+        return cls(**values)
+
+
+class _Table:
+    """Piecewise-linear lookup in plain floats (np.interp costs more on a scalar)."""
+
+    def __init__(self, rows: Sequence[tuple[float, float]]) -> None:
+        self.x = [float(a) for a, _ in rows]
+        self.y = [float(b) for _, b in rows]
+
+    def __call__(self, x: float) -> float:
+        if not self.x:
+            return 0.0
+        k = bisect_right(self.x, x)
+        if k == 0:
+            return self.y[0]
+        if k == len(self.x):
+            return self.y[-1]
+        x0, x1, y0, y1 = self.x[k - 1], self.x[k], self.y[k - 1], self.y[k]
+        return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+
+
+def check_part(geometry: LinkageGeometry, part: PartSpec) -> None:
+    """
+    Refuse a goal's part that the gripper's geometry cannot hold (ValueError, with the reason).
+
+    The section must fit under the open contact link and in the jaw, and the plate must be
+    able to push a part of that section onto the stop S within the motor's stroke.
+    """
+    if part.height > geometry.max_height or part.width > geometry.max_width:
+        raise ValueError(f'a section {part.width * 1e3:.1f} mm wide and {part.height * 1e3:.1f} '
+                         f'mm high does not fit the open jaw ({geometry.max_width * 1e3:.1f} x '
+                         f'{geometry.max_height * 1e3:.1f} mm): the gripper cannot hold it')
+    outline = part_outline(part)
+    low, high = geometry.motor_range
+    angles = np.linspace(max(low, 0.0), high, 61)
+    if not min(geometry.touch_gap(float(angle), outline) for angle in angles) <= 0.0:
+        raise ValueError(f'a part {part.height * 1e3:.1f} mm high is out of the reach of the '
+                         'contact link: its plate cannot push it onto the stop S within the '
+                         'stroke')
+
+
+def placed_supports(outline: NDArray[np.float64], length: float, gap: float, on_stop: bool,
+                    clamp: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None'
+                    ) -> list[Contact]:
+    """
+    Return the supports the model places for a part at gap ``gap``, as contacts (gripper frame).
+
+    The guide under the lowest face (its ends, at both end faces of the part), the wall under
+    the end face (two points across it), the stop S at the part's nearest point when
+    ``on_stop``, and the contact link's push ``clamp`` (point [x, z], unit direction [x, z]).
+    """
+    bottom = outline[outline[:, 1] <= outline[:, 1].min() + 1e-6]
+    height = float(outline[:, 1].max())
+    contacts = []
+    for u in sorted({float(bottom[:, 0].min()), float(bottom[:, 0].max())}):
+        for y in (0.0, length):
+            contacts.append(Contact('guide', np.array([gap + u, y, 0.0]),
+                                    np.array([0.0, 0.0, 1.0]), 1.0))
+    left, right = float(outline[:, 0].min()), float(outline[:, 0].max())
+    for u in (left + 0.25 * (right - left), left + 0.75 * (right - left)):
+        contacts.append(Contact('wall', np.array([gap + u, 0.0, height / 3]),
+                                np.array([0.0, 1.0, 0.0]), 1.0))
+    if on_stop:
+        front = outline[np.argmin(outline[:, 0])]
+        contacts.append(Contact('stop', np.array([0.0, length / 2, float(front[1])]),
+                                np.array([1.0, 0.0, 0.0]), 1.0))
+    if clamp is not None:
+        point, direction = clamp
+        contacts.append(Contact('contact_link', np.array([point[0], length / 2, point[1]]),
+                                np.array([direction[0], 0.0, direction[1]]), 1.0))
+    return contacts
+
+
+class ModelLocator:
+    """Follow the locating process of one grasp from the motor alone (source 'model')."""
+
+    def __init__(self, config: 'ModelConfig | None' = None,
+                 stage_config: 'StageConfig | None' = None,
+                 geometry: 'LinkageGeometry | None' = None,
+                 observer_config: 'ObserverConfig | None' = None) -> None:
+        """Create the model (None: the packaged tuning, calibration and geometry)."""
+        self.config = config or ModelConfig.from_file()
+        self.geometry = geometry or LinkageGeometry.from_config()
+        self.machine = StageMachine(stage_config)
+        self.observer = ContactObserver(observer_config)
+        self._free = {scheme: _Table(rows) for scheme, rows in self.config.free_current.items()}
+        self._free_start = {scheme: _Table(rows)
+                            for scheme, rows in self.config.free_start.items()}
+        self._reset(None)
+
+    def _reset(self, part: 'PartSpec | None') -> None:
+        self.part = part
+        self._outline = part_outline(part) if part is not None else None
+        self._symmetry = part_symmetry(part)
+        self._start = 0.0
+        self._load_since: Optional[float] = None
+        self._load_angle = 0.0
+        self._read = False
+        self.contact_angle: Optional[float] = None
+        #: When the first contact began, s (None before it is known).
+        self.contact_onset: Optional[float] = None
+        #: Estimated initial gap a, m (None before contact).
+        self.initial_gap: Optional[float] = None
+        self._contact_x = 0.0
+        self.stop_angle: Optional[float] = None
+        #: Measured minus predicted stop angle, rad (nan before the stop is felt).
+        self.residual = math.nan
+        #: Why a load was not taken as the part on the stop ('' when nothing was refused).
+        self.refusal = ''
+        self._level: Optional[float] = None
+        self._last_stamp: Optional[float] = None
+        self._cache: dict = {}
+
+    def start(self, stamp: float, part: 'PartSpec | None' = None) -> None:
+        """
+        Begin following a grasp at ``stamp`` (s) of the goal's ``part`` (shape and size).
+
+        :raises ValueError: no part (the model needs the goal's size), or one that the geometry
+            cannot hold (:func:`check_part`); nothing has moved then
+        """
+        if part is None:
+            raise ValueError('the model source needs the part of the goal (its shape and size)')
+        check_part(self.geometry, part)
+        self._reset(part)
+        self._start = float(stamp)
+        self.machine.start(stamp)
+
+    def step(self, state: Any) -> LocatingSnapshot:
+        """
+        Advance by one control sample (what the driver loop calls).
+
+        :param state: a :class:`~adaptive_gripper.hardware.interface.HardwareState`; this
+            source reads its ``stamp``, ``motor`` (position, current, limiting) and
+            ``joint_b_locked``, never its contacts or joints
+        """
+        motor = state.motor
+        return self.update(state.stamp, motor.position, motor.current, bool(motor.limiting),
+                           bool(state.joint_b_locked))
+
+    def update(self, stamp: float, angle: float, current: float, limiting: bool,
+               locked: bool) -> LocatingSnapshot:
+        """
+        Advance by one sample of the drive.
+
+        :param stamp: time, s
+        :param angle: motor output angle (encoder), rad (0 open, positive closing)
+        :param current: motor current, A
+        :param limiting: the driver's current limiter is active
+        :param locked: joint B is locked (scheme joint_b_fixed)
+        """
+        if self._outline is None:
+            raise RuntimeError('ModelLocator.update before start(stamp, part)')
+        scheme = SCHEME_OF_LOCK[locked]
+        config = self.config
+        dt = stamp - self._last_stamp if self._last_stamp is not None else 0.0
+        self._last_stamp = stamp
+        if self.contact_angle is None:
+            self._watch_contact(stamp, angle, current, scheme)
+        gap = math.nan
+        on_stop = self.stop_angle is not None
+        if self.contact_angle is not None:
+            predicted, least, most = self._gaps(angle, scheme)
+            gap = 0.0 if on_stop else max(predicted, 0.0)
+            if not on_stop:
+                level = self._level if self._level is not None else current
+                stepped = current - level >= config.stop_current[scheme]
+                felt = stepped or limiting
+                residual = self._angle_residual(predicted, angle, scheme) if felt else math.nan
+                low, high = config.residual_window[scheme]
+                if felt and self._plausible(least, most, stepped) and low <= residual <= high:
+                    self.stop_angle = angle
+                    self.residual = residual
+                    on_stop, gap = True, 0.0
+                elif felt and not self.refusal:
+                    self.refusal = (f'a load at {angle:.3f} rad where a part of the goal '
+                                    f'would be {least * 1e3:.1f} to {most * 1e3:.1f} mm from '
+                                    'the stop: not the part on the stop (a jam or another part)')
+                weight = min(1.0, dt / config.level_time) if dt > 0 else 1.0
+                self._level = level + weight * (current - level)
+        observation = self._observation(gap, on_stop, angle)
+        stage = self.machine.update(stamp, observation, contact_onset=self.contact_onset)
+        return snapshot_of(stamp, stage, observation, 'model', self.residual)
+
+    def free_current(self, scheme: str, elapsed: float, angle: float) -> float:
+        """
+        Return the drive's free-running current, A.
+
+        By the time since the start of the stroke during its start transient (``free_start``),
+        then by the motor angle (``free_current``).
+        """
+        start = self._free_start.get(scheme)
+        if start is not None and start.x and elapsed <= start.x[-1]:
+            return start(elapsed)
+        free = self._free.get(scheme)
+        return free(angle) if free is not None else 0.0
+
+    def _watch_contact(self, stamp: float, angle: float, current: float, scheme: str) -> None:
+        """
+        First contact: the current above the free-running current for ``contact_time``.
+
+        The contact began when that load was first read; when the very first sample read after
+        the start transient shows it, the plate was on the part before: at the stroke's start.
+        """
+        config = self.config
+        elapsed = stamp - self._start
+        if elapsed < config.blank_time - 1e-9:
+            return
+        if angle >= self.geometry.motor_range[1] - config.end_margin:
+            return
+        first = not self._read
+        self._read = True
+        load = current - self.free_current(scheme, elapsed, angle)
+        if load < config.contact_current[scheme]:
+            self._load_since = None
+            return
+        if self._load_since is None:
+            self._load_since = self._start if first else stamp
+            self._load_angle = 0.0 if first else angle
+        if stamp - self._load_since >= config.contact_time - 1e-9:
+            self.contact_angle = self._load_angle
+            self.contact_onset = self._load_since
+            gap = self.geometry.touch_gap(self._load_angle, self._outline)
+            self.initial_gap = gap
+            self._contact_x = float(self.geometry.carrier(self._load_angle)[0])
+
+    def _gaps(self, angle: float, scheme: str) -> tuple[float, float, float]:
+        """Return the predicted gap at ``angle`` (nominal, least, most), m."""
+        travel = self._contact_x - float(self.geometry.carrier(angle)[0])
+        least, nominal, most = self.config.travel_ratios[scheme]
+        start = self.initial_gap
+        if not math.isfinite(start):
+            return math.inf, math.inf, math.inf
+        return start - nominal * travel, start - most * travel, start - least * travel
+
+    def _plausible(self, least: float, most: float, stepped: bool) -> bool:
+        """
+        Whether the part can be on the stop now.
+
+        The part of the goal's size touched the plate at a gap the guide holds, and the range of
+        gaps the travel ratios allow has reached 0 (within ``gap_tolerance``). A current step must
+        also come before the slowest ratio would have carried the part past S; a stall (the
+        drive at its limit) may come later: the mechanism goes on conforming after S.
+        """
+        tolerance = self.config.gap_tolerance
+        if self.initial_gap is None or not (-tolerance <= self.initial_gap
+                                            <= self.geometry.max_offset):
+            return False
+        return least <= tolerance and (most >= -tolerance or not stepped)
+
+    def _angle_residual(self, predicted: float, angle: float, scheme: str) -> float:
+        """Return measured minus predicted stop angle (rad), from the predicted gap left."""
+        step = 1e-3
+        rate = (float(self.geometry.carrier(angle)[0])
+                - float(self.geometry.carrier(angle + step)[0])) / step
+        nominal = self.config.travel_ratios[scheme][1]
+        return -predicted / (nominal * rate) if rate > 0 else math.nan
+
+    def _observation(self, gap: float, on_stop: bool, angle: float) -> Observation:
+        """Analyse the placed supports (cached: the analysis changes only with what is placed)."""
+        touching = self.contact_angle is not None
+        key = (touching, on_stop)
+        cached = self._cache.get(key)
+        if cached is None:
+            length = float(self.part.length)
+            # The rank does not depend on where along the guide the part is: the supports are
+            # placed at a gap of 10 mm (on the stop: 0) once for each set of supports.
+            placed_gap = 0.0 if on_stop else 0.01
+            clamp = self._clamp(angle, placed_gap) if touching else None
+            contacts = placed_supports(self._outline, length, placed_gap, on_stop, clamp)
+            cached = self.observer.observe(0.0, contacts, 0.0, symmetry=self._symmetry)
+            self._cache[key] = cached
+        return replace(cached, distance_to_stop=gap)
+
+    def _clamp(self, angle: float,
+               gap: float) -> 'tuple[NDArray[np.float64], NDArray[np.float64]]':
+        """Return the push of the contact link: at the part's top corner, along the plate normal."""
+        (x1, z1), (x2, z2) = self.geometry.pad_segment(angle)
+        along = np.array([x2 - x1, z2 - z1]) / math.hypot(x2 - x1, z2 - z1)
+        normal = np.array([along[1], -along[0]])
+        if normal[1] > 0:
+            normal = -normal
+        top = self._outline[np.argmax(self._outline[:, 1] + 1e-3 * self._outline[:, 0])]
+        return np.array([top[0] + gap, top[1]]), normal
+
+    def part_lost(self, state: Any) -> bool:
+        """Whether a held part is gone: the jaws closed on to the motor's end stop."""
+        return state.motor.position >= self.geometry.motor_range[1] - self.config.end_margin

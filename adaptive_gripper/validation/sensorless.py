@@ -1,0 +1,290 @@
+"""
+The sensorless (model) source against the contact source in simulation (issue 8).
+
+``python -m adaptive_gripper.validation.sensorless calibrate`` records the drive's free-running
+current (a stroke without a part, each scheme) into ``config/sensorless.yaml``: what a real
+gripper records once at commissioning. ``bench/validate_sensorless.py`` runs the validation:
+Table I, randomized custom parts and offsets, and jam and miss cases, each grasp deciding on
+the model with the contact source beside it (:class:`~adaptive_gripper.locating.sources.
+CompareLocator`), and prints the numbers of the issue.
+"""
+
+from dataclasses import dataclass
+import math
+from typing import Any, Optional
+
+from adaptive_gripper.hardware.sim_backend import SimulatedGripper
+from adaptive_gripper.locating.model import LinkageGeometry
+from adaptive_gripper.locating.sources import CompareLocator, factory
+from adaptive_gripper.locating.stages import CLAMPED, LOCATED
+from adaptive_gripper.parts import make_part, PartSpec, same_part
+from adaptive_gripper.sim.run import driver_settings, run_grasp
+import numpy as np
+
+#: Width of the angle bins of the free-running current, rad.
+CALIBRATION_BIN = 0.02
+
+
+def free_running_current(gripper: SimulatedGripper, locked: bool, voltage: float = 12.0,
+                         current_limit: float = 2.0, period: float = 0.004,
+                         settle: float = 0.15, transient: float = 0.06
+                         ) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
+    """
+    Close the empty gripper once and return its current against the motor angle.
+
+    :param locked: joint B locked (scheme joint_b_fixed)
+    :param period: the control period, s (the samples the model reads)
+    :param transient: the start transient, recorded by time, s
+    :return: ((angle rad, mean current A), ...) in bins of :data:`CALIBRATION_BIN` after the
+        transient up to the end stop, and ((time since the start s, current A), ...) during it
+    """
+    start_rows = []
+    gripper.reset()
+    gripper.step(settle)
+    gripper.set_current_limit(current_limit)
+    gripper.set_joint_b_locked(locked)
+    gripper.set_voltage(voltage)
+    bins: dict[int, list[float]] = {}
+    start = gripper.read().stamp
+    end = LinkageGeometry.from_config().motor_range[1] - 0.05
+    for _ in range(int(3.0 / period)):
+        state = gripper.step(period)
+        motor = state.motor
+        if motor.position >= end:
+            break
+        elapsed = state.stamp - start
+        if elapsed <= transient + 1e-9:
+            start_rows.append((round(elapsed, 6), round(motor.current, 5)))
+        if elapsed < transient or motor.limiting:
+            continue
+        bins.setdefault(int(motor.position // CALIBRATION_BIN), []).append(motor.current)
+    gripper.set_voltage(0.0)
+    return [(round((k + 0.5) * CALIBRATION_BIN, 4), round(sum(v) / len(v), 5))
+            for k, v in sorted(bins.items())], start_rows
+
+
+@dataclass
+class Comparison:
+    """
+    One grasp deciding on one source, with the other beside it (times in s).
+
+    :param label: what was grasped
+    :param success: the grasp ended located (it decided on ``source``)
+    :param error: the grasp's failure name ('' on success)
+    :param located: each source ever said LOCATED (or CLAMPED): {'model': .., 'contacts': ..}
+    :param location_time: each source's first contact until located, from its stage onsets
+        (None: not located)
+    :param located_onset: each source's onset of LOCATED, s from the start (None: never)
+    :param agreement: share of the samples with the same stage in both
+    :param agreement_merged: ... counting LOCATED and CLAMPED as one
+    :param ticks: control samples of the grasp
+    :param cost: each source's wall time per sample, s
+    :param residual: the model's measured minus predicted stop angle, rad (nan: none felt)
+    :param refusal: the model's reason for not taking a load as the stop ('' none)
+    """
+
+    label: str
+    source: str
+    success: bool
+    error: str
+    located: dict
+    location_time: dict
+    located_onset: dict
+    agreement: float
+    agreement_merged: float
+    ticks: int
+    cost: dict
+    residual: float
+    refusal: str
+
+    def as_dict(self) -> dict:
+        """Return the fields as plain JSON values."""
+        return dict(self.__dict__)
+
+
+def _onset(machine: Any, start: float) -> Optional[float]:
+    """Return when a machine first entered LOCATED or above, s from ``start`` (None: never)."""
+    for stamp, stage in machine.history:
+        if LOCATED <= stage <= CLAMPED:
+            return stamp - start
+    return None
+
+
+def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
+            offset: float, label: str, source: str = 'model',
+            timeout: float = 3.0) -> Comparison:
+    """
+    Grasp ``spawned`` at ``offset`` for a goal naming ``goal``, deciding on ``source``.
+
+    The other source runs beside it on the same samples (:class:`CompareLocator`).
+    """
+    made: list[CompareLocator] = []
+    build = factory(source, compare=True)
+
+    def tracked() -> CompareLocator:
+        made.append(build())
+        return made[-1]
+    run = run_grasp(gripper, spawned, scheme, offset, timeout=timeout, locator_factory=tracked,
+                    goal_part=None if same_part(goal, spawned) else goal)
+    locator = made[-1]
+    by_source = {source: locator.primary, ('contacts' if source == 'model' else 'model'):
+                 locator.shadow}
+    start = locator.samples[0][0] if locator.samples else 0.0
+    onsets = {name: _onset(one.machine, start) for name, one in by_source.items()}
+    times = {}
+    for name, one in by_source.items():
+        contact = one.machine.contact_time
+        times[name] = (onsets[name] + start - contact
+                       if onsets[name] is not None and contact is not None else None)
+    pairs = [(a.stage, b.stage) for _, a, b in locator.samples if b is not None]
+    merged = [(min(a, LOCATED), min(b, LOCATED)) for a, b in pairs]
+    ticks = len(locator.samples)
+    model = by_source['model']
+    return Comparison(
+        label=label, source=source, success=run.success, error=run.error,
+        located={name: onset is not None for name, onset in onsets.items()},
+        location_time=times, located_onset=onsets,
+        agreement=sum(a == b for a, b in pairs) / len(pairs) if pairs else math.nan,
+        agreement_merged=sum(a == b for a, b in merged) / len(merged) if merged else math.nan,
+        ticks=ticks, cost={source: locator.cost['primary'] / max(1, ticks),
+                           ('contacts' if source == 'model' else 'model'):
+                           locator.cost['shadow'] / max(1, ticks)},
+        residual=float(getattr(model, 'residual', math.nan)),
+        refusal=getattr(model, 'refusal', ''))
+
+
+@dataclass(frozen=True)
+class Case:
+    """A grasp to validate: the goal's part, the part spawned, scheme, offset a (m), kind."""
+
+    label: str
+    goal: PartSpec
+    spawned: PartSpec
+    scheme: str
+    offset: float
+    kind: str
+
+
+def random_part(rng: np.random.Generator) -> tuple[str, PartSpec]:
+    """Return a custom part of the presets' families, sizes drawn inside the gripper's range."""
+    family = rng.choice(['triangle', 'cylinder', 'pentagon'])
+    length = float(rng.uniform(0.03, 0.045))
+    if family == 'cylinder':
+        radius = float(rng.uniform(0.016, 0.025))
+        part = make_part('', 'cylinder', radius=radius, length=length)
+        return f'cylinder R {radius * 1e3:.1f} mm', part
+    if family == 'triangle':
+        base, height = float(rng.uniform(0.035, 0.06)), float(rng.uniform(0.022, 0.046))
+        section = [(0.0, 0.0), (base, 0.0), (base, height)]
+        name = f'triangle {base * 1e3:.0f} x {height * 1e3:.0f} mm'
+    else:
+        scale = float(rng.uniform(0.8, 1.05))
+        section = (make_part('P').section * scale).tolist()
+        name = f'pentagon x {scale:.2f}'
+    return name, make_part('', 'prism', length=length, section=section)
+
+
+def cases(count: int = 40, seed: int = 8) -> list[Case]:
+    """
+    Return the validation grasps: Table I, ``count`` randomized parts, jams and misses.
+
+    Jams and misses (kind 'jam'): a goal naming another part than the one in the gripper (each
+    preset for each other, and randomized parts for presets), and parts out of the contact
+    link's reach; none of them may end located.
+    """
+    presets = {name: make_part(name) for name in ('T1', 'T2', 'C', 'P')}
+    schemes = ('basic', 'joint_b_fixed')
+    table = [Case(f'{name} {scheme}', part, part, scheme, 0.03, 'table')
+             for name, part in presets.items() for scheme in schemes]
+    rng = np.random.default_rng(seed)
+    randomized = []
+    for index in range(count):
+        name, part = random_part(rng)
+        scheme = schemes[index % 2]
+        offset = float(rng.uniform(0.005, 0.06))
+        randomized.append(Case(f'{name} {scheme} a {offset * 1e3:.0f} mm', part, part, scheme,
+                               offset, 'random'))
+    jams = []
+    pairs = [('T1', 'T2'), ('T2', 'T1'), ('C', 'P'), ('P', 'C'), ('T1', 'C'), ('C', 'T2'),
+             ('P', 'T2'), ('T2', 'P')]
+    for goal, spawned in pairs:
+        for scheme in schemes:
+            jams.append(Case(f'goal {goal}, holds {spawned}, {scheme}', presets[goal],
+                             presets[spawned], scheme, 0.03, 'jam'))
+    for name in ('T2', 'P'):
+        for scheme in schemes:
+            jams.append(Case(f'{name} out of reach (a 110 mm), {scheme}', presets[name],
+                             presets[name], scheme, 0.11, 'jam'))
+    return table + randomized + jams
+
+
+def summary(results: list[Comparison]) -> dict:
+    """
+    Return the issue's numbers over ``results`` (each deciding on the model).
+
+    ``located_match``: Table I and randomized grasps where the model says located exactly when
+    the contact source does; ``time_within_2_ticks``: of those both locate, the location times
+    within 2 control periods; ``stage_agreement``: over all their samples; ``false_located``:
+    jams and misses the model calls located; ``cost_ratio``: model / contacts per sample.
+    """
+    period = 1.0 / driver_settings().control_rate
+    normal = [r for r in results if not r.label.startswith(('goal ',)) and
+              'out of reach' not in r.label]
+    jams = [r for r in results if r not in normal]
+    both = [r for r in normal if r.located['model'] and r.located['contacts']]
+    within = [r for r in both if abs(r.location_time['model'] - r.location_time['contacts'])
+              <= 2 * period + 1e-9]
+    ticks = sum(r.ticks for r in normal)
+    agree = sum(r.agreement * r.ticks for r in normal) / ticks if ticks else math.nan
+    merged = sum(r.agreement_merged * r.ticks for r in normal) / ticks if ticks else math.nan
+    cost = {name: sum(r.cost[name] * r.ticks for r in results) / max(1, sum(
+        r.ticks for r in results)) for name in ('model', 'contacts')}
+    return {
+        'grasps': len(normal), 'jams': len(jams),
+        'located_match': sum(r.located['model'] == r.located['contacts'] for r in normal),
+        'both_located': len(both), 'time_within_2_ticks': len(within),
+        'stage_agreement': agree, 'stage_agreement_merged': merged,
+        'false_located': sum(r.located['model'] or r.success for r in jams),
+        'jam_named_errors': sorted({r.error for r in jams}),
+        'cost_per_tick_us': {k: v * 1e6 for k, v in cost.items()},
+        'cost_ratio': cost['model'] / cost['contacts'] if cost['contacts'] else math.nan}
+
+
+def calibrate(path: str) -> dict:
+    """Record the free-running current of both schemes and write ``path`` (YAML); return it."""
+    import yaml
+    from adaptive_gripper.hardware.sim_backend import create_simulation
+    gripper = create_simulation('adaptive')
+    try:
+        runs = {scheme: free_running_current(gripper, locked)
+                for scheme, locked in (('basic', False), ('joint_b_fixed', True))}
+    finally:
+        gripper.close()
+    with open(path) as stream:
+        text = stream.read()
+    head = text.split('  free_current:')[0]
+    table = {scheme: [list(row) for row in run[0]] for scheme, run in runs.items()}
+    start = {scheme: [list(row) for row in run[1]] for scheme, run in runs.items()}
+    body = yaml.safe_dump({'free_current': table, 'free_start': start},
+                          default_flow_style=None, width=95)
+    with open(path, 'w') as stream:
+        stream.write(head + ''.join('  ' + line + '\n' for line in body.splitlines()))
+    return table
+
+
+def main(argv: 'list[str] | None' = None) -> int:
+    """``python -m adaptive_gripper.validation.sensorless calibrate [FILE]``."""
+    import sys
+    from adaptive_gripper.hardware.config import config_path
+    args = sys.argv[1:] if argv is None else argv
+    if not args or args[0] != 'calibrate':
+        print('usage: python -m adaptive_gripper.validation.sensorless calibrate [FILE]')
+        return 2
+    path = args[1] if len(args) > 1 else str(config_path('sensorless.yaml'))
+    table = calibrate(path)
+    print(f'{path}: ' + ', '.join(f'{k} {len(v)} bins' for k, v in table.items()))
+    return 0
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

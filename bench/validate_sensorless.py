@@ -1,0 +1,60 @@
+"""
+The sensorless (model) locating source against the contact source, in simulation (issue 8).
+
+Run: ``.venv/bin/python bench/validate_sensorless.py [--count N] [--seed S] [--json FILE]``.
+Every grasp decides on the model (the motor alone); the contact source runs beside it on the
+same samples. Prints one line per grasp and then the issue's numbers: Table I and ``--count``
+randomized custom parts and offsets (located exactly when the contact source locates; the
+location times within 2 control periods; the share of samples with the same stage), jams and
+misses (a goal naming another part than the one held, parts out of reach: none may end
+located), and the cost per sample of each source (wall clock; the machine is shared).
+"""
+
+import argparse
+import json
+import math
+import os
+
+from adaptive_gripper.hardware.sim_backend import create_simulation
+from adaptive_gripper.validation.sensorless import cases, compare, summary
+
+
+def _time(value: 'float | None') -> str:
+    return '   -  ' if value is None else f'{value:6.3f}'
+
+
+def main() -> None:
+    """Run the cases and print the table and the summary."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    parser.add_argument('--count', type=int, default=40, help='randomized parts (default 40)')
+    parser.add_argument('--seed', type=int, default=8, help='their random seed (default 8)')
+    parser.add_argument('--json', default=None, help='write every result and the summary here')
+    args = parser.parse_args()
+    print(f'{os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f} at the start')
+    print(f'{"case":52} {"model":>6} {"contact":>7} {"lt model":>8} {"lt cont":>7} '
+          f'{"agree":>6} {"resid":>6}  error')
+    gripper = create_simulation('adaptive')
+    results = []
+    try:
+        for case in cases(args.count, args.seed):
+            result = compare(gripper, case.goal, case.spawned, case.scheme, case.offset,
+                             case.label)
+            results.append(result)
+            residual = '' if math.isnan(result.residual) else f'{result.residual:6.3f}'
+            print(f'{case.label[:52]:52} {str(result.located["model"]):>6} '
+                  f'{str(result.located["contacts"]):>7} '
+                  f'{_time(result.location_time["model"]):>8} '
+                  f'{_time(result.location_time["contacts"]):>7} '
+                  f'{result.agreement:6.3f} {residual:>6}  {result.error}', flush=True)
+    finally:
+        gripper.close()
+    numbers = summary(results)
+    print(json.dumps(numbers, indent=2))
+    if args.json:
+        with open(args.json, 'w') as stream:
+            json.dump({'summary': numbers, 'results': [r.as_dict() for r in results]}, stream,
+                      indent=1, default=str)
+
+
+if __name__ == '__main__':
+    main()
