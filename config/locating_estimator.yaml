@@ -1,4 +1,4 @@
-# locating_estimator (namespace /gripper): supports from contacts and the stage machine. SI units.
+# locating_estimator (namespace /gripper): the locating source and the stage machine. SI units.
 # Each value is checked when set; a bad one is refused with a reason. Changes of the stage
 # thresholds apply from the next grasp.
 locating_estimator:
@@ -11,3 +11,5 @@ locating_estimator:
     drop_time: 0.1            # s full rank must be lost before LOCATED falls back to LOCATING
     moving_speed: 0.003       # m/s: the part is moving toward S (Stage 2) above this speed
     speed_window: 0.04        # s over which that speed is measured
+    source: auto              # contacts, model (the motor alone) or auto (contacts when sensed)
+    model_config: ''          # the model's tuning and free-running current ('': config/sensorless.yaml)

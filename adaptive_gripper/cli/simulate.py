@@ -38,6 +38,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--config', default=None, help='simulation YAML (config/sim_*.yaml)')
     parser.add_argument('--render', metavar='DIR', default=None,
                         help='write PNG frames: first contact, mid-location, on the stop')
+    parser.add_argument('--estimator', default='contacts', choices=('contacts', 'model'),
+                        help='the locating source the grasp decides on: the sensed contacts '
+                             '(default) or the model of the motor alone (no contacts used)')
+    parser.add_argument('--compare', action='store_true',
+                        help='run the other source beside it and report both (the grasp still '
+                             'decides on --estimator)')
     parser.add_argument('--json', action='store_true', help='print the result as JSON')
 
 
@@ -74,6 +80,9 @@ def run(args: argparse.Namespace) -> int:
     design, config = _design(args)
     if args.scheme == 'joint_b_fixed' and design == 'rigid':
         raise CliError('--scheme joint_b_fixed needs joint B: the rigid design has none')
+    if (args.estimator == 'model' or args.compare) and design == 'rigid':
+        raise CliError('--estimator model and --compare need the adaptive design: the model '
+                       'follows the linkage of joint B')
     part = make_part(args.part, radius=args.radius, length=args.length)
     render_dir = Path(args.render) if args.render is not None else None
     if render_dir is not None:
@@ -84,9 +93,13 @@ def run(args: argparse.Namespace) -> int:
     gripper = create_simulation(design, config)
     try:
         on_frame = _frame_writer(render_dir) if render_dir is not None else None
-        outcome = run_grasp(gripper, part, args.scheme, args.offset, args.yaw,
-                            args.max_current, args.timeout, GraspConfig(),
-                            on_frame=on_frame, on_progress=_Progress())
+        try:
+            outcome = run_grasp(gripper, part, args.scheme, args.offset, args.yaw,
+                                args.max_current, args.timeout, GraspConfig(),
+                                on_frame=on_frame, on_progress=_Progress(),
+                                source=args.estimator, compare=args.compare)
+        except ValueError as error:
+            raise CliError(str(error)) from None
     finally:
         gripper.close()
     result = outcome.as_dict()
@@ -101,7 +114,22 @@ def run(args: argparse.Namespace) -> int:
               f'{outcome.wall_time:.3f} s')
         for stamp, name in outcome.stages:
             print(f'  {stamp:8.3f} s  {name}')
+        if outcome.compare is not None:
+            _print_comparison(outcome.compare, args.estimator)
     return 0 if outcome.success else 1
+
+
+def _print_comparison(other: dict, selected: str) -> None:
+    """Print the other source's stages beside the selected one's."""
+    located, cost = other['location_time'], other['cost_per_tick']
+    where = (f'located {located:.3f} s after its first contact' if located is not None
+             else 'not located')
+    share = 100 * other['stage_agreement']
+    print(f"beside it, source {other['source']}: {where}; same stage as {selected} on "
+          f"{share:.1f} % of {other['ticks']} samples; {cost['selected'] * 1e6:.0f} us per "
+          f"sample for {selected}, {cost['other'] * 1e6:.0f} us for {other['source']}")
+    for stamp, name in other['stages']:
+        print(f'  {stamp:8.3f} s  {name}')
 
 
 def _frame_writer(folder: Path):

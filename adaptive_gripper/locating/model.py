@@ -537,7 +537,7 @@ class ModelLocator:
 
     def _clamp(self, angle: float,
                gap: float) -> 'tuple[NDArray[np.float64], NDArray[np.float64]]':
-        """Return the push of the contact link: at the part's top corner, along the plate normal."""
+        """Return the push of the contact link: on the top corner of the part, along the plate."""
         (x1, z1), (x2, z2) = self.geometry.pad_segment(angle)
         along = np.array([x2 - x1, z2 - z1]) / math.hypot(x2 - x1, z2 - z1)
         normal = np.array([along[1], -along[0]])

@@ -126,9 +126,11 @@ class GripperDriver(Node):
         self._frame = self._param('frame_id')
         self._prefix = self._param('joint_prefix')
         self._backend_name = self._param('backend')
-        self.estimator = LocatingEstimator(context=self.context, namespace=self.get_namespace(),
-                                           attached=True)
         backend = create_backend(self._backend_name, self._param('design'))
+        # The estimator's source 'auto' follows what the backend senses (contacts None: none).
+        self.estimator = LocatingEstimator(context=self.context, namespace=self.get_namespace(),
+                                           attached=True,
+                                           senses_contacts=backend.read().contacts is not None)
         self.loop = DriverLoop(backend, self._settings(), self.estimator.new_locator)
         self._rigid_params = (rigid_jaw.load_params(self._param('rigid.params_file') or None)
                               if backend.design == 'rigid' else None)

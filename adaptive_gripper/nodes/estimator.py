@@ -1,11 +1,17 @@
 """
 The ``locating_estimator`` node: the locator's settings and the ``locating_state`` publisher.
 
-The work is the pure :class:`adaptive_gripper.locating.locator.ContactLocator`: the part's
-contacts with the rigid jaw's surfaces are its supports, clustered; the contact link's contacts
-make the clamping wrench; the theory library gives rank, free motions and reactions; the stage
-machine (with hysteresis) gives the stage. The node holds the locator's parameters
-(``config/locating_estimator.yaml``) and runs in one of two ways:
+The work is a pure locator of the source the parameter ``source`` selects
+(:mod:`adaptive_gripper.locating.sources`): ``contacts``
+(:class:`adaptive_gripper.locating.locator.ContactLocator`: the part's contacts with the rigid
+jaw's surfaces are its supports, clustered; the contact link's contacts make the clamping
+wrench), or ``model`` (:class:`adaptive_gripper.locating.model.ModelLocator`: the motor's angle
+and current, the goal's size and the linkage's design place the supports); ``auto`` (the
+default) takes ``contacts`` when the driver's backend senses contacts and ``model`` when it does
+not. Either way the theory library gives rank, free motions and reactions and the stage machine
+(with hysteresis) the stage. The node holds the locator's parameters
+(``config/locating_estimator.yaml``; they apply from the next grasp) and runs in one of two
+ways:
 
 - **attached** (how ``gripper_driver`` runs it, in its own process): the driver's control loop
   makes each grasp's locator with :meth:`LocatingEstimator.new_locator`, runs it in the control
@@ -15,7 +21,8 @@ machine (with hysteresis) gives the stage. The node holds the locator's paramete
   publishes ``contacts``): it follows ``contacts`` and publishes a state for every sample; that
   driver marks a grasp's phases through the Trigger services ``locating/start``,
   ``locating/fail``, ``locating/release`` and ``locating/idle`` (applied at the next sample).
-  Do not run it beside ``gripper_driver``: both would publish ``locating_state``.
+  Do not run it beside ``gripper_driver``: both would publish ``locating_state``. Standalone,
+  only the ``contacts`` source runs (it follows the ``contacts`` topic).
 """
 
 import threading
@@ -23,6 +30,7 @@ from typing import Any
 
 from adaptive_gripper.locating.locator import ContactLocator, LocatingSnapshot
 from adaptive_gripper.locating.observer import ObserverConfig
+from adaptive_gripper.locating.sources import make_locator, resolve_source, SOURCE_CHOICES
 from adaptive_gripper.locating.stages import StageConfig
 from adaptive_gripper.ros import conversions
 from adaptive_gripper.ros.parameters import declare_all, ParameterSpec, values
@@ -57,6 +65,11 @@ PARAMETERS = [
                   minimum=0.0, maximum=10.0),
     ParameterSpec('speed_window', 0.04, 'that speed is measured over this window, s',
                   minimum=1e-3, maximum=10.0),
+    ParameterSpec('source', 'auto', 'locating source: contacts (sensed contacts), model (the '
+                  'motor alone) or auto (contacts when the backend senses them, else model)',
+                  choices=SOURCE_CHOICES),
+    ParameterSpec('model_config', '', "the model source's tuning and free-running current "
+                  "('': config/sensorless.yaml)"),
 ]
 
 
@@ -71,11 +84,20 @@ def stage_config(settings: dict) -> StageConfig:
     return StageConfig(**{name: settings[name] for name in STAGE_PARAMETERS})
 
 
+def model_config(settings: dict) -> 'Any':
+    """Return the model source's configuration of the node's parameter values."""
+    # Imported here: the contact source needs no linkage geometry.
+    from adaptive_gripper.locating.model import ModelConfig
+    return ModelConfig.from_file(settings['model_config'] or None)
+
+
 def _check_configs(settings: dict) -> 'str | None':
     try:
         observer_config(settings)
         stage_config(settings)
-    except ValueError as error:
+        if settings['model_config']:
+            model_config(settings)
+    except (ValueError, KeyError, TypeError) as error:
         return str(error)
     return None
 
@@ -86,31 +108,50 @@ class LocatingEstimator(Node):
 
     :param attached: the driver runs the locator in its control loop and publishes through this
         node (no subscription, no phase services); False: follow ``contacts`` over DDS
+    :param senses_contacts: whether the driver's backend senses contacts (its
+        ``HardwareState.contacts`` is not None): ``source`` auto then means contacts, else model
     """
 
-    def __init__(self, attached: bool = False, **kwargs: Any) -> None:
+    def __init__(self, attached: bool = False, senses_contacts: bool = True,
+                 **kwargs: Any) -> None:
         """Declare parameters and the publisher; standalone: the subscription and services."""
         kwargs.setdefault('namespace', NAMESPACE)
         super().__init__('locating_estimator', **kwargs)
         declare_all(self, PARAMETERS, _check_configs)
         self.attached = attached
+        self.senses_contacts = senses_contacts
         self._lock = threading.Lock()
         self._settings = values(self, PARAMETERS)
         self.add_post_set_parameters_callback(self._on_parameters_set)
         self.state_pub = self.create_publisher(LocatingState, 'locating_state', 1000)
         if attached:
             return
-        self._locator = self.new_locator()
+        self._locator: ContactLocator = self.new_locator()
         self._phases: list[str] = []
         self.create_subscription(ContactArray, 'contacts', self._on_contacts, 50)
         for phase in ('start', 'fail', 'release', 'idle'):
             self.create_service(Trigger, f'locating/{phase}', self._phase_callback(phase))
 
-    def new_locator(self) -> ContactLocator:
-        """Return a locator with the node's present parameters (thread-safe)."""
+    @property
+    def source(self) -> str:
+        """Return the source the next grasp runs ('contacts' or 'model'; ValueError if none)."""
+        with self._lock:
+            choice = self._settings['source']
+        return resolve_source(choice, self.senses_contacts) if self.attached else 'contacts'
+
+    def new_locator(self) -> Any:
+        """
+        Return a locator of the selected source with the node's present parameters.
+
+        Thread-safe. :raises ValueError: the source cannot run here (contacts on a backend
+        that senses none); the driver then refuses the goal with that reason
+        """
+        source = self.source
         with self._lock:
             settings = dict(self._settings)
-        return ContactLocator(observer_config(settings), stage_config(settings))
+        extra = {'model_config': model_config(settings)} if source == 'model' else {}
+        return make_locator(source, observer_config=observer_config(settings),
+                            stage_config=stage_config(settings), **extra)
 
     def message(self, snapshot: LocatingSnapshot, header: Header) -> LocatingState:
         """Return the LocatingState message of a locator's snapshot."""

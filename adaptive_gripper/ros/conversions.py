@@ -6,6 +6,7 @@ Frames: contacts, supports and free motions are in the gripper frame (see
 classes, so these functions are unit-tested without a ROS context.
 """
 
+import math
 from typing import Any, Sequence
 
 from adaptive_gripper.hardware.interface import Contact, HardwareState, MotorReading
@@ -134,4 +135,5 @@ def locating_to_msg(snapshot: Any, header: Header) -> LocatingState:
         reactions=[float(value) for value in np.asarray(snapshot.reactions).ravel()],
         reactions_positive=bool(snapshot.reactions_positive),
         distance_to_stop=float(snapshot.distance_to_stop),
-        contact_count=int(snapshot.contact_count), source=snapshot.source)
+        contact_count=int(snapshot.contact_count), source=snapshot.source,
+        model_residual=float(getattr(snapshot, 'model_residual', math.nan)))

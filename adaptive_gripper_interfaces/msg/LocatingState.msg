@@ -22,3 +22,4 @@ bool reactions_positive             # every reaction > 0: the part is held
 float64 distance_to_stop            # a: distance of the part from the basing stop S, m
 uint32 contact_count                # contacts of the part with the gripper in this sample
 string source                       # "contacts" (from sensed contacts) or "model" (sensorless)
+float64 model_residual              # source "model": measured minus predicted angle of the stop, rad (NaN: not felt yet, or "contacts")
