@@ -31,29 +31,32 @@ def main() -> None:
     parser.add_argument('--json', default=None, help='write every result and the summary here')
     args = parser.parse_args()
     print(f'{os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f} at the start')
-    print(f'{"case":52} {"model":>6} {"contact":>7} {"lt model":>8} {"lt cont":>7} '
-          f'{"agree":>6} {"resid":>6}  error')
+    print(f'{"case":50} {"kind":6} {"on model":>9} {"on cont.":>9} {"lt model":>8} '
+          f'{"lt cont":>7} {"agree":>6} {"resid":>6}')
     gripper = create_simulation('adaptive')
-    results = []
+    results, kinds = [], []
     try:
         for case in cases(args.count, args.seed):
             result = compare(gripper, case.goal, case.spawned, case.scheme, case.offset,
                              case.label)
             results.append(result)
+            kinds.append(case.kind)
             residual = '' if math.isnan(result.residual) else f'{result.residual:6.3f}'
-            print(f'{case.label[:52]:52} {str(result.located["model"]):>6} '
-                  f'{str(result.located["contacts"]):>7} '
-                  f'{_time(result.location_time["model"]):>8} '
-                  f'{_time(result.location_time["contacts"]):>7} '
-                  f'{result.agreement:6.3f} {residual:>6}  {result.error}', flush=True)
+            outcome = {name: 'located' if ok else result.error[name]
+                       for name, ok in result.success.items()}
+            print(f'{case.label[:50]:50} {case.kind:6} {outcome["model"]:>9} '
+                  f'{outcome["contacts"]:>9} {_time(result.location_time["model"]):>8} '
+                  f'{_time(result.location_time["contacts"]):>7} {result.agreement:6.3f} '
+                  f'{residual:>6}', flush=True)
     finally:
         gripper.close()
-    numbers = summary(results)
+    numbers = summary(results, kinds)
     print(json.dumps(numbers, indent=2))
     if args.json:
         with open(args.json, 'w') as stream:
-            json.dump({'summary': numbers, 'results': [r.as_dict() for r in results]}, stream,
-                      indent=1, default=str)
+            json.dump({'summary': numbers, 'results': [dict(r.as_dict(), kind=kind)
+                                                       for r, kind in zip(results, kinds)]},
+                      stream, indent=1, default=str)
 
 
 if __name__ == '__main__':

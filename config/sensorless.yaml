@@ -5,10 +5,10 @@
 sensorless:
   contact_current: {basic: 0.0025, joint_b_fixed: 0.006}   # A above free running: first contact
   contact_time: 0.02         # s that load must last
-  blank_time: 0.016          # s: the drive at its current limit at the start is not read
+  blank_time: 0.008          # s not read at the start (nor while the drive is at its limit then)
   stop_current:              # A: a step above the recent current level is the stop S ...
     basic: .inf              # (joint B free: no step at S; only the drive at its current limit)
-    joint_b_fixed: 0.08
+    joint_b_fixed: 0.12
   level_time: 0.1            # s: ... time constant of that level
   travel_ratios:             # part travel per travel of pin E along the guide: least, nominal, most
     basic: [0.4, 0.6, 0.9]
@@ -18,6 +18,7 @@ sensorless:
     basic: [-.inf, .inf]     # (joint B free: the stop is only the stall, no prediction to hold)
     joint_b_fixed: [-0.06, 0.04]
   end_margin: 0.05           # rad: a load this close to the motor's end stop is the end stop
+  knee: 1.5                  # no contact is read where free running draws 1.5 x its median current
   free_current:
     basic:
     - [0.05, 0.15081]

@@ -7,6 +7,8 @@ action of an ``adaptive-gripper bringup`` child process (its own ROS_DOMAIN_ID),
 total time in control ticks, and the stage of every control sample.
 """
 
+import math
+
 from adaptive_gripper.hardware.sim_backend import create_simulation
 from adaptive_gripper.parts import preset
 from adaptive_gripper.ros.client import client_session, make_goal, preset_part
@@ -85,9 +87,9 @@ class GraspThroughRos:
                          [state.stage for state in samples]), result, after
 
 
-def bringup_session(real_time_factor: float):
+def bringup_session(real_time_factor: float, ros_args: 'list[str] | None' = None):
     """Yield a GraspThroughRos on a fresh bring-up; check that it stops cleanly."""
-    bringup = BringupProcess(real_time_factor=real_time_factor).start()
+    bringup = BringupProcess(ros_args, real_time_factor=real_time_factor).start()
     try:
         with client_session('one_path_client') as client:
             assert client.wait_for_driver(30.0), bringup.log()
@@ -101,6 +103,12 @@ def bringup_session(real_time_factor: float):
 def fast(ros_domain_id):
     """Yield a session on a bring-up at sim.real_time_factor 0."""
     yield from bringup_session(0.0)
+
+
+@pytest.fixture
+def fast_model(ros_domain_id):
+    """Yield a session on a bring-up at factor 0 whose estimator's source is the model."""
+    yield from bringup_session(0.0, ['-p', 'source:=model'])
 
 
 @pytest.fixture
@@ -131,3 +139,20 @@ def test_twenty_cylinder_grasps_all_located_and_held(fast):
         (success, *_), result, after = fast.grasp('C', 'basic')
         assert success and result.final_state.stage in HELD, (attempt, result.message)
         assert after and all(stage in HELD for stage in after), (attempt, after)
+
+
+def test_the_model_source_through_ros_is_the_in_process_grasp_on_the_model(fast_model):
+    gripper = create_simulation('adaptive')
+    try:
+        run = run_grasp(gripper, preset('T1'), 'joint_b_fixed', OFFSET, source='model')
+    finally:
+        gripper.close()
+    assert run.success, run.message
+    expected = signature(run.success, run.location_time, run.sim_time,
+                         [stage for _, stage in run.samples])
+    got, result, _ = fast_model.grasp('T1', 'joint_b_fixed')
+    assert got == expected, result.message
+    states = fast_model.states
+    assert states and all(state.source == 'model' for state in states)
+    assert result.final_state.source == 'model'
+    assert result.final_state.stage in HELD and math.isfinite(result.final_state.model_residual)

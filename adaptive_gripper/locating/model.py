@@ -210,6 +210,8 @@ class ModelConfig:
     :param free_start: ... and during its start transient: scheme -> ((time since the start
         s, current A), ...)
     :param end_margin: a load this close to the motor's end stop is the end stop, rad
+    :param knee: where the free-running current exceeds this times its median (the empty
+        linkage reaching its joints' ranges), a load is not taken as a contact
     """
 
     contact_current: dict = field(default_factory=lambda: {'basic': 0.004,
@@ -217,7 +219,7 @@ class ModelConfig:
     contact_time: float = 0.012
     blank_time: float = 0.03
     stop_current: dict = field(default_factory=lambda: {'basic': math.inf,
-                                                        'joint_b_fixed': 0.08})
+                                                        'joint_b_fixed': 0.12})
     level_time: float = 0.1
     travel_ratios: dict = field(default_factory=lambda: {'basic': (0.4, 0.6, 0.9),
                                                          'joint_b_fixed': (1.0, 1.2, 1.45)})
@@ -227,11 +229,12 @@ class ModelConfig:
     free_current: dict = field(default_factory=dict)
     free_start: dict = field(default_factory=dict)
     end_margin: float = 0.05
+    knee: float = 1.5
 
     def __post_init__(self) -> None:
         """Validate: positive times and currents, ordered ratios, a table per scheme."""
         for name in ('contact_time', 'blank_time', 'level_time',
-                     'gap_tolerance', 'end_margin'):
+                     'gap_tolerance', 'end_margin', 'knee'):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f'{name} must be a non-negative number, got {value}')
@@ -350,6 +353,8 @@ class ModelLocator:
         self._free = {scheme: _Table(rows) for scheme, rows in self.config.free_current.items()}
         self._free_start = {scheme: _Table(rows)
                             for scheme, rows in self.config.free_start.items()}
+        self._free_level = {scheme: float(np.median(table.y))
+                            for scheme, table in self._free.items() if table.y}
         self._reset(None)
 
     def _reset(self, part: 'PartSpec | None') -> None:
@@ -419,7 +424,7 @@ class ModelLocator:
         dt = stamp - self._last_stamp if self._last_stamp is not None else 0.0
         self._last_stamp = stamp
         if self.contact_angle is None:
-            self._watch_contact(stamp, angle, current, scheme)
+            self._watch_contact(stamp, angle, current, limiting, scheme)
         gap = math.nan
         on_stop = self.stop_angle is not None
         if self.contact_angle is not None:
@@ -458,22 +463,29 @@ class ModelLocator:
         free = self._free.get(scheme)
         return free(angle) if free is not None else 0.0
 
-    def _watch_contact(self, stamp: float, angle: float, current: float, scheme: str) -> None:
+    def _watch_contact(self, stamp: float, angle: float, current: float, limiting: bool,
+                       scheme: str) -> None:
         """
         First contact: the current above the free-running current for ``contact_time``.
 
-        The contact began when that load was first read; when the very first sample read after
-        the start transient shows it, the plate was on the part before: at the stroke's start.
+        The current says nothing while the drive accelerates at its limit at the start. The
+        contact began when the load was first read; when the very first sample read after that
+        shows it, the plate was on the part before: the contact is dated to the stroke's start.
         """
         config = self.config
         elapsed = stamp - self._start
-        if elapsed < config.blank_time - 1e-9:
+        if elapsed < config.blank_time - 1e-9 or (limiting and not self._read):
             return
         if angle >= self.geometry.motor_range[1] - config.end_margin:
             return
+        free = self.free_current(scheme, elapsed, angle)
+        if self._read and free > config.knee * self._free_level.get(scheme, math.inf):
+            # The empty linkage loads the drive itself here (its joints reach their ranges):
+            # a load is no sign of the part.
+            return
         first = not self._read
         self._read = True
-        load = current - self.free_current(scheme, elapsed, angle)
+        load = current - free
         if load < config.contact_current[scheme]:
             self._load_since = None
             return

@@ -118,7 +118,8 @@ def run_grasp(gripper: SimulatedGripper, part: PartSpec, scheme: Union[str, int]
         way to the stop and when located
     :param on_progress: called every control period with (wall time so far, state, locating)
     :param settings: the driver's settings (None: ``config/gripper_driver.yaml``)
-    :param source: the locating source the grasp decides on: 'contacts' or 'model'
+    :param source: the locating source the grasp decides on: 'contacts', 'model' or 'auto'
+        (contacts when the backend senses them, else the model)
     :param compare: run the other source beside it (its stages in :attr:`GraspRun.compare`)
     :param locator_factory: makes the grasp's locator instead (None: from ``source`` and
         ``compare``)
@@ -130,6 +131,8 @@ def run_grasp(gripper: SimulatedGripper, part: PartSpec, scheme: Union[str, int]
     code = scheme_code(scheme)
     names = {value: name for name, value in SCHEMES.items()}
     made: list = []
+    if locator_factory is None:
+        source = sources.resolve_source(source, gripper.read().contacts is not None)
     build = locator_factory or sources.factory(source, compare)
 
     def tracked() -> Any:

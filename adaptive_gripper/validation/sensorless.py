@@ -11,12 +11,12 @@ CompareLocator`), and prints the numbers of the issue.
 
 from dataclasses import dataclass
 import math
-from typing import Any, Optional
+from typing import Any
 
 from adaptive_gripper.hardware.sim_backend import SimulatedGripper
 from adaptive_gripper.locating.model import LinkageGeometry
 from adaptive_gripper.locating.sources import CompareLocator, factory
-from adaptive_gripper.locating.stages import CLAMPED, LOCATED
+from adaptive_gripper.locating.stages import LOCATED, stage_name
 from adaptive_gripper.parts import make_part, PartSpec, same_part
 from adaptive_gripper.sim.run import driver_settings, run_grasp
 import numpy as np
@@ -66,30 +66,30 @@ def free_running_current(gripper: SimulatedGripper, locked: bool, voltage: float
 @dataclass
 class Comparison:
     """
-    One grasp deciding on one source, with the other beside it (times in s).
+    One case grasped twice: deciding on the contact source, then on the model (times in s).
+
+    Each grasp runs the other source beside it on the same samples. The simulation is
+    deterministic, so both grasps are the same physics until the first one ends.
 
     :param label: what was grasped
-    :param success: the grasp ended located (it decided on ``source``)
-    :param error: the grasp's failure name ('' on success)
-    :param located: each source ever said LOCATED (or CLAMPED): {'model': .., 'contacts': ..}
+    :param success: each grasp's outcome, by the source it decided on: {'model': ..,
+        'contacts': ..}
+    :param error: each grasp's failure name ('' on success)
     :param location_time: each source's first contact until located, from its stage onsets
-        (None: not located)
-    :param located_onset: each source's onset of LOCATED, s from the start (None: never)
-    :param agreement: share of the samples with the same stage in both
+        in the grasp that decided on it (None: not located)
+    :param agreement: share of the samples of the model's grasp on which both give the same
+        stage
     :param agreement_merged: ... counting LOCATED and CLAMPED as one
-    :param ticks: control samples of the grasp
-    :param cost: each source's wall time per sample, s
+    :param ticks: control samples of the model's grasp
+    :param cost: each source's wall time per sample over both grasps, s
     :param residual: the model's measured minus predicted stop angle, rad (nan: none felt)
     :param refusal: the model's reason for not taking a load as the stop ('' none)
     """
 
     label: str
-    source: str
-    success: bool
-    error: str
-    located: dict
+    success: dict
+    error: dict
     location_time: dict
-    located_onset: dict
     agreement: float
     agreement_merged: float
     ticks: int
@@ -102,22 +102,9 @@ class Comparison:
         return dict(self.__dict__)
 
 
-def _onset(machine: Any, start: float) -> Optional[float]:
-    """Return when a machine first entered LOCATED or above, s from ``start`` (None: never)."""
-    for stamp, stage in machine.history:
-        if LOCATED <= stage <= CLAMPED:
-            return stamp - start
-    return None
-
-
-def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
-            offset: float, label: str, source: str = 'model',
-            timeout: float = 3.0) -> Comparison:
-    """
-    Grasp ``spawned`` at ``offset`` for a goal naming ``goal``, deciding on ``source``.
-
-    The other source runs beside it on the same samples (:class:`CompareLocator`).
-    """
+def _grasp(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
+           offset: float, source: str, timeout: float) -> tuple[Any, CompareLocator]:
+    """Grasp once deciding on ``source`` with the other beside it; return (run, locator)."""
     made: list[CompareLocator] = []
     build = factory(source, compare=True)
 
@@ -126,31 +113,32 @@ def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme
         return made[-1]
     run = run_grasp(gripper, spawned, scheme, offset, timeout=timeout, locator_factory=tracked,
                     goal_part=None if same_part(goal, spawned) else goal)
-    locator = made[-1]
-    by_source = {source: locator.primary, ('contacts' if source == 'model' else 'model'):
-                 locator.shadow}
-    start = locator.samples[0][0] if locator.samples else 0.0
-    onsets = {name: _onset(one.machine, start) for name, one in by_source.items()}
-    times = {}
-    for name, one in by_source.items():
-        contact = one.machine.contact_time
-        times[name] = (onsets[name] + start - contact
-                       if onsets[name] is not None and contact is not None else None)
+    return run, made[-1]
+
+
+def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
+            offset: float, label: str, timeout: float = 3.0) -> Comparison:
+    """Grasp ``spawned`` at ``offset`` for a goal naming ``goal``, on contacts then the model."""
+    runs = {source: _grasp(gripper, goal, spawned, scheme, offset, source, timeout)
+            for source in ('contacts', 'model')}
+    times = {source: locator.primary.machine.location_time
+             for source, (_, locator) in runs.items()}
+    run, locator = runs['model']
     pairs = [(a.stage, b.stage) for _, a, b in locator.samples if b is not None]
     merged = [(min(a, LOCATED), min(b, LOCATED)) for a, b in pairs]
-    ticks = len(locator.samples)
-    model = by_source['model']
+    ticks = {source: max(1, len(one.samples)) for source, (_, one) in runs.items()}
+    total = sum(ticks.values())
+    model_cost = (runs['model'][1].cost['primary'] + runs['contacts'][1].cost['shadow']) / total
+    contact_cost = (runs['model'][1].cost['shadow']
+                    + runs['contacts'][1].cost['primary']) / total
+    model = locator.primary
     return Comparison(
-        label=label, source=source, success=run.success, error=run.error,
-        located={name: onset is not None for name, onset in onsets.items()},
-        location_time=times, located_onset=onsets,
+        label=label, success={source: one.success for source, (one, _) in runs.items()},
+        error={source: one.error for source, (one, _) in runs.items()}, location_time=times,
         agreement=sum(a == b for a, b in pairs) / len(pairs) if pairs else math.nan,
         agreement_merged=sum(a == b for a, b in merged) / len(merged) if merged else math.nan,
-        ticks=ticks, cost={source: locator.cost['primary'] / max(1, ticks),
-                           ('contacts' if source == 'model' else 'model'):
-                           locator.cost['shadow'] / max(1, ticks)},
-        residual=float(getattr(model, 'residual', math.nan)),
-        refusal=getattr(model, 'refusal', ''))
+        ticks=len(locator.samples), cost={'model': model_cost, 'contacts': contact_cost},
+        residual=float(model.residual), refusal=model.refusal)
 
 
 @dataclass(frozen=True)
@@ -218,36 +206,101 @@ def cases(count: int = 40, seed: int = 8) -> list[Case]:
     return table + randomized + jams
 
 
-def summary(results: list[Comparison]) -> dict:
+def summary(results: list[Comparison], kinds: list[str]) -> dict:
     """
-    Return the issue's numbers over ``results`` (each deciding on the model).
+    Return the issue's numbers over ``results`` (``kinds``: each one's case kind).
 
-    ``located_match``: Table I and randomized grasps where the model says located exactly when
-    the contact source does; ``time_within_2_ticks``: of those both locate, the location times
-    within 2 control periods; ``stage_agreement``: over all their samples; ``false_located``:
-    jams and misses the model calls located; ``cost_ratio``: model / contacts per sample.
+    Over Table I and the randomized parts: ``located_match``, the grasps on the model that
+    succeed exactly when the grasps on the contacts do; ``time_within_2_ticks``, of those both
+    locate, the location times within 2 control periods; ``stage_agreement``, over all the
+    samples of the grasps on the model. Over jams and misses: ``false_located``, grasps on the
+    model that succeed. ``cost_ratio``: model / contacts per sample.
     """
     period = 1.0 / driver_settings().control_rate
-    normal = [r for r in results if not r.label.startswith(('goal ',)) and
-              'out of reach' not in r.label]
-    jams = [r for r in results if r not in normal]
-    both = [r for r in normal if r.located['model'] and r.located['contacts']]
+    normal = [r for r, kind in zip(results, kinds) if kind != 'jam']
+    jams = [r for r, kind in zip(results, kinds) if kind == 'jam']
+    both = [r for r in normal if r.success['model'] and r.success['contacts']]
     within = [r for r in both if abs(r.location_time['model'] - r.location_time['contacts'])
               <= 2 * period + 1e-9]
     ticks = sum(r.ticks for r in normal)
-    agree = sum(r.agreement * r.ticks for r in normal) / ticks if ticks else math.nan
-    merged = sum(r.agreement_merged * r.ticks for r in normal) / ticks if ticks else math.nan
-    cost = {name: sum(r.cost[name] * r.ticks for r in results) / max(1, sum(
-        r.ticks for r in results)) for name in ('model', 'contacts')}
+    cost = {name: sum(r.cost[name] for r in results) / max(1, len(results))
+            for name in ('model', 'contacts')}
+
+    def share(attribute: str) -> float:
+        return (sum(getattr(r, attribute) * r.ticks for r in normal) / ticks if ticks
+                else math.nan)
     return {
         'grasps': len(normal), 'jams': len(jams),
-        'located_match': sum(r.located['model'] == r.located['contacts'] for r in normal),
+        'located_match': sum(r.success['model'] == r.success['contacts'] for r in normal),
+        'contacts_located': sum(r.success['contacts'] for r in normal),
+        'model_located': sum(r.success['model'] for r in normal),
         'both_located': len(both), 'time_within_2_ticks': len(within),
-        'stage_agreement': agree, 'stage_agreement_merged': merged,
-        'false_located': sum(r.located['model'] or r.success for r in jams),
-        'jam_named_errors': sorted({r.error for r in jams}),
+        'stage_agreement': share('agreement'), 'stage_agreement_merged': share('agreement_merged'),
+        'false_located': sum(r.success['model'] for r in jams),
+        'jam_errors': sorted({r.error['model'] for r in jams if not r.success['model']}),
         'cost_per_tick_us': {k: v * 1e6 for k, v in cost.items()},
         'cost_ratio': cost['model'] / cost['contacts'] if cost['contacts'] else math.nan}
+
+
+def record_trace(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
+                 offset: float, source: str = 'model', timeout: float = 3.0) -> dict:
+    """
+    Grasp once deciding on ``source`` and return the drive's trace (test data for the model).
+
+    :return: {'goal': the goal's part fields, 'scheme', 'offset', 'period' (s), 'samples':
+        [[time since the start s, motor angle rad, current A, limiting 0/1, joint B locked
+        0/1], ...], 'contacts': the contact source's stages [[onset s, name], ...] (the
+        reference, run beside it; the model reads only the samples and the goal), 'outcome':
+        the grasp's error ('' located)}
+    """
+    samples: list[list[float]] = []
+    made: list = []
+
+    def tracked() -> Any:
+        made.append(_Recorder(factory(source, compare=True)(), samples))
+        return made[-1]
+    run = run_grasp(gripper, spawned, scheme, offset, timeout=timeout, locator_factory=tracked,
+                    goal_part=None if same_part(goal, spawned) else goal)
+    start = made[-1].start_stamp
+    pair = made[-1].locator
+    reference = pair.primary if source == 'contacts' else pair.shadow
+    return {'goal': {'preset': goal.preset, 'shape': goal.shape, 'radius': goal.radius,
+                     'length': goal.length, 'section': np.round(goal.section, 6).tolist()},
+            'scheme': scheme, 'offset': offset,
+            'period': 1.0 / driver_settings().control_rate,
+            'samples': [[round(t - start, 6)] + row for t, *row in samples],
+            'contacts': [[round(t - start, 6), stage_name(stage)]
+                         for t, stage in reference.machine.history], 'outcome': run.error}
+
+
+class _Recorder:
+    """A contact locator that also writes down what the drive reports each sample."""
+
+    def __init__(self, locator: Any, samples: list) -> None:
+        self.locator = locator
+        self.samples = samples
+        self.start_stamp = 0.0
+
+    @property
+    def machine(self) -> Any:
+        """Return the stage machine of the contact locator."""
+        return self.locator.machine
+
+    def start(self, stamp: float, part: 'PartSpec | None' = None) -> None:
+        """Start the contact locator; remember the start."""
+        self.start_stamp = stamp
+        self.locator.start(stamp, part)
+
+    def step(self, state: Any) -> Any:
+        """Record the drive's reading, then follow the contacts."""
+        motor = state.motor
+        self.samples.append([state.stamp, round(motor.position, 6), round(motor.current, 6),
+                             int(motor.limiting), int(state.joint_b_locked)])
+        return self.locator.step(state)
+
+    def part_lost(self, state: Any) -> bool:
+        """Return the judgement of the contact locator."""
+        return self.locator.part_lost(state)
 
 
 def calibrate(path: str) -> dict:

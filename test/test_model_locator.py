@@ -1,0 +1,280 @@
+"""
+The sensorless (model) locating source: recorded motor traces, geometry, bad goals, selection.
+
+The traces in test/data/motor_*.json are what the simulated drive reported each control period
+of one grasp (time, motor angle, current, limiting, joint B locked), with the contact source's
+stages of the same grasp as the reference (recorded by
+:func:`adaptive_gripper.validation.sensorless.record_trace`). The model reads only the samples
+and the goal's part.
+"""
+
+from dataclasses import replace
+import json
+import math
+from pathlib import Path
+
+from adaptive_gripper.control.loop import DriverLoop, GraspGoal
+from adaptive_gripper.grasp import ERROR_INVALID_GOAL
+from adaptive_gripper.hardware.interface import GripperHardware, HardwareState, MotorReading
+from adaptive_gripper.hardware.sim_backend import create_simulation
+from adaptive_gripper.locating.model import (check_part, LinkageGeometry, ModelConfig,
+                                             ModelLocator, part_outline)
+from adaptive_gripper.locating.sources import (CompareLocator, factory, resolve_source,
+                                               stage_agreement)
+from adaptive_gripper.locating.stages import (ADAPTING, APPROACH, LOCATED, LOCATING,
+                                              stage_name)
+from adaptive_gripper.parts import make_part, preset
+from adaptive_gripper.sim.run import run_grasp
+import numpy as np
+import pytest
+
+DATA = Path(__file__).parent / 'data'
+
+
+def load(name: str) -> dict:
+    """Return a recorded trace."""
+    return json.loads((DATA / f'motor_{name}.json').read_text())
+
+
+def replay(trace: dict) -> tuple[ModelLocator, list]:
+    """Feed a trace's samples to a fresh model; return it and the snapshot of every sample."""
+    goal = trace['goal']
+    part = make_part(goal['preset'], goal['shape'], goal['radius'], goal['length'],
+                     goal['section'] if goal['shape'] == 'prism' else None)
+    model = ModelLocator()
+    model.start(0.0, part)
+    snapshots = [model.update(t, angle, current, bool(limiting), bool(locked))
+                 for t, angle, current, limiting, locked in trace['samples']]
+    return model, snapshots
+
+
+def onsets(history: list) -> dict:
+    """Return the first onset of each stage name in a history."""
+    first: dict = {}
+    for stamp, stage in history:
+        first.setdefault(stage if isinstance(stage, str) else stage_name(stage), stamp)
+    return first
+
+
+def every_stage(name: str) -> tuple:
+    """Replay a trace that goes through every stage; return it, the snapshots and the onsets."""
+    trace = load(name)
+    model, snapshots = replay(trace)
+    names = [stage_name(stage) for _, stage in model.machine.history]
+    assert names == ['APPROACH', 'ADAPTING', 'LOCATING', 'LOCATED']
+    return trace, snapshots, onsets(model.machine.history), onsets(trace['contacts'])
+
+
+def test_joint_b_fixed_trace_goes_through_every_stage_and_locates_with_the_contacts():
+    trace, snapshots, mine, theirs = every_stage('t1_joint_b_fixed')
+    period = trace['period']
+    # located within 2 control periods of the contact source, on the same grasp
+    assert abs(mine['LOCATED'] - theirs['LOCATED']) <= 2 * period + 1e-9
+    # the contact was on from the start (the plate rests on T1 at a = 30 mm)
+    assert mine['ADAPTING'] <= theirs['ADAPTING']
+    locating = [s for s in snapshots if s.stage == LOCATING]
+    located = [s for s in snapshots if s.stage >= LOCATED]
+    assert locating and located
+    # rank from the placed supports: guide + wall leave the slide along X, the stop removes it
+    # (the stop is felt a confirmation time before LOCATED is entered: rank 6 then)
+    assert {s.rank for s in locating if s.distance_to_stop > 0} == {5}
+    assert {s.rank for s in locating if s.distance_to_stop == 0} <= {6}
+    assert all(s.rank == 6 and s.dof == 0 for s in located)
+    np.testing.assert_allclose(np.abs(locating[0].free_motions[0][:3]), [1, 0, 0], atol=1e-9)
+    gaps = [s.distance_to_stop for s in locating]
+    assert gaps[0] > 0.02 and all(b <= a for a, b in zip(gaps, gaps[1:]))
+    assert all(s.source == 'model' and s.contact_count > 0 for s in snapshots)
+    assert abs(located[0].model_residual) < 0.04
+    assert math.isnan(locating[0].model_residual)
+
+
+def test_basic_trace_approaches_until_the_load_and_locates_only_at_the_stall():
+    trace, snapshots, mine, theirs = every_stage('t2_basic')
+    # T2 lies 30 mm from S: the plate reaches it after 0.2 s; the spring load is felt later
+    assert theirs['ADAPTING'] - 0.01 <= mine['ADAPTING'] <= theirs['ADAPTING'] + 0.15
+    limiting = [t for t, _, _, flag, _ in trace['samples'] if flag and t > 0.1]
+    assert limiting and mine['LOCATED'] >= limiting[0] - 1e-9
+    assert all(s.stage == APPROACH for s in snapshots if s.stamp < theirs['ADAPTING'])
+
+
+def test_cylinder_on_the_stop_is_located_with_its_own_turn_free():
+    model, snapshots = replay(load('c_joint_b_fixed'))
+    located = [s for s in snapshots if s.stage >= LOCATED]
+    assert located
+    # the goal says cylinder: its free turn about its own axis leaves it located
+    assert all(s.observation.located and s.rank >= 5 for s in located)
+    assert all(s.rank < 6 for s in snapshots if s.stage in (ADAPTING, LOCATING))
+
+
+def test_a_goal_naming_another_part_is_never_located():
+    trace = load('goal_t1_holds_t2_joint_b_fixed')
+    # the part held reached the stop: the contact source located it
+    assert 'LOCATED' in onsets(trace['contacts'])
+    model, snapshots = replay(trace)
+    assert all(s.stage < LOCATED for s in snapshots)
+    assert model.stop_angle is None and math.isnan(model.residual)
+    assert trace['outcome'] == 'stalled'
+
+
+def test_no_load_stays_in_approach():
+    trace = load('t2_basic')
+    goal = trace['goal']
+    part = make_part(goal['preset'], goal['shape'], goal['radius'], goal['length'],
+                     goal['section'])
+    model = ModelLocator()
+    model.start(0.0, part)
+    # the first 0.2 s of the T2 grasp: the plate has not reached the part yet
+    for t, angle, current, limiting, locked in trace['samples']:
+        if t < 0.2:
+            assert model.update(t, angle, current, bool(limiting), bool(locked)).stage == APPROACH
+
+
+def test_the_design_geometry_moves_the_plate_toward_the_stop_and_down():
+    geometry = LinkageGeometry.from_config()
+    assert geometry.rest_beta == pytest.approx(0.05)
+    np.testing.assert_allclose(geometry.pad_segment(0.0, 0.0), geometry.pad, atol=1e-12)
+    first, later = geometry.pad_segment(0.0), geometry.pad_segment(0.3)
+    assert np.all(later[:, 0] < first[:, 0]) and np.all(later[:, 1] < first[:, 1])
+    assert geometry.carrier(0.3)[0] < geometry.carrier(0.0)[0]
+    outline = part_outline(preset('T1'))
+    gaps = [geometry.touch_gap(angle, outline) for angle in np.linspace(0.0, 0.4, 9)]
+    assert all(b < a for a, b in zip(gaps, gaps[1:]))
+    # a T1 touching the resting plate lies about 30 mm from S (as spawned), within 5 mm
+    assert abs(gaps[0] - 0.03) < 0.005
+
+
+@pytest.mark.parametrize('part', [
+    make_part('', 'prism', length=0.038, section=[(0, 0), (0.05, 0), (0.05, 0.06)]),
+    make_part('', 'cylinder', radius=0.04, length=0.038),
+    make_part('', 'prism', length=0.038, section=[(0, 0), (0.09, 0), (0.09, 0.02)]),
+])
+def test_a_part_the_geometry_cannot_hold_is_refused(part):
+    with pytest.raises(ValueError, match='cannot hold'):
+        check_part(LinkageGeometry.from_config(), part)
+    with pytest.raises(ValueError):
+        ModelLocator().start(0.0, part)
+
+
+def test_the_model_needs_the_goals_part_and_the_presets_fit():
+    with pytest.raises(ValueError, match='part of the goal'):
+        ModelLocator().start(0.0, None)
+    for name in ('T1', 'T2', 'C', 'P'):
+        check_part(LinkageGeometry.from_config(), preset(name))
+
+
+def test_bad_model_configuration_is_refused():
+    with pytest.raises(ValueError, match='travel_ratios'):
+        ModelConfig(travel_ratios={'basic': (0.9, 0.6, 0.4), 'joint_b_fixed': (1, 1, 1)})
+    with pytest.raises(ValueError, match='contact_time'):
+        ModelConfig(contact_time=-1.0)
+    config = ModelConfig.from_file()
+    assert set(config.free_current) == {'basic', 'joint_b_fixed'}
+    assert all(len(rows) > 20 for rows in config.free_current.values())
+
+
+def test_source_selection_follows_the_backends_sensing():
+    assert resolve_source('auto', senses_contacts=True) == 'contacts'
+    assert resolve_source('auto', senses_contacts=False) == 'model'
+    assert resolve_source('model', senses_contacts=True) == 'model'
+    with pytest.raises(ValueError, match='senses'):
+        resolve_source('contacts', senses_contacts=False)
+    with pytest.raises(ValueError, match='source must be'):
+        resolve_source('camera', senses_contacts=True)
+    with pytest.raises(ValueError):
+        factory('camera')
+    pair = factory('model', compare=True)()
+    assert isinstance(pair, CompareLocator) and isinstance(pair.primary, ModelLocator)
+    assert math.isnan(stage_agreement([]))
+
+
+class Unmoving(GripperHardware):
+    """A backend that senses no contacts and records every voltage commanded."""
+
+    def __init__(self) -> None:
+        self.voltages: list[float] = []
+
+    design = 'adaptive'
+    time_step = 0.004
+
+    def set_voltage(self, voltage: float) -> None:
+        self.voltages.append(voltage)
+
+    def set_current_limit(self, current: float) -> None:
+        pass
+
+    def set_joint_b_locked(self, locked: bool) -> None:
+        pass
+
+    def open(self) -> None:  # noqa: A003 (the interface's name)
+        pass
+
+    def step(self, duration: float) -> HardwareState:
+        return self.read()
+
+    def read(self) -> HardwareState:
+        return HardwareState(stamp=0.0, motor=MotorReading(0.0, 0.0, 0.0, 0.0, 2.0, False),
+                             joint_names=('joint_o',), joint_positions=(0.0,),
+                             joint_velocities=(0.0,), joint_b_locked=False, contacts=None)
+
+    def clear_faults(self) -> None:
+        pass
+
+
+def test_a_goal_the_model_cannot_follow_is_refused_before_the_motor_moves():
+    hardware = Unmoving()
+    loop = DriverLoop(hardware, locator_factory=factory('model'))
+    tall = make_part('', 'prism', length=0.038, section=[(0, 0), (0.05, 0), (0.05, 0.06)])
+    future = loop.submit_grasp(GraspGoal(part=tall, scheme='basic', max_current=2.0,
+                                         timeout=5.0))
+    loop.tick()
+    outcome = future.result(timeout=1.0)
+    assert not outcome.success and outcome.error_code == ERROR_INVALID_GOAL
+    assert 'cannot hold' in outcome.message
+    assert not any(hardware.voltages)
+
+
+class WithoutContacts:
+    """The simulated gripper as a backend that senses no contacts (a real drive's reading)."""
+
+    def __init__(self, simulation) -> None:
+        self.simulation = simulation
+        self.reads = 0
+
+    def __getattr__(self, name: str):
+        return getattr(self.simulation, name)
+
+    def read(self) -> HardwareState:
+        self.reads += 1
+        return replace(self.simulation.read(), contacts=None)
+
+    def step(self, duration: float) -> HardwareState:
+        return replace(self.simulation.step(duration), contacts=None)
+
+
+@pytest.fixture(scope='module')
+def simulation():
+    sim = create_simulation('adaptive')
+    yield sim
+    sim.close()
+
+
+def test_a_backend_without_contacts_gets_the_model_and_locates_t1(simulation):
+    backend = WithoutContacts(simulation)
+    run = run_grasp(backend, preset('T1'), 'joint_b_fixed', 0.03, source='auto')
+    assert run.success, run.message
+    assert run.source == 'model'
+    assert [name for _, name in run.stages] == ['APPROACH', 'ADAPTING', 'LOCATING', 'LOCATED']
+    with pytest.raises(ValueError, match='senses'):
+        run_grasp(backend, preset('T1'), 'joint_b_fixed', 0.03, source='contacts')
+
+
+def test_compare_runs_both_sources_and_the_grasp_decides_on_the_selected_one(simulation):
+    on_model = run_grasp(simulation, preset('T1'), 'joint_b_fixed', 0.03, source='model',
+                         compare=True)
+    on_contacts = run_grasp(simulation, preset('T1'), 'joint_b_fixed', 0.03)
+    other = on_model.compare
+    assert other['source'] == 'contacts' and on_model.success
+    # the contact source beside the model saw the grasp the contact source decides alone
+    assert [name for _, name in other['stages']] == [name for _, name in on_contacts.stages]
+    assert other['stage_agreement'] > 0.9
+    assert set(other['cost_per_tick']) == {'selected', 'other'}
