@@ -46,6 +46,9 @@ def test_subcommand_help(name):
      'contradicts'),
     (('simulate', '--part', 'T2', '--config', SIM_RIGID, '--scheme', 'joint_b_fixed'),
      'needs joint B'),
+    (('simulate', '--part', 'T2', '--design', 'rigid', '--estimator', 'model'),
+     'need the adaptive design'),
+    (('simulate', '--part', 'T1', '--estimator', 'camera'), 'invalid choice'),
 ])
 def test_bad_arguments_exit_2_with_one_line(args, reason):
     refused = run(*args)
@@ -63,3 +66,17 @@ def test_simulate_names_the_design_of_its_config():
     assert text.stdout.startswith('rigid gripper, part T2'), text.stdout
     data = json.loads(run('simulate', '--part', 'T2', '--config', SIM_RIGID, '--json').stdout)
     assert data['design'] == 'rigid'
+
+
+def test_simulate_on_the_model_alone_locates_t1():
+    data = json.loads(run('simulate', '--part', 'T1', '--estimator', 'model', '--json').stdout)
+    assert data['success'] and data['error'] == '', data
+    assert data['estimator'] == 'model' and 'compare' not in data
+    names = [name for _, name in data['stages']]
+    assert names == ['APPROACH', 'ADAPTING', 'LOCATING', 'LOCATED']
+    compared = json.loads(run('simulate', '--part', 'T1', '--scheme', 'joint_b_fixed',
+                              '--estimator', 'model', '--compare', '--json').stdout)
+    other = compared['compare']
+    assert compared['success'] and other['source'] == 'contacts'
+    assert [name for _, name in other['stages']][-1] == 'LOCATED'
+    assert 0.0 < other['stage_agreement'] <= 1.0

@@ -139,3 +139,25 @@ def test_phases_and_invalid_parameter(ros):
     accepted = estimator.set_parameters([Parameter('cluster_distance', value=0.002)])[0]
     assert accepted.successful
     assert estimator.get_parameter('cluster_distance').value == 0.002
+
+
+def test_the_source_follows_the_backend_and_is_checked(ros_domain_id):
+    context = Context()
+    rclpy.init(context=context, domain_id=ros_domain_id)
+    try:
+        sensing = LocatingEstimator(context=context, attached=True)
+        blind = LocatingEstimator(context=context, attached=True, senses_contacts=False,
+                                  namespace='/other')
+        assert sensing.source == 'contacts' and type(sensing.new_locator()).__name__ == (
+            'ContactLocator')
+        assert blind.source == 'model' and type(blind.new_locator()).__name__ == 'ModelLocator'
+        assert not blind.set_parameters([Parameter('source', value='camera')])[0].successful
+        assert blind.set_parameters([Parameter('source', value='contacts')])[0].successful
+        with pytest.raises(ValueError, match='senses'):
+            blind.new_locator()
+        assert sensing.set_parameters([Parameter('source', value='model')])[0].successful
+        assert sensing.source == 'model'
+        sensing.destroy_node()
+        blind.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)
