@@ -278,3 +278,12 @@ def test_compare_runs_both_sources_and_the_grasp_decides_on_the_selected_one(sim
     assert [name for _, name in other['stages']] == [name for _, name in on_contacts.stages]
     assert other['stage_agreement'] > 0.9
     assert set(other['cost_per_tick']) == {'selected', 'other'}
+
+
+def test_a_held_part_is_lost_when_the_jaws_close_to_their_end_stop():
+    model = ModelLocator()
+    end = model.geometry.motor_range[1]
+    state = Unmoving().read()
+    assert not model.part_lost(state)
+    closed = replace(state, motor=replace(state.motor, position=end))
+    assert model.part_lost(closed)
