@@ -2,7 +2,7 @@
 
 from types import SimpleNamespace
 
-from adaptive_gripper.hardware.config import config_path
+from adaptive_gripper.files import config_path
 from adaptive_gripper.ros.markers import locating_markers, SUPPORT_HALF_LENGTH
 from adaptive_gripper.theory.support_set import load_support_set
 from adaptive_gripper.theory.supports import analyze_supports

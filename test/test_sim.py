@@ -8,7 +8,7 @@ import json
 import math
 
 from adaptive_gripper.cli.main import main
-from adaptive_gripper.hardware.config import share_path
+from adaptive_gripper.files import share_path
 from adaptive_gripper.hardware.sim_backend import create_simulation
 from adaptive_gripper.locating.locator import part_symmetry
 from adaptive_gripper.locating.stages import STAGE_NAMES

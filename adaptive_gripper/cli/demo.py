@@ -15,7 +15,7 @@ from adaptive_gripper.cli import analyze as analyze_cli
 from adaptive_gripper.cli import supports as supports_cli
 from adaptive_gripper.cli.experiment import (add_experiment_arguments, PAPER_TABLE, PARTS,
                                              run_experiment, summary, table_lines)
-from adaptive_gripper.hardware.config import config_path
+from adaptive_gripper.files import config_path
 from adaptive_gripper.theory.rigid_jaw import analyze, load_params
 from adaptive_gripper.theory.support_set import load_support_set
 from adaptive_gripper.theory.supports import analyze_supports

@@ -18,7 +18,7 @@ import math
 from pathlib import Path
 
 from adaptive_gripper.documents import read_document
-from adaptive_gripper.hardware.config import config_path
+from adaptive_gripper.files import config_path
 import numpy as np
 
 # Rotor speed (rad/s) below which Coulomb friction is blended smoothly through zero, so that a

@@ -42,7 +42,7 @@ import math
 from typing import Any, Optional, Sequence
 
 from adaptive_gripper.documents import read_document
-from adaptive_gripper.hardware.config import config_path
+from adaptive_gripper.files import config_path
 from adaptive_gripper.hardware.interface import Contact
 from adaptive_gripper.locating.locator import LocatingSnapshot, part_symmetry, snapshot_of
 from adaptive_gripper.locating.observer import ContactObserver, Observation, ObserverConfig

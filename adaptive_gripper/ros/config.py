@@ -1,6 +1,6 @@
 """ROS arguments that load the package's shipped node configuration (``config/*.yaml``)."""
 
-from adaptive_gripper.hardware.config import config_path
+from adaptive_gripper.files import config_path
 
 
 def node_parameter_args(*names: str) -> list[str]:

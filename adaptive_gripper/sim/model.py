@@ -16,7 +16,7 @@ from typing import Any, Optional
 from xml.etree import ElementTree
 
 from adaptive_gripper.documents import read_document
-from adaptive_gripper.hardware.config import config_path
+from adaptive_gripper.files import config_path
 from adaptive_gripper.theory.rigid_jaw import load_params, RigidJawParams
 import numpy as np
 from numpy.typing import NDArray

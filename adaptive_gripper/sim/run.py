@@ -16,8 +16,8 @@ import time
 from typing import Any, Callable, Optional, Union
 
 from adaptive_gripper.control.loop import DriverLoop, DriverSettings, GraspGoal, GraspOutcome
+from adaptive_gripper.files import config_path
 from adaptive_gripper.grasp import ERROR_STOPPED, GraspConfig, scheme_code, SCHEMES
-from adaptive_gripper.hardware.config import config_path
 from adaptive_gripper.hardware.interface import HardwareState
 from adaptive_gripper.hardware.sim_backend import SimulatedGripper
 from adaptive_gripper.locating import sources

@@ -14,12 +14,11 @@ corrected here.
 
 from dataclasses import asdict, dataclass, fields
 import math
-import os
 from pathlib import Path
-import sys
 from typing import Optional, Union
 
 from adaptive_gripper.documents import read_document
+from adaptive_gripper.files import config_path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -124,27 +123,12 @@ class RigidJawParams:
         return asdict(self)
 
 
-def _package_file(name: str) -> Path:
-    """Find ``config/<name>``: in the source tree, then in the installed share directories."""
-    here = Path(__file__).resolve()
-    share = Path('share') / 'adaptive_gripper' / 'config' / name
-    candidates = [here.parents[2] / 'config' / name, Path(sys.prefix) / share]
-    if len(here.parents) > 5:
-        # <prefix>/lib/pythonX.Y/site-packages/adaptive_gripper/theory/: a colcon or pip prefix.
-        candidates.append(here.parents[5] / share)
-    for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
-        if prefix:
-            candidates.append(Path(prefix) / share)
-    for candidate in candidates:
-        if candidate.is_file():
-            return candidate
-    raise ValueError(f'cannot find the packaged design file config/{name} '
-                     f'(looked in {", ".join(str(c.parent) for c in candidates)})')
-
-
 def default_params_path() -> Path:
     """Return the path of the packaged default design (the paper's numerical example)."""
-    return _package_file(EXAMPLE_FILE)
+    try:
+        return config_path(EXAMPLE_FILE)
+    except FileNotFoundError as error:
+        raise ValueError(f'cannot find the packaged design file: {error}') from None
 
 
 def params_from_mapping(data: object, source: str = 'parameters') -> RigidJawParams:

@@ -328,7 +328,7 @@ def calibrate(path: str) -> dict:
 def main(argv: 'list[str] | None' = None) -> int:
     """``python -m adaptive_gripper.validation.sensorless calibrate [FILE]``."""
     import sys
-    from adaptive_gripper.hardware.config import config_path
+    from adaptive_gripper.files import config_path
     args = sys.argv[1:] if argv is None else argv
     if not args or args[0] != 'calibrate':
         print('usage: python -m adaptive_gripper.validation.sensorless calibrate [FILE]')

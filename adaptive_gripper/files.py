@@ -1,0 +1,45 @@
+"""Where the package's own files are: config/ and urdf/ (pure: no rclpy, no pybullet)."""
+
+import os
+from pathlib import Path
+import sys
+
+PACKAGE = 'adaptive_gripper'
+
+# The source checkout (an editable install runs from it): <repo>/adaptive_gripper/files.py.
+_SOURCE_ROOT = Path(__file__).resolve().parents[1]
+
+
+def share_path(folder: str, name: str) -> Path:
+    """
+    Return the packaged file ``folder/name``: the source tree's, else an installed share's.
+
+    Looked for in the source tree, then in ``share/adaptive_gripper/`` of the ament index (a
+    colcon or ROS install), of this interpreter's prefix (a pip install) and of every prefix on
+    ``AMENT_PREFIX_PATH``.
+
+    :param folder: 'config' or 'urdf'
+    :param name: the file name, e.g. 'motor.yaml'
+    :raises FileNotFoundError: when no location has it (the message lists where it looked)
+    """
+    candidates = [_SOURCE_ROOT / folder / name]
+    if candidates[0].is_file():
+        return candidates[0]
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        candidates.append(Path(get_package_share_directory(PACKAGE)) / folder / name)
+    except (ImportError, LookupError, ValueError, OSError):
+        pass
+    prefixes = [sys.prefix] + [item for item in os.environ.get('AMENT_PREFIX_PATH', '')
+                               .split(os.pathsep) if item]
+    candidates += [Path(prefix) / 'share' / PACKAGE / folder / name for prefix in prefixes]
+    for candidate in candidates:
+        if candidate.is_file():
+            return candidate
+    raise FileNotFoundError(f'{folder}/{name} of {PACKAGE} not found (looked in '
+                            f'{", ".join(str(path.parent) for path in candidates)})')
+
+
+def config_path(name: str) -> Path:
+    """Return the packaged config file ``name`` (see :func:`share_path`)."""
+    return share_path('config', name)
