@@ -22,6 +22,7 @@ SUBCOMMANDS = {
     'monitor': ('monitor', 'print each locating stage change published on ROS', 5),
     'experiment': ('experiment', "the paper's Table I in simulation through ROS", 5),
     'record': ('record', 'record every topic of a running gripper into an MCAP file', 13),
+    'sweep': ('sweep', 'a design sweep of simulated grasps into a CSV (local or Dask)', 14),
     'demo': ('demo', 'the main job: show what the package does', 2),
 }
 
