@@ -1,26 +1,29 @@
 """
 Sweep the simulated rigid jaw over a grid of (R, a) and compare with the analytic area (Fig. 6).
 
-Every grid point is one simulated grasp of a cylinder (radius R, initial gap a to the stop S);
-its outcome (located or a named failure) is compared with ``rigid_jaw.inside``. Prints the grid,
-the agreement fraction, the disagreements with their distance to the polygon boundary and the
-conditions they break, and the time per simulated point; writes the overlay PNG (and, with
-``--json``, every point). Progress goes to stderr. Grid values on the command line are in mm.
+The grid is a sweep specification (default ``config/sweeps/rigid_area.yaml``; also
+``rigid_area_yaw15.yaml``, ``rigid_area_small.yaml``), run by the sweep engine on local
+processes or a Dask cluster. Every grid point is one simulated grasp of a cylinder (radius R,
+initial gap a to the stop S); its outcome (located or a named failure) is compared with
+``rigid_jaw.inside``. Prints the grid, the agreement fraction, the disagreements with their
+distance to the polygon boundary and the conditions they break, and the time per simulated
+point; writes the overlay PNG (and, with ``--json``, every point). Progress goes to stderr.
 
-Run: ``.venv/bin/python bench/sweep_rigid_area.py [--r 2 22 1] [--a 0 115 5] [--length 38]``.
+Run: ``.venv/bin/python bench/sweep_rigid_area.py [--spec FILE] [--workers N] [--csv FILE]``.
 """
 
 import argparse
 import json
 import math
+import os
 from pathlib import Path
 import sys
 import time
 
-from adaptive_gripper.sim.model import load_config
-from adaptive_gripper.validation.rigid_area import (AGREEMENT_FILE, grid_axes, MM,
-                                                    plot_agreement, plot_location_times,
-                                                    PointResult, sweep, TIMES_FILE)
+from adaptive_gripper.sim.sweep import load_spec
+from adaptive_gripper.validation.rigid_area import (AGREEMENT_FILE, MM, plot_agreement,
+                                                    plot_location_times, PointResult, run_spec,
+                                                    spec_grid, TIMES_FILE)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -44,51 +47,41 @@ def _seconds(value: 'float | None') -> str:
 def main() -> int:
     """Run the sweep and print its numbers."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
-    parser.add_argument('--r', nargs=3, type=float, default=(2.0, 22.0, 1.0),
-                        metavar=('FIRST', 'LAST', 'STEP'), help='radii R in mm')
-    parser.add_argument('--a', nargs=3, type=float, default=(0.0, 115.0, 5.0),
-                        metavar=('FIRST', 'LAST', 'STEP'), help='gaps a in mm')
-    parser.add_argument('--length', type=float, default=38.0, help='part length l in mm')
-    parser.add_argument('--yaw', type=float, default=0.0, help='initial yaw psi in degrees')
+    parser.add_argument('--spec', default=str(ROOT / 'config' / 'sweeps' / 'rigid_area.yaml'),
+                        help='the sweep specification (a rigid design, one cylinder length and '
+                             'yaw, part.radius and offset varied)')
+    parser.add_argument('--workers', type=int, default=os.cpu_count() or 1,
+                        help='local processes (default: the CPU count)')
+    parser.add_argument('--scheduler', default=None, help='a Dask scheduler tcp://host:port')
+    parser.add_argument('--csv', default=None,
+                        help="the engine's CSV (resumed when it exists; default: none)")
     parser.add_argument('--png', default=str(ROOT / 'docs' / 'sim' / AGREEMENT_FILE),
                         help='overlay figure to write')
     parser.add_argument('--times-png', default=str(ROOT / 'docs' / 'sim' / TIMES_FILE),
                         help='location time against contact angle figure to write')
     parser.add_argument('--json', default=None, help='also write every point to this file')
-    parser.add_argument('--config', default=None,
-                        help='simulation YAML (default: the packaged config/sim_rigid.yaml)')
-    parser.add_argument('--solver-iterations', type=int, default=0,
-                        help="override the configuration's physics solver iterations (0: keep)")
     args = parser.parse_args()
     try:
-        radii, gaps = grid_axes([v / MM for v in args.r], [v / MM for v in args.a])
+        spec = load_spec(args.spec)
+        radii, gaps, length, yaw = spec_grid(spec)
     except ValueError as exc:
         parser.error(str(exc))
-    if not (math.isfinite(args.length) and math.isfinite(args.yaw)):
-        parser.error('--length and --yaw must be finite')
-    try:
-        sim_config = load_config(args.config, 'rigid')
-    except (OSError, ValueError) as exc:
-        parser.error(f'--config: {exc}')
-    if args.solver_iterations < 0:
-        parser.error('--solver-iterations must be positive')
-    if args.solver_iterations:
-        sim_config['simulation']['solver_iterations'] = args.solver_iterations
+    sim_config = spec['_base']
     start = time.perf_counter()
     try:
-        result = sweep(radii, gaps, args.length / MM, math.radians(args.yaw),
-                       progress=_progress(start), sim_config=sim_config)
+        result = run_spec(spec, out=args.csv, workers=args.workers, scheduler=args.scheduler,
+                          progress=_progress(start))
     except ValueError as exc:
         parser.error(str(exc))
     elapsed = time.perf_counter() - start
     summary = result.summary()
     png = plot_agreement(result, args.png)
     times_png = plot_location_times(result, args.times_png)
-    print(f'simulation: {sim_config["_source"]}, solver iterations '
-          f'{sim_config["simulation"]["solver_iterations"]}')
+    print(f'specification: {args.spec}; simulation: {sim_config["_source"]}, solver '
+          f'iterations {result.solver_iterations}')
     print(f'grid: R {radii[0] * MM:g}..{radii[-1] * MM:g} mm ({len(radii)} values), '
           f'a {gaps[0] * MM:g}..{gaps[-1] * MM:g} mm ({len(gaps)} values), '
-          f'l = {args.length:g} mm, psi = {args.yaw:g} deg: {summary["points"]} points')
+          f'l = {length * MM:g} mm, psi = {math.degrees(yaw):g} deg: {summary["points"]} points')
     print(f'predicted inside {summary["predicted_inside"]}, located in simulation '
           f'{summary["simulated_success"]}')
     print(f'agreement: {summary["agreement"] * 100:.1f} % '

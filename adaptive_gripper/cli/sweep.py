@@ -43,7 +43,7 @@ class _Progress:
         self._last = -math.inf
         self._first = None
 
-    def __call__(self, done: int, total: int, elapsed: float) -> None:
+    def __call__(self, done: int, total: int, elapsed: float, _row: dict) -> None:
         if self._first is None:
             self._first = done - 1
         new = done - self._first

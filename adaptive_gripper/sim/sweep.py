@@ -161,11 +161,13 @@ def _parts(spec: dict) -> list[dict]:
     return parts
 
 
-def load_spec(source: 'str | Path | dict') -> dict:
+def load_spec(source: 'str | Path | dict', base: 'dict | None' = None) -> dict:
     """
     Read and validate a sweep specification.
 
     :param source: a YAML/JSON file or the mapping itself
+    :param base: a simulation configuration already read (a dict as :func:`load_config`
+        returns) to use instead of the spec's ``config`` file, or None
     :return: the specification with defaults filled in: ``design``, ``config`` ('' for the
         packaged one), ``seed``, ``samples``, ``parts`` (list of part mappings), ``schemes``,
         ``offsets`` and ``yaws`` (lists, m and rad), ``parameters`` (name -> list of values or
@@ -190,7 +192,7 @@ def load_spec(source: 'str | Path | dict') -> dict:
         raise SpecError(f'design: expected adaptive or rigid, got {design!r}')
     config_file = spec.get('config') or ''
     try:
-        base = load_config(config_file or None, design)
+        base = base if base is not None else load_config(config_file or None, design)
     except (OSError, ValueError) as exc:
         raise SpecError(f'config: {exc}') from None
     seed = spec.get('seed', 0)
@@ -412,7 +414,7 @@ def _rounded(seconds: 'float | None') -> 'float | None':
     return None if seconds is None else round(float(seconds), TIME_DIGITS)
 
 
-def run_point(task: dict) -> dict:
+def run_point(task: dict, gripper: Any = None) -> dict:
     """
     Run one point's grasp; return its CSV row (without timing: rows are deterministic).
 
@@ -421,6 +423,7 @@ def run_point(task: dict) -> dict:
     worker that runs it.
 
     :param task: a point of :func:`expand` with ``setup`` from :func:`point_setup`
+    :param gripper: a simulation of the task's configuration to run on (None: this thread's)
     :return: the row: the point's inputs, ``success``, ``error`` ('' on success),
         ``error_code``, ``location_time`` (s, None on failure), ``sim_time`` (s),
         ``final_rank`` (the last locating snapshot's rank, None if none), and, not in the CSV,
@@ -441,7 +444,7 @@ def run_point(task: dict) -> dict:
         settings = replace(driver_settings(), **setup['driver'])
         config = replace(settings.grasp_config(), **setup['grasp'])
         part = make_part(**_part_args(task['part'], task['parameters']))
-        gripper = _simulation(task['design'], setup['sim'], setup['motor'])
+        gripper = gripper or _simulation(task['design'], setup['sim'], setup['motor'])
         run = run_grasp(gripper, part, task['scheme'], task['offset'], task['yaw'],
                         config=config, settings=settings, on_progress=keep_rank)
         row.update(success=bool(run.success), error=run.error, error_code=int(run.error_code),
@@ -471,6 +474,24 @@ def _cell(value: Any) -> str:
     if isinstance(value, float):
         return repr(value)
     return str(value)
+
+
+def parse_row(raw: dict) -> dict:
+    """Return a CSV row with its numbers and booleans parsed (empty cells: None)."""
+    row: dict = {}
+    for key, text in raw.items():
+        if not isinstance(text, str):
+            row[key] = text
+        elif text == '':
+            row[key] = None
+        elif text in ('true', 'false'):
+            row[key] = text == 'true'
+        else:
+            try:
+                row[key] = float(text)
+            except ValueError:
+                row[key] = text
+    return row
 
 
 def read_rows(path: 'str | Path', header: list[str]) -> dict[str, dict]:
@@ -528,17 +549,19 @@ class _Appender:
 ResultCallback = Callable[[dict], None]
 
 
-def run_local(work: list[dict], workers: int, on_result: ResultCallback) -> None:
+def run_local(work: list[dict], workers: int, on_result: ResultCallback,
+              gripper: Any = None) -> None:
     """
     Run tasks on a local process pool (``workers`` processes; 1: in this process).
 
     :param work: tasks from :func:`tasks`
     :param workers: number of processes, >= 1
     :param on_result: called in this process with each row as it is done
+    :param gripper: with one worker, a simulation of the tasks' configuration to run on
     """
     if workers <= 1:
         for task in work:
-            on_result(run_point(task))
+            on_result(run_point(task, gripper))
         return
     import concurrent.futures
     import multiprocessing
@@ -591,12 +614,12 @@ def run_dask(work: list[dict], address: str, on_result: ResultCallback) -> None:
 
 # --- the sweep ----------------------------------------------------------------------------------
 
-ProgressCallback = Callable[[int, int, float], None]
+ProgressCallback = Callable[[int, int, float, dict], None]
 
 
 def run_sweep(spec: dict, out: 'str | Path | None', workers: int = 1,
               scheduler: Optional[str] = None,
-              progress: Optional[ProgressCallback] = None) -> list[dict]:
+              progress: Optional[ProgressCallback] = None, gripper: Any = None) -> list[dict]:
     """
     Run a specification's points that ``out`` does not hold yet; write ``out`` sorted.
 
@@ -605,7 +628,10 @@ def run_sweep(spec: dict, out: 'str | Path | None', workers: int = 1,
         every point and write nothing
     :param workers: local processes (ignored with ``scheduler``)
     :param scheduler: a Dask scheduler address, or None for the local pool
-    :param progress: called after each new row with (points done, total, seconds since start)
+    :param progress: called after each new row with (points done, total, seconds since start,
+        the row)
+    :param gripper: a simulation of the spec's (single) configuration to run every point on in
+        this process (``workers`` and ``scheduler`` are then not used), or None
     :return: every row of the sweep, sorted by index (resumed rows as read from the CSV: text)
     :raises SpecError: ``out`` holds another specification's rows
     """
@@ -630,11 +656,13 @@ def run_sweep(spec: dict, out: 'str | Path | None', workers: int = 1,
             if appender is not None:
                 appender.add(row)
             if progress is not None:
-                progress(len(rows), total, time.perf_counter() - start)
+                progress(len(rows), total, time.perf_counter() - start, row)
 
         try:
             work = tasks(spec, todo)
-            if scheduler:
+            if gripper is not None:
+                run_local(work, 1, collect, gripper)
+            elif scheduler:
                 run_dask(work, scheduler, collect)
             else:
                 run_local(work, workers, collect)

@@ -14,6 +14,7 @@ import math
 from pathlib import Path
 from typing import Optional
 
+from adaptive_gripper.sim.sweep import parse_row
 import matplotlib
 import numpy as np
 
@@ -46,22 +47,8 @@ class Cell:
 
 def read_csv(path: 'str | Path') -> list[dict]:
     """Return a sweep CSV's rows with numbers parsed (empty cells: None)."""
-    rows = []
     with open(path, newline='') as stream:
-        for raw in csv.DictReader(stream):
-            row: dict = {}
-            for key, text in raw.items():
-                if text in ('', None):
-                    row[key] = None
-                elif text in ('true', 'false'):
-                    row[key] = text == 'true'
-                else:
-                    try:
-                        row[key] = float(text)
-                    except ValueError:
-                        row[key] = text
-            rows.append(row)
-    return rows
+        return [parse_row(raw) for raw in csv.DictReader(stream)]
 
 
 def cells(rows: list[dict], x: str, y: str) -> list[Cell]:

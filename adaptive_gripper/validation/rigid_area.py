@@ -14,7 +14,7 @@ Nothing here decides an outcome: the simulation does. Units are SI (m, rad) in t
 figure and the printed summaries use mm and degrees, as the paper does.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 import math
 from pathlib import Path
 import time
@@ -22,8 +22,10 @@ from typing import Callable, Optional, Sequence
 
 from adaptive_gripper.grasp import GraspConfig
 from adaptive_gripper.hardware.sim_backend import create_simulation, SimulatedGripper
-from adaptive_gripper.parts import make_part
+from adaptive_gripper.parts import make_part, PRESET_LENGTH
+from adaptive_gripper.sim.model import load_config
 from adaptive_gripper.sim.run import run_grasp
+from adaptive_gripper.sim.sweep import expand, load_spec, parse_row, run_sweep
 from adaptive_gripper.theory.rigid_jaw import (a_line, adaptivity_polygon, alpha_bounds,
                                                alpha_cur, inside, long_position_ok, radius_min,
                                                RigidJawParams)
@@ -374,22 +376,73 @@ def check_grid(radii: NDArray[np.float64], gaps: NDArray[np.float64], length: fl
                          f'in (0, {reach.max_length * MM:.1f}] mm')
 
 
+#: The validation's grid as a sweep specification (``adaptive-gripper sweep`` runs it too).
+SPEC_FILE = 'sweeps/rigid_area.yaml'
+
+
+def grid_spec(radii: ArrayLike, gaps: ArrayLike, length: float, yaw: float = 0.0,
+              config: 'GraspConfig | None' = None) -> dict:
+    """
+    Return the sweep specification of a grid of cylinders in the rigid jaw (radius-major).
+
+    :param radii: radii, m, shape (NR,)
+    :param gaps: gaps a, m, shape (NA,)
+    :param length: part length l, m
+    :param yaw: initial yaw psi, rad
+    :param config: grasp configuration (None: the driver's); its values become ``grasp.*``
+        parameters of one value each
+    :return: a specification for :func:`~adaptive_gripper.sim.sweep.load_spec`
+    """
+    parameters: dict = {'part.radius': [float(r) for r in np.asarray(radii).reshape(-1)],
+                        'offset': [float(a) for a in np.asarray(gaps).reshape(-1)]}
+    if config is not None:
+        parameters.update({f'grasp.{name}': [float(value)]
+                           for name, value in asdict(config).items()})
+    return {'design': 'rigid', 'parts': [{'shape': 'cylinder', 'radius': 0.01,
+                                          'length': float(length)}],
+            'schemes': ['basic'], 'yaws': [float(yaw)], 'parameters': parameters}
+
+
+def spec_grid(spec: dict) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float]:
+    """
+    Return the (radii, gaps, length, yaw) of a rigid-area specification (as :func:`grid_spec`).
+
+    :param spec: a loaded specification (``load_spec``) of one cylinder length and one yaw
+        that varies ``part.radius`` and ``offset``
+    :raises ValueError: the specification is not such a grid
+    """
+    points = expand(spec)
+    if spec['design'] != 'rigid' or len(spec['parts']) != 1 or len(spec['yaws']) != 1:
+        raise ValueError('a rigid-area sweep needs the rigid design, one part and one yaw')
+    if not {'part.radius', 'offset'} <= set(spec['parameters']):
+        raise ValueError('a rigid-area sweep varies part.radius and offset')
+    radii = np.array(sorted({p['parameters']['part.radius'] for p in points}))
+    gaps = np.array(sorted({p['offset'] for p in points}))
+    length = float(spec['parts'][0].get('length') or PRESET_LENGTH)
+    return radii, gaps, length, float(spec['yaws'][0])
+
+
 def sweep(radii: ArrayLike, gaps: ArrayLike, length: float, yaw: float = 0.0,
           gripper: 'SimulatedGripper | None' = None, config: 'GraspConfig | None' = None,
           progress: 'ProgressCallback | None' = None,
-          sim_config: 'dict | str | None' = None) -> SweepResult:
+          sim_config: 'dict | str | None' = None, workers: int = 1) -> SweepResult:
     """
     Simulate every (R, a) of a grid with the rigid jaw and compare with the analytic area.
+
+    The grasps run on the sweep engine (:mod:`adaptive_gripper.sim.sweep`) from the
+    specification of :func:`grid_spec`.
 
     :param radii: radii, m, shape (NR,), increasing
     :param gaps: gaps a, m, shape (NA,), increasing
     :param length: part length l, m
     :param yaw: initial yaw psi of every part, rad
-    :param gripper: a rigid-design simulation to use (None: a new one, closed afterwards)
-    :param config: grasp configuration (None: the defaults)
+    :param gripper: a rigid-design simulation of ``sim_config`` to run every point on in this
+        process (None: the engine builds its own, on ``workers`` processes)
+    :param config: grasp configuration (None: the driver's defaults)
     :param progress: called after each point with (index from 1, total, result)
-    :param sim_config: simulation configuration for a new gripper (a dict or a YAML path as
-        ``config/sim_rigid.yaml``; None: the packaged one); not used with ``gripper``
+    :param sim_config: simulation configuration (a dict or a YAML path as
+        ``config/sim_rigid.yaml``; None: the packaged one)
+    :param workers: local processes for the engine (without ``gripper``)
     :return: the sweep, points radius-major
     :raises ValueError: a grid the jaw cannot take (checked before the first grasp)
     """
@@ -397,32 +450,67 @@ def sweep(radii: ArrayLike, gaps: ArrayLike, length: float, yaw: float = 0.0,
     gaps = np.asarray(gaps, dtype=np.float64).reshape(-1)
     if len(radii) == 0 or len(gaps) == 0:
         raise ValueError('the grid needs at least one radius and one gap')
+    base = (sim_config if isinstance(sim_config, dict)
+            else load_config(sim_config, 'rigid'))
+    spec = load_spec(grid_spec(radii, gaps, length, yaw, config), base=base)
+    return run_spec(spec, gripper=gripper, progress=progress, workers=workers)
+
+
+def run_spec(spec: dict, out: 'str | Path | None' = None, workers: int = 1,
+             scheduler: 'str | None' = None, gripper: 'SimulatedGripper | None' = None,
+             progress: 'ProgressCallback | None' = None) -> SweepResult:
+    """
+    Run a rigid-area specification on the sweep engine and compare with the analytic area.
+
+    :param spec: a loaded specification (see :func:`spec_grid`)
+    :param out: the engine's CSV (resumed if it exists), or None
+    :param workers: local processes
+    :param scheduler: a Dask scheduler address, or None
+    :param gripper: a simulation to run every point on in this process, or None
+    :param progress: called after each new point with (points done, total, result)
+    :return: the sweep, points radius-major (resumed points have no wall or CPU time: nan)
+    :raises ValueError: a grid the jaw cannot take (checked before the first grasp)
+    """
+    radii, gaps, length, yaw = spec_grid(spec)
     own = gripper is None
-    sim = create_simulation('rigid', sim_config) if own else gripper
+    sim = create_simulation('rigid', spec['_base']) if own else gripper
     try:
         if sim.design != 'rigid':
             raise ValueError(f'the sweep needs the rigid design, got {sim.design!r}')
         check_grid(radii, gaps, length, sim, yaw)
         params = sim.model.extra['params']
-        scale = (_spacing(radii), _spacing(gaps))
         friction = sim.model.friction
-        result = SweepResult(length=float(length), yaw=float(yaw), radii=radii, gaps=gaps,
-                             params=params,
-                             # pybullet multiplies the two bodies' friction factors.
-                             face_friction=friction['link_7'] * friction['part'],
-                             solver_iterations=sim.model.settings.solver_iterations)
-        total = len(radii) * len(gaps)
-        for radius in radii:
-            for gap in gaps:
-                point = simulate_point(sim, float(radius), float(gap), length, params, yaw,
-                                       scale, config)
-                result.points.append(point)
-                if progress is not None:
-                    progress(len(result.points), total, point)
-        return result
+        iterations = sim.model.settings.solver_iterations
     finally:
         if own:
             sim.close()
+    scale = (_spacing(radii), _spacing(gaps))
+    polygon = adaptivity_polygon(length, params)
+
+    def point(row: dict) -> PointResult:
+        row = parse_row(row)
+        R, a = float(row['part.radius']), float(row['offset'])
+        return PointResult(
+            R=R, a=a, predicted=bool(inside(R, a, length, params)),
+            success=bool(row['success']), error=row['error'] or '',
+            location_time=row['location_time'], sim_time=float(row['sim_time']),
+            wall_time=row.get('wall_time', math.nan), cpu_time=row.get('cpu_time', math.nan),
+            alpha_start=float(alpha_cur(a, R, params)),
+            distance=float(signed_distance(R, a, polygon)),
+            grid_distance=float(signed_distance(R, a, polygon, scale)),
+            violated=violated_conditions(R, a, length, params))
+
+    def report(done: int, total: int, _elapsed: float, row: dict) -> None:
+        if progress is not None:
+            progress(done, total, point(row))
+
+    rows = run_sweep(spec, out, workers=workers, scheduler=scheduler, progress=report,
+                     gripper=gripper)
+    return SweepResult(length=float(length), yaw=float(yaw), radii=radii, gaps=gaps,
+                       params=params, points=[point(row) for row in rows],
+                       # pybullet multiplies the two bodies' friction factors.
+                       face_friction=friction['link_7'] * friction['part'],
+                       solver_iterations=iterations)
 
 
 def _spacing(values: NDArray[np.float64]) -> float:

@@ -1,0 +1,316 @@
+"""
+Design sweeps (issue 14): specifications, point keys, the local and the Dask engines, resuming.
+
+The engine tests run ``config/sweeps/rigid_area_small.yaml`` (16 rigid-jaw grasps) through the
+command line in fresh processes: on 1 and on 2 local workers, resumed from a partial CSV, and on
+a real Dask scheduler with two worker processes on 127.0.0.1, one of which is killed while it
+runs a point. Every run must give the same CSV, byte for byte.
+"""
+
+import csv
+import json
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import time
+
+from adaptive_gripper.cli.main import main
+from adaptive_gripper.sim import sweep
+from adaptive_gripper.sim.sweep_plot import optimum, plot_sweep, read_csv
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SMALL = ROOT / 'config' / 'sweeps' / 'rigid_area_small.yaml'
+SHIPPED = sorted((ROOT / 'config' / 'sweeps').glob('*.yaml'))
+ENV = dict(os.environ, PYTHONPATH=os.pathsep.join(
+    [str(ROOT)] + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p]))
+DASK = Path(sys.executable).with_name('dask')
+
+
+def _sweep_cli(*args: str, timeout: float = 120.0) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, '-m', 'adaptive_gripper.cli.main', 'sweep', *args],
+                          env=ENV, capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+
+
+@pytest.fixture(scope='module')
+def reference(tmp_path_factory) -> Path:
+    """Run the small spec on one worker (in the sweep's own process); return its CSV."""
+    out = tmp_path_factory.mktemp('sweep') / 'one.csv'
+    done = _sweep_cli(str(SMALL), '--out', str(out), '--workers', '1')
+    assert done.returncode == 0, done.stderr
+    return out
+
+
+def _keys(path: Path) -> list[str]:
+    with open(path, newline='') as stream:
+        return [row['key'] for row in csv.DictReader(stream)]
+
+
+# --- specifications -----------------------------------------------------------------------------
+
+@pytest.mark.parametrize('spec', SHIPPED, ids=lambda p: p.name)
+def test_shipped_specs_load(spec) -> None:
+    loaded = sweep.load_spec(spec)
+    points = sweep.expand(loaded)
+    assert len({p['key'] for p in points}) == len(points)
+    assert [p['index'] for p in points] == list(range(len(points)))
+
+
+def test_rigid_area_spec_is_the_validation_grid() -> None:
+    points = sweep.expand(sweep.load_spec(ROOT / 'config' / 'sweeps' / 'rigid_area.yaml'))
+    assert len(points) == 21 * 24
+    radii = sorted({p['parameters']['part.radius'] for p in points})
+    gaps = sorted({p['offset'] for p in points})
+    np.testing.assert_allclose(radii, np.arange(2, 23) * 1e-3)
+    np.testing.assert_allclose(gaps, np.arange(0, 116, 5) * 1e-3)
+    # Radius-major, as the validation's columns.
+    assert points[1]['parameters']['part.radius'] == points[0]['parameters']['part.radius']
+    assert points[1]['offset'] > points[0]['offset']
+
+
+def _spec(**changes) -> dict:
+    base = {'design': 'adaptive', 'parts': ['T1', 'C'], 'schemes': ['basic', 'joint_b_fixed'],
+            'offsets': [0.02, 0.03], 'parameters': {'drive.voltage': [9.0, 12.0]}}
+    base.update(changes)
+    return base
+
+
+@pytest.mark.parametrize('changes, message', [
+    ({'design': 'hydraulic'}, 'design: expected adaptive or rigid'),
+    ({'colour': 'red'}, 'unknown key'),
+    ({'schemes': ['fast']}, 'unknown scheme'),
+    ({'parameters': {'motor.gear': [1.0]}}, 'unknown motor parameter'),
+    ({'parameters': {'sim.linkage.points.Z': [1.0]}}, 'has no linkage.points.Z'),
+    ({'parameters': {'sim.linkage': [1.0]}}, 'names a section'),
+    ({'parameters': {'spring': [1.0]}}, 'unknown parameter'),
+    ({'parameters': {'drive.voltage': {'low': 9.0, 'high': 12.0}}}, 'needs samples'),
+    ({'parameters': {'drive.voltage': {'low': 12.0, 'high': 9.0}}, 'samples': 2}, 'low < high'),
+    ({'parameters': {'drive.voltage': {'first': 9, 'last': 6, 'step': 1}}}, 'first <= last'),
+    ({'parameters': {'drive.voltage': ['high']}}, 'expected a number'),
+    ({'offsets': [0.03, 0.03]}, 'same grasp'),
+    ({'parts': ['T9']}, 'unknown part preset'),
+    ({'design': 'rigid', 'schemes': ['joint_b_fixed']}, 'basic scheme only'),
+    ({'design': 'rigid', 'parts': [{'shape': 'cylinder', 'radius': 0.01}],
+      'schemes': ['basic'], 'parameters': {'linkage.crank_scale': [1.0]}}, 'only the adaptive'),
+    ({'samples': 3}, 'no parameter has a random'),
+])
+def test_bad_specs_are_named(changes, message) -> None:
+    with pytest.raises(sweep.SpecError, match=message):
+        sweep.load_spec(_spec(**changes))
+
+
+def test_bad_spec_on_the_command_line_is_one_line_and_status_2(tmp_path, capsys) -> None:
+    spec = tmp_path / 'bad.yaml'
+    spec.write_text('design: adaptive\nparameters:\n  motor.gear: [1.0]\n')
+    assert main(['sweep', str(spec), '--out', str(tmp_path / 'x.csv')]) == 2
+    err = capsys.readouterr().err
+    assert err.count('\n') == 1 and 'unknown motor parameter' in err
+    assert not (tmp_path / 'x.csv').exists()
+
+
+def test_points_order_and_keys() -> None:
+    points = sweep.expand(sweep.load_spec(_spec()))
+    assert len(points) == 2 * 2 * 2 * 2
+    # Innermost the offset, then the scheme, the part, and outermost the parameter.
+    assert [p['offset'] for p in points[:2]] == [0.02, 0.03]
+    assert points[0]['parameters'] == {'drive.voltage': 9.0}
+    assert points[-1]['parameters'] == {'drive.voltage': 12.0}
+    again = sweep.expand(sweep.load_spec(_spec(parameters={'drive.voltage': [12.0, 9.0]})))
+    # A point's key is its inputs, not its place in the sweep.
+    assert {p['key']: p['part_name'] for p in points} == {
+        p['key']: p['part_name'] for p in again}
+    assert points[0]['index'] == 0 and again[0]['key'] != points[0]['key']
+
+
+def test_random_draws_come_from_the_seed_and_the_sample() -> None:
+    spec = _spec(samples=3, parameters={'drive.voltage': {'low': 6.0, 'high': 18.0},
+                                        'linkage.crank_scale': [0.9, 1.1]})
+    first = sweep.expand(sweep.load_spec(spec))
+    second = sweep.expand(sweep.load_spec(spec))
+    other = sweep.expand(sweep.load_spec(dict(spec, seed=1)))
+    voltages = [p['parameters']['drive.voltage'] for p in first]
+    assert voltages == [p['parameters']['drive.voltage'] for p in second]
+    assert voltages != [p['parameters']['drive.voltage'] for p in other]
+    assert all(6.0 <= v < 18.0 for v in voltages)
+    # One draw per sample: every grid point, part and scheme of a sample sees the same value.
+    per_sample = len(first) // 3
+    assert len(set(voltages[:per_sample])) == 1 and len(set(voltages)) == 3
+    rng = np.random.default_rng([0, 1])
+    assert voltages[per_sample] == rng.uniform(6.0, 18.0)
+
+
+def test_setup_sets_each_namespace() -> None:
+    spec = sweep.load_spec(_spec(parameters={
+        'sim.linkage.springs.joint_b.stiffness': [0.8], 'motor.gear_ratio': [500.0],
+        'grasp.current_limit': [1.5], 'driver.control_rate': [200.0], 'drive.voltage': [9.0],
+        'sim.simulation.solver_iterations': [80.0]}))
+    setup = sweep.point_setup(sweep.expand(spec)[0], spec['_base'])
+    assert setup['sim']['linkage']['springs']['joint_b']['stiffness'] == 0.8
+    assert setup['sim']['simulation']['solver_iterations'] == 80
+    assert isinstance(setup['sim']['simulation']['solver_iterations'], int)
+    assert setup['motor']['gear_ratio'] == 500.0 and setup['motor']['supply_voltage'] == 9.0
+    assert setup['grasp'] == {'current_limit': 1.5, 'close_voltage': 9.0}
+    assert setup['driver'] == {'control_rate': 200.0}
+    # The base configuration is not touched.
+    assert spec['_base']['linkage']['springs']['joint_b']['stiffness'] == 0.5
+
+
+@pytest.mark.parametrize('scale', [0.8, 1.25])
+def test_crank_scale_moves_the_frame_pivots_only(scale) -> None:
+    spec = sweep.load_spec(_spec(parameters={'linkage.crank_scale': [scale]}))
+    base = {k: np.array(v) for k, v in spec['_base']['linkage']['points'].items()}
+    moved = {k: np.array(v) for k, v in sweep.point_setup(
+        sweep.expand(spec)[0], spec['_base'])['sim']['linkage']['points'].items()}
+    assert np.linalg.norm(moved['E'] - moved['O']) == pytest.approx(
+        scale * np.linalg.norm(base['E'] - base['O']))
+    # O-E-F-Q stays a parallelogram; the contour and the plate stay in place.
+    np.testing.assert_allclose(moved['E'] - moved['O'], moved['F'] - moved['Q'], atol=1e-12)
+    for name in 'BEFGH':
+        np.testing.assert_array_equal(moved[name], base[name])
+
+
+# --- engines ------------------------------------------------------------------------------------
+
+def test_two_local_workers_give_the_same_csv(reference, tmp_path) -> None:
+    out = tmp_path / 'two.csv'
+    done = _sweep_cli(str(SMALL), '--out', str(out), '--workers', '2', '--plot',
+                      str(tmp_path / 'small.png'))
+    assert done.returncode == 0, done.stderr
+    assert out.read_bytes() == reference.read_bytes()
+    assert 'sweep: 16/16 points' in done.stderr
+    assert (tmp_path / 'small.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+    rows = read_csv(reference)
+    assert len(rows) == 16 and len({row['key'] for row in rows}) == 16
+    # Both outcomes occur: a test of equal files that only ever saw one outcome proves less.
+    assert {row['success'] for row in rows} == {True, False}
+    for row in rows:
+        assert (row['location_time'] is not None) == row['success']
+        assert row['error'] is None if row['success'] else row['error']
+        # Located: rank 6, or 5 for a cylinder whose one free motion is its own spin.
+        assert row['final_rank'] in ((5, 6) if row['success'] else range(7))
+
+
+def test_a_rerun_skips_finished_points(reference, tmp_path) -> None:
+    out = tmp_path / 'partial.csv'
+    lines = reference.read_text().splitlines(keepends=True)
+    # Header, five finished points out of order and a line cut off by an interrupted run.
+    out.write_text(''.join([lines[0]] + lines[9:12] + lines[2:4] + [lines[5][:20]]))
+    done = _sweep_cli(str(SMALL), '--out', str(out), '--workers', '1')
+    assert done.returncode == 0, done.stderr
+    assert out.read_bytes() == reference.read_bytes()
+    assert 'sweep: 6/16 points' in done.stderr.splitlines()[0]
+
+
+def test_resume_refuses_another_specs_csv(reference, tmp_path) -> None:
+    out = tmp_path / 'other.csv'
+    out.write_text('key,index,design\n')
+    done = _sweep_cli(str(SMALL), '--out', str(out))
+    assert done.returncode == 2
+    assert "columns are not this specification's" in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1
+
+
+def _start(args: list[str], log: Path) -> subprocess.Popen:
+    return subprocess.Popen(args, env=ENV, stdout=subprocess.DEVNULL,
+                            stderr=open(log, 'w'), cwd=ROOT)
+
+
+def _wait(condition, timeout: float, what: str) -> None:
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > deadline:
+            raise AssertionError(f'timed out waiting for {what}')
+        time.sleep(0.05)
+
+
+@pytest.mark.skipif(not DASK.exists(), reason='distributed is not installed')
+def test_dask_cluster_gives_the_same_csv_and_survives_a_lost_worker(reference,
+                                                                    tmp_path) -> None:
+    from distributed import Client
+    scheduler_file = tmp_path / 'scheduler.json'
+    processes = [_start([str(DASK), 'scheduler', '--host', '127.0.0.1', '--port', '0',
+                         '--no-dashboard', '--scheduler-file', str(scheduler_file)],
+                        tmp_path / 'scheduler.log')]
+    try:
+        _wait(lambda: scheduler_file.exists() and scheduler_file.stat().st_size, 30,
+              'the scheduler')
+        address = json.loads(scheduler_file.read_text())['address']
+        assert address.startswith('tcp://127.0.0.1:')
+        workers = {}
+        for name in ('w1', 'w2'):
+            worker = _start([str(DASK), 'worker', address, '--name', name, '--nthreads', '1',
+                             '--no-nanny', '--no-dashboard', '--host', '127.0.0.1'],
+                            tmp_path / f'{name}.log')
+            processes.append(worker)
+            workers[worker.pid] = worker
+        with Client(address, timeout=10) as client:
+            _wait(lambda: len(client.scheduler_info()['workers']) == 2, 30, 'two workers')
+            pids = client.run(os.getpid)
+            assert set(pids.values()) == set(workers)
+            out = tmp_path / 'dask.csv'
+            run = subprocess.Popen([sys.executable, '-m', 'adaptive_gripper.cli.main', 'sweep',
+                                    str(SMALL), '--out', str(out), '--scheduler', address],
+                                   env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                   text=True, cwd=ROOT)
+            processes.append(run)
+
+            def busy_worker():
+                """Return (pid, keys) of a worker running a point, after a first row."""
+                if not out.exists() or len(out.read_text().splitlines()) < 3:
+                    return None
+                for worker_address, keys in client.processing().items():
+                    if keys and worker_address in pids:
+                        return pids[worker_address], list(keys)
+                return None
+
+            found = []
+            _wait(lambda: found.append(busy_worker()) or found[-1], 60, 'a busy worker')
+            pid, lost_keys = found[-1]
+            workers[pid].send_signal(signal.SIGKILL)
+            workers[pid].wait(10)
+            rows_at_kill = len(out.read_text().splitlines()) - 1
+            stdout, stderr = run.communicate(timeout=90)
+        assert run.returncode == 0, stderr
+        assert rows_at_kill < 16, 'the sweep ended before the worker was killed'
+        assert out.read_bytes() == reference.read_bytes()
+        keys = _keys(out)
+        assert len(keys) == len(set(keys)) == 16
+        # The points the killed worker was running were rerun and are there once each.
+        for key in lost_keys:
+            assert key.removeprefix('sweep-point-') in keys
+        assert 'on Dask at' in stdout
+    finally:
+        for process in reversed(processes):
+            if process.poll() is None:
+                process.send_signal(signal.SIGTERM)
+                try:
+                    process.wait(10)
+                except subprocess.TimeoutExpired:
+                    process.kill()
+
+
+# --- pictures -----------------------------------------------------------------------------------
+
+def test_heat_map_and_optimum(tmp_path) -> None:
+    rows = []
+    for part in ('T1', 'C'):
+        for scheme in ('basic', 'joint_b_fixed'):
+            for x in (0.8, 1.0, 1.25):
+                for y in (6.0, 12.0):
+                    located = not (x == 0.8 and y == 6.0 and part == 'C')
+                    time_ = 1.0 / (x * y) + (0.1 if scheme == 'basic' else 0.0)
+                    rows.append({'part': part, 'scheme': scheme, 'crank': x, 'volts': y,
+                                 'success': located,
+                                 'location_time': time_ if located else None})
+    best = optimum(rows, 'crank', 'volts')
+    assert (best.x, best.y, best.points, best.located) == (1.25, 12.0, 4, 4)
+    assert best.mean_time == pytest.approx(1 / 15 + 0.05)
+    for metric in ('location_time', 'success'):
+        png = plot_sweep(rows, tmp_path / f'{metric}.png', 'crank', 'volts', metric,
+                         baseline=(1.0, 12.0))
+        assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+    with pytest.raises(ValueError, match='not a column'):
+        plot_sweep(rows, tmp_path / 'x.png', 'crank', 'amps')
