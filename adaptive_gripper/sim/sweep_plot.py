@@ -128,8 +128,7 @@ def plot_sweep(rows: list[dict], path: 'str | Path', x: str, y: str,
         values.extend(grid[np.isfinite(grid)].tolist())
     low, high = (0.0, 1.0) if metric == 'success' else (
         (min(values), max(values)) if values else (0.0, 1.0))
-    cmap = plt.get_cmap('RdYlGn' if metric == 'success' else 'viridis').copy()
-    cmap.set_bad('0.8')
+    cmap = plt.get_cmap('RdYlGn' if metric == 'success' else 'viridis').with_extremes(bad='0.8')
     image = None
     for k, (name, grid) in enumerate(sorted(grids.items())):
         ax = axes[k // columns][k % columns]
