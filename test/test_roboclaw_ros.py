@@ -11,7 +11,7 @@ RoboClaw senses no contacts.
 import math
 import time
 
-from adaptive_gripper.hardware.config import config_path
+from adaptive_gripper.files import config_path
 from adaptive_gripper.ros.client import client_session, make_goal, preset_part
 from adaptive_gripper.ros.process import BringupProcess
 from adaptive_gripper.sim.roboclaw_emulator import EmulatorProcess

@@ -87,10 +87,15 @@ def test_monitor_prints_stage_changes(bringup):
     names = [line.split()[2] for line in lines]
     assert 'APPROACH' in names and all('rank' in line and 'free motions' in line
                                        for line in lines)
+    # times count from the grasp's start: 0 at APPROACH, then the grasp's own seconds
+    times = [float(line.split()[0]) for line in lines]
+    assert times[names.index('APPROACH')] == 0.0
+    assert all(0.0 <= time < 30.0 for time in times[names.index('APPROACH'):])
 
 
-def test_experiment_json_through_the_action(bringup):
-    done = cli('experiment', '--json', '--attach', '--timeout', '10', timeout=600)
+def test_experiment_json_through_the_action(bringup, tmp_path):
+    done = cli('experiment', '--json', '--attach', '--timeout', '10', '--record', str(tmp_path),
+               timeout=600)
     assert done.returncode in (0, 1), done.stderr
     data = json.loads(done.stdout)
     rows = data['rows']
@@ -101,6 +106,15 @@ def test_experiment_json_through_the_action(bringup):
         assert (row['location_time'] is not None and row['location_time'] > 0) == row['success']
     assert 'mean_reduction' in data
     assert done.returncode == (0 if all(row['success'] for row in rows) else 1)
+    # one recording per grasp, each with its grasp's locating states
+    from mcap.reader import make_reader
+    for part in PARTS:
+        for scheme in ('basic', 'joint_b_fixed'):
+            with open(tmp_path / f'{part}_{scheme}.mcap', 'rb') as stream:
+                summary = make_reader(stream).get_summary()
+            counts = {summary.channels[key].topic: count
+                      for key, count in summary.statistics.channel_message_counts.items()}
+            assert counts.get('/gripper/locating_state', 0) > 50, (part, scheme, counts)
     assert '[8/8]' in done.stderr
 
 
@@ -109,3 +123,37 @@ def test_bringup_refuses_a_bad_parameter_in_one_line(ros_domain_id):
     assert done.returncode == 2
     error = [line for line in done.stderr.splitlines() if 'error' in line]
     assert len(error) == 1 and 'goal_policy' in error[0] and 'Traceback' not in done.stderr
+
+
+@pytest.mark.parametrize(('arguments', 'named'), [
+    (['--params-file', '/nonexistent/params.yaml'], 'params file'),
+    (['--params-file', 'MALFORMED'], 'params file'),
+    (['-p', 'gripper_driver:goal_policy:=foo'], 'goal_policy'),
+    (['-p', '/gripper/gripper_driver:goal_policy:=foo'], 'goal_policy'),
+    (['-p', 'nobody:goal_policy:=preempt'], "no node 'nobody'"),
+    (['-p', 'gripper_driver:no_such_parameter:=1'], 'no_such_parameter'),
+    (['-p', 'default_current:=20.0'], 'default_current 20 A exceeds max_current 10 A'),
+    (['-p', 'sim.default_offset:=0.5'], 'beyond the reach of the jaws'),
+    (['-p', 'sim.default_yaw:=1.0'], 'sim.default_yaw'),
+    (['-r', '__ns:=/bad-ns'], 'remap rule'),
+])
+def test_bringup_bad_ros_arguments_are_one_line_exit_2(ros_domain_id, tmp_path, arguments,
+                                                       named):
+    if 'MALFORMED' in arguments:
+        bad = tmp_path / 'bad.yaml'
+        bad.write_text('gripper_driver:\n  ros__parameters: [1, 2\n')
+        arguments = [str(bad) if item == 'MALFORMED' else item for item in arguments]
+    done = cli('bringup', '--ros-args', *arguments, timeout=60)
+    assert done.returncode == 2, done.stderr
+    lines = [line for line in done.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and named in lines[0], done.stderr
+    assert '/project/src' not in lines[0]
+
+
+def test_grasp_command_plots_its_timeline(bringup, tmp_path):
+    picture = tmp_path / 'timeline.png'
+    done = cli('grasp', '--part', 'T2', '--offset', '0.03', '--timeout', '10', '--wait', '30',
+               '--plot', str(picture))
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert f'timeline written to {picture}' in done.stdout
+    assert picture.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and picture.stat().st_size > 20000

@@ -8,8 +8,9 @@ import json
 import math
 
 from adaptive_gripper.cli.main import main
-from adaptive_gripper.hardware.config import share_path
+from adaptive_gripper.files import share_path
 from adaptive_gripper.hardware.sim_backend import create_simulation
+from adaptive_gripper.locating.locator import part_symmetry
 from adaptive_gripper.locating.stages import STAGE_NAMES
 from adaptive_gripper.parts import make_part, preset
 from adaptive_gripper.sim.model import build_model
@@ -172,3 +173,24 @@ def test_simulate_bad_input_is_one_line_and_status_two(capsys) -> None:
     assert main(['simulate', '--part', 'T1', '--offset', '0.2']) == 2
     assert main(['simulate', '--part', 'T1', '--design', 'rigid',
                  '--scheme', 'joint_b_fixed']) == 2
+
+
+def test_a_round_prism_locates_like_a_cylinder(gripper) -> None:
+    # 100 points on a circle of 10 mm (the part keeps at most 64 of them): the locator takes
+    # its free turn about its own axis from the goal's section, as for a cylinder
+    angles = np.linspace(0.0, 2.0 * np.pi, 100, endpoint=False)
+    points = 0.01 * np.column_stack([np.cos(angles), np.sin(angles)])
+    part = make_part('', 'prism', length=0.038, section=(points - points.min(axis=0)).tolist())
+    assert part_symmetry(part) is not None
+    assert part_symmetry(preset('T1')) is None
+    run = run_grasp(gripper, part, 'basic', 0.03)
+    assert run.success, run.message
+
+
+def test_simulate_plots_the_timeline(tmp_path, capsys) -> None:
+    picture = tmp_path / 'timeline.png'
+    assert main(['simulate', '--part', 'T1', '--scheme', 'joint_b_fixed', '--plot',
+                 str(picture)]) == 0
+    assert picture.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and picture.stat().st_size > 20000
+    assert main(['simulate', '--part', 'T1', '--plot', str(tmp_path / 'timeline.jpg')]) == 2
+    assert 'must end in .png' in capsys.readouterr().err

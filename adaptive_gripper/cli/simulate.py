@@ -38,6 +38,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--config', default=None, help='simulation YAML (config/sim_*.yaml)')
     parser.add_argument('--render', metavar='DIR', default=None,
                         help='write PNG frames: first contact, mid-location, on the stop')
+    parser.add_argument('--plot', metavar='FILE.png', default=None,
+                        help='write the grasp timeline (stages, rank, current, position, gap)')
+    parser.add_argument('--estimator', default='contacts', choices=('contacts', 'model'),
+                        help='the locating source the grasp decides on: the sensed contacts '
+                             '(default) or the model of the motor alone (no contacts used)')
+    parser.add_argument('--compare', action='store_true',
+                        help='run the other source beside it and report both (the grasp still '
+                             'decides on --estimator)')
     parser.add_argument('--json', action='store_true', help='print the result as JSON')
 
 
@@ -71,9 +79,14 @@ def run(args: argparse.Namespace) -> int:
         raise CliError('--max-current and --timeout must not be negative')
     if args.render == '':
         raise CliError('--render needs a folder name, got an empty one')
+    if args.plot is not None and not args.plot.endswith('.png'):
+        raise CliError(f'--plot {args.plot!r}: the file name must end in .png')
     design, config = _design(args)
     if args.scheme == 'joint_b_fixed' and design == 'rigid':
         raise CliError('--scheme joint_b_fixed needs joint B: the rigid design has none')
+    if (args.estimator == 'model' or args.compare) and design == 'rigid':
+        raise CliError('--estimator model and --compare need the adaptive design: the model '
+                       'follows the linkage of joint B')
     part = make_part(args.part, radius=args.radius, length=args.length)
     render_dir = Path(args.render) if args.render is not None else None
     if render_dir is not None:
@@ -84,11 +97,20 @@ def run(args: argparse.Namespace) -> int:
     gripper = create_simulation(design, config)
     try:
         on_frame = _frame_writer(render_dir) if render_dir is not None else None
-        outcome = run_grasp(gripper, part, args.scheme, args.offset, args.yaw,
-                            args.max_current, args.timeout, GraspConfig(),
-                            on_frame=on_frame, on_progress=_Progress())
+        progress = _Progress()
+        try:
+            outcome = run_grasp(gripper, part, args.scheme, args.offset, args.yaw,
+                                args.max_current, args.timeout, GraspConfig(),
+                                on_frame=on_frame, on_progress=progress,
+                                source=args.estimator, compare=args.compare)
+        except ValueError as error:
+            raise CliError(str(error)) from None
     finally:
         gripper.close()
+    if args.plot is not None:
+        from adaptive_gripper.timeline import plot_timeline
+        plot_timeline(progress.samples, args.plot, f'{design} gripper, {args.part} '
+                      f'({args.scheme}), a = {args.offset * 1e3:g} mm: {outcome.message}')
     result = outcome.as_dict()
     result.update(part=args.part, scheme=args.scheme, design=design, offset=args.offset)
     if args.json:
@@ -101,24 +123,67 @@ def run(args: argparse.Namespace) -> int:
               f'{outcome.wall_time:.3f} s')
         for stamp, name in outcome.stages:
             print(f'  {stamp:8.3f} s  {name}')
+        if outcome.compare is not None:
+            _print_comparison(outcome.compare, args.estimator)
     return 0 if outcome.success else 1
 
 
-def _frame_writer(folder: Path):
-    import matplotlib.image
+def _print_comparison(other: dict, selected: str) -> None:
+    """Print the other source's stages beside the selected one's."""
+    located, cost = other['location_time'], other['cost_per_tick']
+    where = (f'located {located:.3f} s after its first contact' if located is not None
+             else 'not located')
+    share = 100 * other['stage_agreement']
+    print(f"beside it, source {other['source']}: {where}; same stage as {selected} on "
+          f"{share:.1f} % of {other['ticks']} samples; {cost['selected'] * 1e6:.0f} us per "
+          f"sample for {selected}, {cost['other'] * 1e6:.0f} us for {other['source']}")
+    for stamp, name in other['stages']:
+        print(f'  {stamp:8.3f} s  {name}')
 
-    def write(name: str, gripper) -> None:
-        matplotlib.image.imsave(folder / f'{name}.png', gripper.render())
+
+def _frame_writer(folder: Path):
+    """Return an on_frame callback writing each frame as a PNG labelled with time and stage."""
+    import matplotlib
+    matplotlib.use('Agg')
+    from matplotlib import pyplot
+    start: list = []
+
+    def write(name: str, gripper, snapshot) -> None:
+        image = gripper.render()
+        start.append(start[0] if start else snapshot.stamp)
+        figure = pyplot.figure(figsize=(image.shape[1] / 100, image.shape[0] / 100 + 0.35),
+                               dpi=100)
+        axes = figure.add_axes((0, 0, 1, image.shape[0] / (image.shape[0] + 35)))
+        axes.imshow(image)
+        axes.axis('off')
+        figure.text(0.01, 0.99, f'{name.replace("_", " ")}: {snapshot.stamp - start[0]:.3f} s '
+                    f'after the first contact, {snapshot.stage_name}, rank {snapshot.rank}',
+                    va='top', fontsize=10)
+        figure.savefig(folder / f'{name}.png')
+        pyplot.close(figure)
     return write
 
 
 class _Progress:
-    """Writes one progress line on stderr per second of wall time once a run is long."""
+    """
+    Writes one progress line on stderr per second of wall time once a run is long.
+
+    It also keeps every sample for ``--plot``.
+    """
 
     def __init__(self) -> None:
         self.next = PROGRESS_AFTER
+        self.samples: list = []
+        self._start: 'float | None' = None
 
     def __call__(self, wall: float, state, snapshot) -> None:
+        from adaptive_gripper.timeline import TimelineSample
+        if self._start is None:
+            self._start = state.stamp
+        self.samples.append(TimelineSample(
+            time=state.stamp - self._start, stage=snapshot.stage, rank=snapshot.rank,
+            current=state.motor.current, position=state.motor.position,
+            distance=snapshot.distance_to_stop))
         if wall >= self.next:
             self.next = wall + 1.0
             sys.stderr.write(f'simulate: {state.stamp:.2f} s simulated in {wall:.1f} s, '

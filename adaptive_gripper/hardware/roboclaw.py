@@ -28,8 +28,8 @@ import time
 from typing import Any, Callable
 
 from adaptive_gripper.documents import read_document
+from adaptive_gripper.files import config_path
 from adaptive_gripper.hardware import roboclaw_protocol as rc
-from adaptive_gripper.hardware.config import config_path
 from adaptive_gripper.hardware.interface import (Capabilities, DriveCommand, GripperHardware,
                                                  HardwareState, LinkError, MotorReading,
                                                  UnsupportedCommand)

@@ -41,7 +41,8 @@ from adaptive_gripper.hardware.interface import (Capabilities, check_sim_fault, 
 from adaptive_gripper.hardware.motor import DCMotor, load_motor_params, MotorParams
 from adaptive_gripper.locating.observer import merge_contacts
 from adaptive_gripper.parts import PartSpec, polygon_area, polygon_centroid, section_inertia
-from adaptive_gripper.sim.model import build_model, GripperModel, load_config, Reach
+from adaptive_gripper.sim.model import (build_model, description_urdf, GripperModel,
+                                        load_config, Reach)
 import numpy as np
 from numpy.typing import NDArray
 
@@ -92,6 +93,9 @@ _DRIVE_MARGIN = 1.5
 # Within this angle (rad) of a motor end stop the jaw counts as on it.
 _END_STOP_BAND = 1e-3
 
+# Vertical field of view of the rendering camera, deg.
+_FIELD_OF_VIEW = 40.0
+
 # Opening: voltage per rad of remaining travel, and the angle (rad) counted as open.
 _OPEN_GAIN = 40.0
 _OPEN_TOLERANCE = 0.01
@@ -109,6 +113,9 @@ class InjectedFault(HardwareError):
 class SimulatedGripper(GripperHardware, SimulationControls):
     """A simulated gripper (adaptive or rigid design) with its DC motor, in one pybullet client."""
 
+    #: A part is spawned turned by less than this about Z, rad (exclusive).
+    max_yaw = math.pi / 4
+
     def __init__(self, client: int, model: GripperModel,
                  motor_params: 'MotorParams | None' = None) -> None:
         """
@@ -119,6 +126,7 @@ class SimulatedGripper(GripperHardware, SimulationControls):
         :param motor_params: the DC motor (None: config/motor.yaml)
         """
         self._client = client
+        self._urdf_path: 'str | None' = None
         self.model = model
         self.motor = DCMotor(motor_params or load_motor_params())
         self._steps = 0
@@ -199,16 +207,17 @@ class SimulatedGripper(GripperHardware, SimulationControls):
     # --- construction -------------------------------------------------------------------------
 
     def _load_urdf(self, text: str) -> int:
-        handle, path = tempfile.mkstemp(suffix='.urdf', prefix='adaptive_gripper_')
-        try:
+        # One file per gripper, written once: pybullet keeps what it read from a file path for
+        # the life of the client, so a new path at every reset would grow it by ~7 kB a grasp.
+        if self._urdf_path is None:
+            handle, path = tempfile.mkstemp(suffix='.urdf', prefix='adaptive_gripper_')
             with os.fdopen(handle, 'w', encoding='utf-8') as stream:
                 stream.write(text)
-            with _quiet_output():
-                return pybullet.loadURDF(path, useFixedBase=True,
-                                         flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
-                                         physicsClientId=self._client)
-        finally:
-            os.unlink(path)
+            self._urdf_path = path
+        with _quiet_output():
+            return pybullet.loadURDF(self._urdf_path, useFixedBase=True,
+                                     flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
+                                     physicsClientId=self._client)
 
     def _com_frame(self, link: int) -> tuple:
         state = pybullet.getLinkState(self.body, link, physicsClientId=self._client)
@@ -488,9 +497,13 @@ class SimulatedGripper(GripperHardware, SimulationControls):
                        f'{self.motor.voltage_command:.1f} V, no encoder counts)')
 
     def close(self) -> None:
-        """Disconnect the pybullet client (idempotent)."""
+        """Disconnect the pybullet client and remove its URDF file (idempotent)."""
         if self._client is not None and pybullet.isConnected(self._client):
             pybullet.disconnect(self._client)
+        if self._urdf_path is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(self._urdf_path)
+            self._urdf_path = None
 
     # --- state --------------------------------------------------------------------------------
 
@@ -550,7 +563,7 @@ class SimulatedGripper(GripperHardware, SimulationControls):
         reach = self.reach
         if not (math.isfinite(offset) and 0.0 <= offset <= reach.max_offset):
             raise ValueError(f'offset {offset} m is outside [0, {reach.max_offset:.3f}] m')
-        if not (math.isfinite(yaw) and abs(yaw) < math.pi / 4):
+        if not (math.isfinite(yaw) and abs(yaw) < self.max_yaw):
             raise ValueError(f'yaw {yaw} rad is outside (-pi/4, pi/4)')
         if part.height > reach.max_height:
             raise ValueError(f'part height {part.height:.4f} m exceeds the open jaw clearance '
@@ -617,6 +630,10 @@ class SimulatedGripper(GripperHardware, SimulationControls):
         self._part = None
         self._part_spec = None
         self._state = self._read_state()
+
+    def robot_description(self) -> str:
+        """Return the URDF of this design rooted at the gripper frame (see description_urdf)."""
+        return description_urdf(self.model)
 
     @property
     def part(self) -> Optional[PartSpec]:
@@ -745,12 +762,28 @@ class SimulatedGripper(GripperHardware, SimulationControls):
 
         :param distance: camera distance from the target in m (0: the design's default)
         """
-        target = (0.05, 0.0, 0.07) if self.design == 'adaptive' else (0.04, 0.0, 0.035)
-        distance = distance or (0.45 if self.design == 'adaptive' else 0.3)
-        view = pybullet.computeViewMatrix((target[0], target[1] - distance, target[2]), target,
-                                          (0, 0, 1))
-        projection = pybullet.computeProjectionMatrixFOV(40, width / height, 0.01, 2.0)
+        low, high = self._scene_box()
+        target = 0.5 * (low + high)
+        if not distance:
+            # The mechanism and the part fill about 85 % of the frame (seen along Y).
+            half_height = math.tan(math.radians(_FIELD_OF_VIEW / 2))
+            needed = max((high[2] - low[2]) / 2, (high[0] - low[0]) / 2 * height / width)
+            distance = needed / (0.85 * half_height) + (high[1] - low[1]) / 2
+        view = pybullet.computeViewMatrix((target[0], target[1] - distance, target[2]),
+                                          target.tolist(), (0, 0, 1))
+        projection = pybullet.computeProjectionMatrixFOV(_FIELD_OF_VIEW, width / height, 0.01,
+                                                         2.0)
         return view, projection
+
+    def _scene_box(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Return the corners (m) of the box around every link of the gripper and the part."""
+        client = self._client
+        boxes = [pybullet.getAABB(self.body, link, physicsClientId=client)
+                 for link in range(-1, pybullet.getNumJoints(self.body, physicsClientId=client))]
+        if self._part is not None:
+            boxes.append(pybullet.getAABB(self._part, physicsClientId=client))
+        corners = np.array([corner for box in boxes for corner in box])
+        return corners.min(axis=0), corners.max(axis=0)
 
 
 def _spring_torque(spring: tuple[float, ...], angle: float, velocity: float) -> float:

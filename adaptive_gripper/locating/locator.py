@@ -25,7 +25,7 @@ from adaptive_gripper.hardware.interface import Contact
 from adaptive_gripper.locating.observer import (cluster_contacts, ContactObserver, Observation,
                                                 ObserverConfig)
 from adaptive_gripper.locating.stages import stage_name, StageConfig, StageMachine
-from adaptive_gripper.parts import PartSpec
+from adaptive_gripper.parts import PartSpec, polygon_centroid
 import numpy as np
 from numpy.typing import NDArray
 
@@ -48,7 +48,9 @@ class LocatingSnapshot:
     :param distance_to_stop: a in m
     :param contact_count: merged contacts on the part
     :param source: 'contacts' or 'model'
-    :param observation: the full observation behind it (None for a model)
+    :param observation: the full observation behind it (for a model: of the supports it placed)
+    :param model_residual: the model source's measured minus predicted stop angle, rad (nan:
+        not felt yet, or the contact source)
     """
 
     stamp: float
@@ -65,24 +67,66 @@ class LocatingSnapshot:
     contact_count: int
     source: str = 'contacts'
     observation: Optional[Observation] = None
+    model_residual: float = math.nan
 
 
-def contact_gap(contacts: Sequence[Contact],
-                support_bodies: Sequence[str] = ('guide', 'wall', 'stop')) -> float:
+def snapshot_of(stamp: float, stage: int, observation: Observation, source: str = 'contacts',
+                model_residual: float = math.nan) -> LocatingSnapshot:
+    """Return the snapshot of an observation at ``stamp`` (s) in ``stage``."""
+    reactions = observation.reactions if observation.reactions is not None else np.zeros(0)
+    return LocatingSnapshot(
+        stamp=float(stamp), stage=stage, stage_name=stage_name(stage), rank=observation.rank,
+        dof=observation.dof, determinant=observation.determinant,
+        condition_number=observation.condition_number, free_motions=observation.free_motions,
+        reactions=reactions, reactions_positive=observation.reactions_positive,
+        distance_to_stop=observation.distance_to_stop, contact_count=observation.contact_count,
+        source=source, observation=observation, model_residual=model_residual)
+
+
+#: A prism section whose vertices lie within this fraction of one circle's radius is round.
+ROUND_TOLERANCE = 0.02
+
+
+def contact_gap(contacts: Sequence[Contact], setback: float = 0.0,
+                centred: bool = False) -> float:
     """
-    Estimate a, the part's gap to the stop S, from its contacts alone (m; nan without support).
+    Estimate a, the part's gap to the stop S, from its contacts (m; nan without a guide contact).
 
-    0 while the part touches the stop; else the smallest x of its supports, which is the gap for
-    a part whose nearest point rests on the guide or the wall (an upper bound otherwise, e.g.
-    a cylinder's guide contact lies under its axis).
+    0 while the part touches the stop. Else, from the part's contacts with the guide: their
+    smallest x (a prism's face on the guide begins there), or with ``centred`` the middle of
+    their extent along x (a round part touches the guide under its axis, on a line or a narrow
+    flat), less ``setback``: how far behind the part's nearest point that is (from the goal's
+    shape, see :func:`guide_setback`). Contacts with the wall are not used: they lie anywhere
+    on the part's end face.
     """
-    gap = math.inf
+    low, high = math.inf, -math.inf
     for contact in contacts:
-        if contact.body in support_bodies:
-            if contact.body == 'stop':
-                return 0.0
-            gap = min(gap, float(contact.position[0]))
-    return gap if math.isfinite(gap) else math.nan
+        if contact.body == 'stop':
+            return 0.0
+        if contact.body == 'guide':
+            x = float(contact.position[0])
+            low, high = min(low, x), max(high, x)
+    if not math.isfinite(low):
+        return math.nan
+    return max(0.0, (0.5 * (low + high) if centred else low) - setback)
+
+
+def guide_setback(part: 'PartSpec | None') -> float:
+    """
+    Return how far along X the part's contact with the guide starts behind its nearest point, m.
+
+    A cylinder touches the guide under its axis (R behind its nearest point); a prism resting on
+    the face it is spawned on (its lowest edge) touches it from that face's nearest vertex. 0 for
+    an unknown part.
+    """
+    if part is None:
+        return 0.0
+    symmetry = part_symmetry(part)
+    if symmetry is not None:
+        return float(symmetry[0][0])
+    section = np.asarray(part.section, dtype=float)
+    lowest = section[:, 1] <= section[:, 1].min() + 1e-6
+    return float(section[lowest, 0].min() - section[:, 0].min())
 
 
 def part_symmetry(part: 'PartSpec | None'
@@ -92,11 +136,21 @@ def part_symmetry(part: 'PartSpec | None'
 
     :param part: the goal's part (None: unknown)
     :return: (a point [x, y, z] in m, a unit direction) of a cylinder's axis when it lies on the
-        guide against the stop S (x = z = R, along +Y); None for a prism or an unknown part
+        guide against the stop S (x = z = R, along +Y), also for a prism whose section is round
+        (see ROUND_TOLERANCE); None for any other prism or an unknown part
     """
-    if part is None or part.shape != 'cylinder':
+    if part is None:
         return None
-    radius = float(part.radius)
+    if part.shape == 'cylinder':
+        radius = float(part.radius)
+    else:
+        # A round prism (vertices within ROUND_TOLERANCE of one circle) turns like a cylinder.
+        section = np.asarray(part.section, dtype=float)
+        distances = np.linalg.norm(section - polygon_centroid(section), axis=1)
+        spread = distances.max() - distances.min()
+        if len(section) < 8 or spread > ROUND_TOLERANCE * distances.max():
+            return None
+        radius = float(distances.mean())
     return np.array([radius, 0.0, radius]), np.array([0.0, 1.0, 0.0])
 
 
@@ -124,6 +178,7 @@ class ContactLocator:
         self.match_distance = 1e-3
         self._recent: list[tuple[float, Contact]] = []
         self._symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
+        self._setback = 0.0
 
     def start(self, stamp: float, part: 'PartSpec | None' = None) -> None:
         """
@@ -135,6 +190,11 @@ class ContactLocator:
         self.machine.start(stamp)
         self._recent = []
         self._symmetry = part_symmetry(part)
+        self._setback = guide_setback(part)
+
+    def part_lost(self, state: Any) -> bool:
+        """Whether a held part is gone: no contact with it any more."""
+        return not state.contacts
 
     def _remembered(self, stamp: float, contacts: Sequence[Contact]) -> list[Contact]:
         """Return the contacts now plus the supports of the recent past, moved with the part."""
@@ -202,17 +262,8 @@ class ContactLocator:
             none, as no contact)
         """
         contacts = contacts or ()
-        gap = contact_gap(contacts, self.observer.config.support_bodies)
+        gap = contact_gap(contacts, self._setback, self._symmetry is not None)
         remembered = self._remembered(stamp, contacts)
         observation = self.observer.observe(stamp, remembered, gap, symmetry=self._symmetry)
         stage = self.machine.update(stamp, observation)
-        reactions = (observation.reactions if observation.reactions is not None
-                     else np.zeros(0))
-        return LocatingSnapshot(
-            stamp=float(stamp), stage=stage, stage_name=stage_name(stage),
-            rank=observation.rank, dof=observation.dof, determinant=observation.determinant,
-            condition_number=observation.condition_number,
-            free_motions=observation.free_motions, reactions=reactions,
-            reactions_positive=observation.reactions_positive,
-            distance_to_stop=observation.distance_to_stop,
-            contact_count=observation.contact_count, observation=observation)
+        return snapshot_of(stamp, stage, observation)

@@ -39,7 +39,8 @@ from adaptive_gripper.hardware.interface import (HardwareError, HardwareState, S
 from adaptive_gripper.locating.locator import LocatingSnapshot
 from adaptive_gripper.nodes.estimator import LocatingEstimator
 from adaptive_gripper.ros import conversions
-from adaptive_gripper.ros.backend import backend_names, create_backend, goal_limits, max_offset
+from adaptive_gripper.ros.backend import (backend_names, create_backend, goal_limits, max_offset,
+                                          max_yaw)
 from adaptive_gripper.ros.goals import GoalRefused, part_extent, validate_goal, ValidGoal
 from adaptive_gripper.ros.parameters import declare_all, ParameterSpec, values
 from adaptive_gripper.ros.spin import spin_node
@@ -48,13 +49,15 @@ from adaptive_gripper_interfaces.action import Grasp
 from adaptive_gripper_interfaces.msg import ContactArray, MotorState
 from adaptive_gripper_interfaces.srv import InjectFault, Locate, SpawnPart
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile
 from rosgraph_msgs.msg import Clock as ClockMessage
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Header
+from std_msgs.msg import Header, String
 from std_srvs.srv import Trigger
 
 
@@ -63,6 +66,9 @@ ERROR = Grasp.Result
 # Wall time a request waits for the control loop to take it (a stuck loop answers with this).
 COMMAND_TIMEOUT = 5.0
 RELEASE_TIMEOUT = 20.0
+# A finished goal's result stays available this long, s (rclpy's default, 900 s, holds every
+# goal of a long run in memory).
+RESULT_KEPT = 60
 
 PARAMETERS = [
     ParameterSpec('backend', 'simulation', 'hardware backend, by its entry-point name (group '
@@ -144,11 +150,20 @@ class GripperDriver(Node):
         options = {'port': self._param('serial.port'), 'baud': self._param('serial.baud'),
                    'config': self._param('backend_config')}
         backend = create_backend(self._backend_name, self._param('design'), options)
-        self.estimator = LocatingEstimator(context=self.context, namespace=self.get_namespace(),
-                                           attached=True)
+        # The estimator's source 'auto' follows what the backend senses.
+        self.estimator = LocatingEstimator(
+            context=self.context, namespace=self.get_namespace(), attached=True,
+            senses_contacts=backend.capabilities.senses_contacts)
         self.loop = DriverLoop(backend, self._settings(), self.estimator.new_locator)
         self._rigid_params = (rigid_jaw.load_params(self._param('rigid.params_file') or None)
                               if backend.design == 'rigid' else None)
+        self.add_on_set_parameters_callback(self._check_against_backend)
+        reason = self._backend_reason({name: self._param(name)
+                                       for name in ('sim.default_offset', 'sim.default_yaw')})
+        if reason is not None:
+            backend.close()
+            self.estimator.destroy_node()
+            raise ValueError(f'gripper_driver: {reason}')
         self.add_post_set_parameters_callback(self._on_parameters_set)
 
         self.joint_pub = self.create_publisher(JointState, 'joint_states', 10)
@@ -156,12 +171,18 @@ class GripperDriver(Node):
         self.contacts_pub = self.create_publisher(ContactArray, 'contacts', 1000)
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.clock_pub = self.create_publisher(ClockMessage, '/clock', 10) if self.fast else None
+        describe = getattr(backend, 'robot_description', None)
+        if describe is not None:
+            latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+            self.description_pub = self.create_publisher(String, 'robot_description', latched)
+            self.description_pub.publish(String(data=describe()))
 
         requests = ReentrantCallbackGroup()
         self.action_server = ActionServer(
             self, Grasp, 'grasp', execute_callback=self._execute,
             goal_callback=lambda goal: GoalResponse.ACCEPT,
-            cancel_callback=self._on_cancel, callback_group=requests)
+            cancel_callback=self._on_cancel, callback_group=requests,
+            result_timeout=RESULT_KEPT)
         self.create_service(Locate, 'locate', self._on_locate, callback_group=requests)
         self.create_service(Trigger, 'stop', self._on_stop, callback_group=requests)
         self.create_service(Trigger, 'release', self._on_release, callback_group=requests)
@@ -191,6 +212,26 @@ class GripperDriver(Node):
     def _settings(self) -> DriverSettings:
         return DriverSettings.from_values(values(self, PARAMETERS))
 
+    def _backend_reason(self, values: dict) -> 'str | None':
+        """Return why spawn defaults are beyond what the backend takes, or None."""
+        backend = self.loop.hardware if hasattr(self, 'loop') else None
+        if backend is None or not hasattr(backend, 'spawn_part'):
+            return None
+        offset, yaw = values.get('sim.default_offset'), values.get('sim.default_yaw')
+        reach = max_offset(backend)
+        if offset is not None and offset > reach:
+            return (f'sim.default_offset {offset:g} m is beyond the reach of the jaws: at most '
+                    f'{reach:g} m')
+        limit = max_yaw(backend)
+        if yaw is not None and not abs(yaw) < limit:
+            return f'sim.default_yaw {yaw:g} rad is outside (-{limit:g}, {limit:g}) rad'
+        return None
+
+    def _check_against_backend(self, parameters: list) -> SetParametersResult:
+        reason = self._backend_reason({parameter.name: parameter.value
+                                       for parameter in parameters})
+        return SetParametersResult(successful=reason is None, reason=reason or '')
+
     def _on_parameters_set(self, parameters: list) -> None:
         self.loop.settings = self._settings()
 
@@ -202,9 +243,9 @@ class GripperDriver(Node):
         period = loop.settings.period
         idle_period = 1.0 / self._param('idle_rate')
         deadline = time.monotonic()
-        idle = True
         while not self._stopping.is_set():
             started = time.monotonic()
+            paced_from_idle = loop.mode == 'idle'
             loop.tick(self._publish)
             self._tick_wall = time.monotonic() - started
             if started >= self._next_diagnostics:
@@ -219,12 +260,11 @@ class GripperDriver(Node):
                 continue
             if loop.mode == 'idle':
                 deadline = now + idle_period
-                idle = True
             else:
-                # Leaving idle (a goal woke the loop): tick on from now, not from the idle
-                # deadline (a real device's clock would see a late tick).
-                deadline = (now if idle else deadline) + period / (self.real_time_factor or 1.0)
-                idle = False
+                if paced_from_idle:
+                    # the first tick after idle (woken early by a request) starts the schedule
+                    deadline = started
+                deadline += period / (self.real_time_factor or 1.0)
                 if deadline < now - period:
                     if loop.mode == 'grasping':
                         self._overruns += 1
@@ -333,6 +373,15 @@ class GripperDriver(Node):
                 'a part inside the area')
 
     def _run_goal(self, message: Any, feedback: Any = None) -> Grasp.Result:
+        """Run a goal; an unexpected error is the goal's answer (ERROR_HARDWARE), not a crash."""
+        try:
+            return self._run_valid_goal(message, feedback)
+        except Exception as error:  # noqa: B902 (no exception may leave a callback)
+            self.get_logger().error(f'goal failed inside the driver: {error!r}')
+            return Grasp.Result(success=False, error_code=ERROR_HARDWARE,
+                                message=f'internal error in the driver: {error}; call reset')
+
+    def _run_valid_goal(self, message: Any, feedback: Any) -> Grasp.Result:
         """Validate a goal, hand it to the loop and wait (bounded) until the loop ends it."""
         future: Future = Future()
         try:
@@ -423,7 +472,7 @@ class GripperDriver(Node):
                 raise ValueError(f'offset must be within [0, {reach:g}] m, got {request.offset}')
             if not math.isfinite(request.yaw):
                 raise ValueError(f'yaw must be finite, got {request.yaw}')
-        except ValueError as error:
+        except Exception as error:  # noqa: B902 (any bad request is answered, in words)
             response.success, response.message = False, str(error)
             return response
         if loop.busy:

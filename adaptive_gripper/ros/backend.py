@@ -13,7 +13,7 @@ from adaptive_gripper.hardware.interface import GripperHardware
 from adaptive_gripper.hardware.registry import backend_names, create_backend as _create
 from adaptive_gripper.ros.goals import GoalLimits
 
-__all__ = ['backend_names', 'create_backend', 'goal_limits', 'max_offset']
+__all__ = ['backend_names', 'create_backend', 'goal_limits', 'max_offset', 'max_yaw']
 
 
 def create_backend(name: str, design: str, options: 'dict | None' = None) -> GripperHardware:
@@ -45,3 +45,8 @@ def max_offset(backend: GripperHardware) -> float:
     """Return the largest gap a (m) between a part and the stop S the jaws reach (inf: unknown)."""
     reach = backend.capabilities.reach
     return reach.max_offset if reach is not None else math.inf
+
+
+def max_yaw(backend: GripperHardware) -> float:
+    """Return the largest turn psi (rad, exclusive) a part may be spawned with (inf: no limit)."""
+    return float(getattr(backend, 'max_yaw', math.inf))

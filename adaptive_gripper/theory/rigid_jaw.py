@@ -8,17 +8,17 @@ active link 7 is at height H and a horizontal distance b1 behind S; the active f
 the angle ``alpha`` with the base. Walls 8 and 9, ``2 b`` apart, bound the part's length l.
 
 Everything is in SI units (m, rad) unless a name ends in ``_deg``. The paper's numerical example
-(mm) is ``config/rigid_jaw_example.yaml`` in m. THEORY.md lists the misprints corrected here.
+(mm) is ``config/rigid_jaw_example.yaml`` in m. docs/theory/README.md lists the misprints
+corrected here.
 """
 
 from dataclasses import asdict, dataclass, fields
 import math
-import os
 from pathlib import Path
-import sys
 from typing import Optional, Union
 
 from adaptive_gripper.documents import read_document
+from adaptive_gripper.files import config_path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -123,27 +123,12 @@ class RigidJawParams:
         return asdict(self)
 
 
-def _package_file(name: str) -> Path:
-    """Find ``config/<name>``: in the source tree, then in the installed share directories."""
-    here = Path(__file__).resolve()
-    share = Path('share') / 'adaptive_gripper' / 'config' / name
-    candidates = [here.parents[2] / 'config' / name, Path(sys.prefix) / share]
-    if len(here.parents) > 5:
-        # <prefix>/lib/pythonX.Y/site-packages/adaptive_gripper/theory/: a colcon or pip prefix.
-        candidates.append(here.parents[5] / share)
-    for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
-        if prefix:
-            candidates.append(Path(prefix) / share)
-    for candidate in candidates:
-        if candidate.is_file():
-            return candidate
-    raise ValueError(f'cannot find the packaged design file config/{name} '
-                     f'(looked in {", ".join(str(c.parent) for c in candidates)})')
-
-
 def default_params_path() -> Path:
     """Return the path of the packaged default design (the paper's numerical example)."""
-    return _package_file(EXAMPLE_FILE)
+    try:
+        return config_path(EXAMPLE_FILE)
+    except FileNotFoundError as error:
+        raise ValueError(f'cannot find the packaged design file: {error}') from None
 
 
 def params_from_mapping(data: object, source: str = 'parameters') -> RigidJawParams:
@@ -313,7 +298,7 @@ def k_ext_psi(d: float, l: float, f: float) -> float:  # noqa: E741
     Return the external adaptive factor on the angle psi, ``2 l tan(psi_max) / d``.
 
     In closed form ``2 (d - f l) / (d + f d^2 / l)`` (the printed simplification is wrong, see
-    THEORY.md). Example: d = 20, l = 38 (mm), f = 0.2 give 1.122.
+    docs/theory/README.md). Example: d = 20, l = 38 (mm), f = 0.2 give 1.122.
 
     :param d: cross dimension, m, > 0
     :param l: length, m, > 0
@@ -435,7 +420,7 @@ def moves_toward_stop(alpha: ArrayLike, params: RigidJawParams) -> NDArray[np.bo
     Test eq. (11) with P3 = 0: ``P1 - k_f f2 P2 > 0``, i.e. ``tan(alpha) > k_f f2``.
 
     The part slides toward the stop S when (9) and (10) keep the walls free of friction (the
-    printed ``P2 f2 - P3 f3`` should be a sum, see THEORY.md; with P3 = 0 both agree).
+    printed ``P2 f2 - P3 f3`` should be a sum, see docs/theory/README.md; with P3 = 0 both agree).
 
     :param alpha: angle(s) of link 7, rad
     :param params: the design (uses k_f and f2)
