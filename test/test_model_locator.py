@@ -15,7 +15,8 @@ from pathlib import Path
 
 from adaptive_gripper.control.loop import DriverLoop, GraspGoal
 from adaptive_gripper.grasp import ERROR_INVALID_GOAL
-from adaptive_gripper.hardware.interface import GripperHardware, HardwareState, MotorReading
+from adaptive_gripper.hardware.interface import (Capabilities, DriveCommand, GripperHardware,
+                                                 HardwareState, MotorReading, SimulationControls)
 from adaptive_gripper.hardware.sim_backend import create_simulation
 from adaptive_gripper.locating.model import (check_part, LinkageGeometry, ModelConfig,
                                              ModelLocator, part_outline)
@@ -195,17 +196,13 @@ class Unmoving(GripperHardware):
 
     design = 'adaptive'
     time_step = 0.004
+    capabilities = Capabilities(senses_contacts=False)
 
-    def set_voltage(self, voltage: float) -> None:
-        self.voltages.append(voltage)
+    def write(self, command: DriveCommand) -> None:
+        if command.voltage is not None:
+            self.voltages.append(command.voltage)
 
-    def set_current_limit(self, current: float) -> None:
-        pass
-
-    def set_joint_b_locked(self, locked: bool) -> None:
-        pass
-
-    def open(self) -> None:  # noqa: A003 (the interface's name)
+    def open_jaws(self) -> None:
         pass
 
     def step(self, duration: float) -> HardwareState:
@@ -243,12 +240,21 @@ class WithoutContacts:
     def __getattr__(self, name: str):
         return getattr(self.simulation, name)
 
+    @property
+    def capabilities(self) -> Capabilities:
+        return replace(self.simulation.capabilities, senses_contacts=False)
+
     def read(self) -> HardwareState:
         self.reads += 1
         return replace(self.simulation.read(), contacts=None)
 
     def step(self, duration: float) -> HardwareState:
         return replace(self.simulation.step(duration), contacts=None)
+
+
+# It delegates the rest to the simulation, spawning included.
+GripperHardware.register(WithoutContacts)
+SimulationControls.register(WithoutContacts)
 
 
 @pytest.fixture(scope='module')
