@@ -2,39 +2,28 @@
 Entry point of ``adaptive-gripper``: registers every subcommand of the contract.
 
 Each subcommand lives in its own module ``adaptive_gripper.cli.<name>`` that defines
-``HELP`` (one line), ``add_arguments(parser)`` and ``run(args) -> int``. A subcommand whose
-module has not landed yet is still registered; running it says so and exits with status 2.
+``HELP`` (one line), ``add_arguments(parser)`` and ``run(args) -> int``.
 """
 
 import importlib
-import importlib.util
 import sys
 
 from adaptive_gripper.cli.common import CliError, OneLineParser
 
-# name -> (module, help shown before the module exists, issue that brings it)
+# name -> one-line help (listed without importing the module)
 SUBCOMMANDS = {
-    'analyze': ('analyze', 'rigid-jaw analysis of Section 3.1 (adaptivity area)', 3),
-    'supports': ('supports', 'rank, free motions and reactions of a support set', 3),
-    'simulate': ('simulate', 'one grasp in the physics simulation, without ROS', 4),
-    'bringup': ('bringup', 'both ROS nodes in one process on the simulation backend', 5),
-    'grasp': ('grasp', 'grasp a part through the ROS action, with live progress', 5),
-    'monitor': ('monitor', 'print each locating stage change published on ROS', 5),
-    'experiment': ('experiment', "the paper's Table I in simulation through ROS", 5),
-    'record': ('record', 'record every topic of a running gripper into an MCAP file', 13),
-    'sweep': ('sweep', 'a design sweep of simulated grasps into a CSV (local or Dask)', 14),
-    'demo': ('demo', 'the main job: show what the package does', 2),
-    'emulate': ('emulate', 'emulate a RoboClaw motor controller on a pty (hardware in the loop)',
-                10),
+    'analyze': 'rigid-jaw analysis of Section 3.1 (adaptivity area)',
+    'supports': 'rank, free motions and reactions of a support set',
+    'simulate': 'one grasp in the physics simulation, without ROS',
+    'bringup': 'both ROS nodes in one process (simulation or a RoboClaw backend)',
+    'grasp': 'grasp a part through the ROS action, with live progress',
+    'monitor': 'print each locating stage change published on ROS',
+    'record': 'record every topic of a running gripper into an MCAP file',
+    'experiment': "the paper's Table I in simulation through ROS",
+    'sweep': 'a design sweep of simulated grasps into a CSV (local or Dask)',
+    'emulate': 'emulate a RoboClaw motor controller on a pty (hardware in the loop)',
+    'demo': 'the main job: show what the package does',
 }
-
-
-def _module_name(name: str) -> str:
-    return f'adaptive_gripper.cli.{SUBCOMMANDS[name][0]}'
-
-
-def _landed(name: str) -> bool:
-    return importlib.util.find_spec(_module_name(name)) is not None
 
 
 def build_parser(command: 'str | None' = None) -> OneLineParser:
@@ -51,13 +40,9 @@ def build_parser(command: 'str | None' = None) -> OneLineParser:
     subparsers = parser.add_subparsers(dest='command', metavar='COMMAND',
                                        parser_class=OneLineParser)
     subparsers.required = True
-    for name, (_, help_text, issue) in SUBCOMMANDS.items():
-        if not _landed(name):
-            note = f'{help_text} (not available yet: issue {issue})'
-            sub = subparsers.add_parser(name, help=note, description=note)
-            sub.set_defaults(run=None, issue=issue)
-        elif name == command:
-            module = importlib.import_module(_module_name(name))
+    for name, help_text in SUBCOMMANDS.items():
+        if name == command:
+            module = importlib.import_module(f'adaptive_gripper.cli.{name}')
             sub = subparsers.add_parser(name, help=module.HELP, description=module.HELP)
             module.add_arguments(sub)
             sub.set_defaults(run=module.run)
@@ -72,10 +57,6 @@ def main(argv: 'list[str] | None' = None) -> int:
     command = next((arg for arg in argv if not arg.startswith('-')), None)
     parser = build_parser(command if command in SUBCOMMANDS else None)
     args = parser.parse_args(argv)
-    if args.run is None:
-        sys.stderr.write(f'adaptive-gripper {args.command}: not available yet '
-                         f'(issue {args.issue} has not landed)\n')
-        return 2
     try:
         return int(args.run(args) or 0)
     except (CliError, ValueError, OSError) as exc:
