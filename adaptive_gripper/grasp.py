@@ -41,7 +41,8 @@ ERROR_PART_LOST = 6
 ERROR_HARDWARE = 7
 ERROR_CANCELED = 8
 ERROR_STOPPED = 9
-# Added for the drive's faults (issue 9: fault injection); the ones above are the contract's.
+# The drive's own faults (a stall, a lost encoder, power loss, a stuck control tick); the
+# codes above are the contract's.
 ERROR_MOTOR_STALL = 10
 ERROR_ENCODER_LOST = 11
 ERROR_POWER_LOST = 12

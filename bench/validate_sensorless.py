@@ -1,5 +1,5 @@
 """
-The sensorless (model) locating source against the contact source, in simulation (issue 8).
+The sensorless (model) locating source against the contact source, in simulation.
 
 Run: ``.venv/bin/python bench/validate_sensorless.py [--count N] [--seed S] [--json FILE]``.
 Every grasp decides on the model (the motor alone); the contact source runs beside it on the

@@ -261,10 +261,8 @@ def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulatio
     The same grasp through the protocol, tick for tick with the physics, as the simulation's.
 
     What differs is only the line: bytes, CRC, and the controller's units (encoder counts,
-    10 mA of current, 1/32767 of duty); the issue's bound for the backends, 10 %, applies.
+    10 mA of current, 1/32767 of duty); the bound for the backends, 10 %, applies.
     """
-    pytest.importorskip('adaptive_gripper.locating.model',
-                        reason='the sensorless (model) estimator of issue 8 has not landed')
     from adaptive_gripper.hardware.sim_backend import create_simulation
     from adaptive_gripper.locating.sources import factory
     from adaptive_gripper.sim.run import driver_settings, run_grasp

@@ -107,7 +107,7 @@ def test_a_line_fault_ends_the_grasp_with_error_hardware_and_reset_recovers(rig,
 # P with joint B locked is left out: over the real-time serial line the model estimator does
 # not hold its stop detection (the controller reports current in 10 mA steps, below the model's
 # 4-6 mA contact thresholds, and a tick's four reads span ~4.5 ms): it ends stalled, or locates
-# 0.15 s late. A known limit of the model source (issue 8), not of the backend.
+# 0.15 s late. A known limit of the model source, not of the backend.
 @pytest.mark.parametrize(('part', 'scheme'), [('T1', 'basic'), ('T1', 'joint_b_fixed'),
                                               ('P', 'basic')])
 def test_grasp_through_the_emulator_is_located_by_the_model_estimator(ros_domain_id, tmp_path,

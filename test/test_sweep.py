@@ -1,5 +1,5 @@
 """
-Design sweeps (issue 14): specifications, point keys, the local and the Dask engines, resuming.
+Design sweeps: specifications, point keys, the local and the Dask engines, resuming.
 
 The engine tests run ``config/sweeps/rigid_area_small.yaml`` (16 rigid-jaw grasps) through the
 command line in fresh processes: on 1 and on 2 local workers, resumed from a partial CSV, and on

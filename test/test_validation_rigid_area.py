@@ -1,5 +1,5 @@
 """
-The rigid jaw in simulation against the analytic adaptivity area (issue 4, Fig. 6).
+The rigid jaw in simulation against the analytic adaptivity area (Fig. 6).
 
 Geometry helpers against the paper's polygons, then a handful of simulated grasps far from the
 boundary: clearly inside must locate, clearly above the line (16) must fail. Points left of the

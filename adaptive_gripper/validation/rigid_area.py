@@ -1,5 +1,5 @@
 """
-The rigid jaw in the physics simulation against its analytic adaptivity area (Fig. 6, issue 4).
+The rigid jaw in the physics simulation against its analytic adaptivity area (Fig. 6).
 
 A grid of cylinders (radius R, initial gap a to the basing stop S, one length l and yaw psi) is
 grasped one by one by the simulated rigid jaw of Section 3.1 (``create_simulation('rigid')``

@@ -1,5 +1,5 @@
 """
-The sensorless (model) source against the contact source in simulation (issue 8).
+The sensorless (model) source against the contact source in simulation.
 
 ``python -m adaptive_gripper.validation.sensorless calibrate`` records the drive's free-running
 current (a stroke without a part, each scheme) into ``config/sensorless.yaml``: what a real
