@@ -93,12 +93,13 @@ class DriverSettings:
     """
 
     control_rate: float = 250.0
-    supply_voltage: float = 12.0
-    default_current: float = 2.0
+    # The grasp executor's own defaults: one source for both.
+    supply_voltage: float = GraspConfig.close_voltage
+    default_current: float = GraspConfig.current_limit
     max_current: float = 10.0
-    default_timeout: float = 30.0
+    default_timeout: float = GraspConfig.timeout
     goal_policy: str = 'reject'
-    stall_window: float = 0.3
+    stall_window: float = GraspConfig.stall_time
     feedback_rate: float = 25.0
     default_offset: float = 0.03
     default_yaw: float = 0.0
