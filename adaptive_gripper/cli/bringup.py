@@ -203,15 +203,15 @@ def _run(overrides: list, arguments: list[str]) -> int:
         stop.set()
 
     previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
-    driver = None
+    node = None
     # The driver's control loop runs in its own thread; the executor only serves requests (the
     # action's execute callback and locate wait on their grasp, hence several threads).
     executor = MultiThreadedExecutor(num_threads=4, context=context)
     try:
-        driver = GripperDriver(context=context, parameter_overrides=overrides)
-        executor.add_node(driver)
-        executor.add_node(driver.estimator)
-        driver.get_logger().info('bring-up ready: gripper_driver and locating_estimator')
+        node = GripperDriver(context=context, parameter_overrides=overrides)
+        executor.add_node(node)
+        executor.add_node(node.estimator)
+        node.get_logger().info('bring-up ready: gripper_driver and locating_estimator')
         _spin_until(executor, stop, context)
     except ExternalShutdownException:
         pass
@@ -224,8 +224,8 @@ def _run(overrides: list, arguments: list[str]) -> int:
     finally:
         stop.set()
         executor.shutdown(timeout_sec=2.0)
-        if driver is not None:
-            driver.destroy_node()
+        if node is not None:
+            node.destroy_node()
         rclpy.try_shutdown(context=context)
         for sig, handler in previous.items():
             signal.signal(sig, handler)
