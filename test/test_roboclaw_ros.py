@@ -19,6 +19,8 @@ from adaptive_gripper_interfaces.action import Grasp
 import pytest
 
 RESULT = Grasp.Result
+#: The rig's control rate, Hz (the rate recommended on a RoboClaw at 115200 baud).
+RATE = 150.0
 
 
 def start_rig(folder, part='T1', offset=0.03):
@@ -38,7 +40,7 @@ def start_rig(folder, part='T1', offset=0.03):
     config.write_text(lenient)
     emulator = EmulatorProcess(port, ['--part', part, '--offset', repr(offset)]).start()
     bringup = BringupProcess(['-p', 'backend:=roboclaw', '-p', f'serial.port:={port}',
-                              '-p', f'backend_config:={config}', '-p', 'control_rate:=150.0'],
+                              '-p', f'backend_config:={config}', '-p', f'control_rate:={RATE}'],
                              real_time_factor=None).start()
     return emulator, bringup, port
 
@@ -104,23 +106,22 @@ def test_a_line_fault_ends_the_grasp_with_error_hardware_and_reset_recovers(rig,
     assert client.grasp_result(handle, 10.0).error_code == RESULT.ERROR_STOPPED
 
 
-# P with joint B locked is left out: over the real-time serial line the model estimator does
-# not hold its stop detection (the controller reports current in 10 mA steps, below the model's
-# 4-6 mA contact thresholds, and a tick's four reads span ~4.5 ms): it ends stalled, or locates
-# 0.15 s late. A known limit of the model source, not of the backend.
-@pytest.mark.parametrize(('part', 'scheme'), [('T1', 'basic'), ('T1', 'joint_b_fixed'),
-                                              ('P', 'basic')])
+@pytest.mark.parametrize('part', ['T1', 'P'])
+@pytest.mark.parametrize('scheme', ['basic', 'joint_b_fixed'])
 def test_grasp_through_the_emulator_is_located_by_the_model_estimator(ros_domain_id, tmp_path,
                                                                       part, scheme):
     # The RoboClaw has no contacts: only the sensorless estimator can locate. The reference is
-    # the same estimator on the simulation backend, in process, same part and offset (the
-    # driver's estimator source 'auto' picks the model for a backend without contact sensing).
+    # the same estimator on the simulation backend, in process, same part, offset and control
+    # rate (the driver's estimator source 'auto' picks the model for a backend without contact
+    # sensing).
+    from dataclasses import replace
     from adaptive_gripper.hardware.sim_backend import create_simulation
     from adaptive_gripper.parts import preset
-    from adaptive_gripper.sim.run import run_grasp
+    from adaptive_gripper.sim.run import driver_settings, run_grasp
     simulation = create_simulation()
     try:
-        reference = run_grasp(simulation, preset(part), scheme, offset=0.03, source='model')
+        reference = run_grasp(simulation, preset(part), scheme, offset=0.03, source='model',
+                              settings=replace(driver_settings(), control_rate=RATE))
     finally:
         simulation.close()
     assert reference.success
@@ -128,6 +129,10 @@ def test_grasp_through_the_emulator_is_located_by_the_model_estimator(ros_domain
     try:
         with client_session('roboclaw_client') as client:
             assert client.wait_for_driver(30.0), bringup.log()
+            # The unpowered linkage creeps closed while the rig starts: open it first, as the
+            # simulation's grasp starts open.
+            opened = client.trigger('release', timeout=20.0)
+            assert opened.success, opened.message
             result = client.grasp(make_goal(preset_part(part), scheme), timeout=60.0)
     finally:
         bringup.stop()

@@ -363,8 +363,11 @@ class ModelLocator:
         self._symmetry = part_symmetry(part)
         self._start = 0.0
         self._load_since: Optional[float] = None
+        self._load_seen = 0.0
         self._load_angle = 0.0
+        self._start_angle: Optional[float] = None
         self._read = False
+        self._previous_current = math.inf
         self.contact_angle: Optional[float] = None
         #: When the first contact began, s (None before it is known).
         self.contact_onset: Optional[float] = None
@@ -421,6 +424,9 @@ class ModelLocator:
             raise RuntimeError('ModelLocator.update before start(stamp, part)')
         scheme = SCHEME_OF_LOCK[locked]
         config = self.config
+        if self._start_angle is None:
+            # Where the stroke began: a real gripper need not start fully open.
+            self._start_angle = angle
         dt = stamp - self._last_stamp if self._last_stamp is not None else 0.0
         self._last_stamp = stamp
         if self.contact_angle is None:
@@ -468,13 +474,22 @@ class ModelLocator:
         """
         First contact: the current above the free-running current for ``contact_time``.
 
-        The current says nothing while the drive accelerates at its limit at the start. The
-        contact began when the load was first read; when the very first sample read after that
-        shows it, the plate was on the part before: the contact is dated to the stroke's start.
+        The current says nothing while the drive accelerates at its limit at the start, nor
+        while that transient still decays (the current falling by more than the contact
+        threshold from one sample to the next). The load must last ``contact_time`` from the
+        sample it was first read on. The contact began there; when the very first sample read
+        shows it, the plate was on the part before: the contact is dated to the stroke's start
+        and placed at the angle the stroke began at.
         """
         config = self.config
         elapsed = stamp - self._start
+        previous, self._previous_current = self._previous_current, current
         if elapsed < config.blank_time - 1e-9 or (limiting and not self._read):
+            return
+        if not self._read and current < previous - config.contact_current[scheme]:
+            # The start transient is still decaying. On a real line the encoder and the
+            # current of one sample are read milliseconds apart, so while the current falls
+            # this fast no table can say what it should be: wait until it levels off.
             return
         if angle >= self.geometry.motor_range[1] - config.end_margin:
             return
@@ -491,8 +506,9 @@ class ModelLocator:
             return
         if self._load_since is None:
             self._load_since = self._start if first else stamp
-            self._load_angle = 0.0 if first else angle
-        if stamp - self._load_since >= config.contact_time - 1e-9:
+            self._load_seen = stamp
+            self._load_angle = self._start_angle if first else angle
+        if stamp - self._load_seen >= config.contact_time - 1e-9:
             self.contact_angle = self._load_angle
             self.contact_onset = self._load_since
             gap = self.geometry.touch_gap(self._load_angle, self._outline)
