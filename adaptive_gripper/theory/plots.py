@@ -3,15 +3,17 @@ Figures 5 and 6 of the paper, redrawn from a rigid-jaw design (matplotlib, Agg b
 
 Fig. 5: the (d, l) configuration space of a cylinder, between the lines l_min and l_max of (9)
 and outside the circle of (10). Fig. 6: the adaptivity areas in the (R, a) plane for l_min and
-l_max with their corners labelled as in the paper (triangle ABC, quadrangle CDEF). Axes in mm.
+l_max with their corners labelled as in the paper (triangle ABC, quadrangle CDEF), and in the
+two-face friction model beside the paper's. Axes in mm.
 """
 
 import math
 from pathlib import Path
 
-from adaptive_gripper.theory.rigid_jaw import (a_line, adaptivity_polygon, alpha_bounds,
-                                               d_min_for_length, radius_at_stop, radius_min,
-                                               RigidJawParams)
+from adaptive_gripper.theory.jaw_area import adaptivity_polygon, radius_min, top_line
+from adaptive_gripper.theory.jaw_design import RigidJawParams
+from adaptive_gripper.theory.jaw_equations import (alpha_bounds, check_model, d_min_for_length,
+                                                   lower_bound, radius_at_stop)
 import matplotlib
 import numpy as np
 
@@ -21,6 +23,8 @@ import matplotlib.pyplot as plt  # noqa: E402, I100, I202  (after choosing the b
 MM = 1000.0
 FIG5_FILE = 'fig5_configuration_space.png'
 FIG6_FILE = 'fig6_adaptivity_area.png'
+#: Fig. 6 of the two-face friction model beside the paper's.
+FIG6_COULOMB_FILE = 'fig6_adaptivity_area_coulomb.png'
 
 
 def corner_labels(polygons: list) -> list:
@@ -94,24 +98,28 @@ def plot_configuration_space(params: RigidJawParams, path: Path) -> Path:
                    f'mm, wall friction f = {params.f3:g}')
 
 
-def plot_adaptivity_area(params: RigidJawParams, path: Path) -> Path:
+def plot_adaptivity_area(params: RigidJawParams, path: Path, model: str = 'paper') -> Path:
     """
     Draw Fig. 6: the (R, a) adaptivity areas for l_min and l_max, corners labelled, in mm.
 
+    With ``model='coulomb'`` the areas of the two-face bound are drawn filled and labelled, the
+    paper's areas beside them as dashed outlines, with both top lines (16) and (16').
+
     :param params: the design
     :param path: the PNG file to write
+    :param model: one of :data:`~adaptive_gripper.theory.jaw_equations.MODELS`
     :return: ``path``
     """
-    alpha_min = alpha_bounds(params)[0]
-    intercept, slope = a_line(alpha_min, params)
-    polygons = [adaptivity_polygon(length, params) for length in (params.l_min, params.l_max)]
+    check_model(model)
+    polygons = [adaptivity_polygon(length, params, model)
+                for length in (params.l_min, params.l_max)]
     labels = corner_labels(polygons)
-    r_max = radius_at_stop(alpha_min, params)
+    r_max = _right_corner(params, model)
     # Wide enough for R_max and the left edges, also when the design clamps nothing.
-    r_right = 1.25 * max([r_max, 2.0 * params.R_nom]
+    r_right = 1.25 * max([_right_corner(params, 'paper'), 2.0 * params.R_nom]
                          + [float(radius_min(length, params))
                             for length in (params.l_min, params.l_max)])
-    fig, ax = plt.subplots(figsize=(7.5, 5.8), dpi=120)
+    fig, ax = plt.subplots(figsize=(7.5, 5.8 if model == 'paper' else 7.6), dpi=120)
     styles = (('tab:orange', '//'), ('tab:blue', '\\\\'))
     drawn = set()
     for length, polygon, named, (color, hatch) in zip((params.l_min, params.l_max), polygons,
@@ -134,10 +142,25 @@ def plot_adaptivity_area(params: RigidJawParams, path: Path) -> Path:
             ax.annotate(f'{letter} ({radius * MM:.2f}, {gap * MM:.1f})', (radius * MM, gap * MM),
                         xytext=offset, textcoords='offset points', ha=align, fontsize=9,
                         fontweight='bold')
+    if model != 'paper':
+        for length, color in zip((params.l_min, params.l_max), ('tab:orange', 'tab:blue')):
+            paper = adaptivity_polygon(length, params, 'paper')
+            if len(paper):
+                ax.fill(paper[:, 0] * MM, paper[:, 1] * MM, facecolor='0.5', alpha=0.12,
+                        edgecolor=color, linestyle='--', linewidth=1.0, zorder=0,
+                        label=f"l = {length * MM:.1f} mm: the paper's area (eq. 14)")
     radii = np.array([0.0, r_right])
-    ax.plot(radii * MM, (intercept + slope * radii) * MM, '--', color='tab:green',
-            label=f'(16) at alpha_min = {math.degrees(alpha_min):.2f} deg: '
-                  f'a = {intercept * MM:.2f} - {-slope:.4f} R')
+    lines = [('paper', '(16)', 'tab:green')]
+    if model != 'paper':
+        lines.append((model, "(16')", 'tab:red'))
+    for shown, name, color in lines:
+        line = top_line(params, shown)
+        if line is None:
+            continue
+        intercept, slope = line
+        ax.plot(radii * MM, (intercept + slope * radii) * MM, '--', color=color,
+                label=f'{name} at alpha_min = {math.degrees(lower_bound(params, shown)):.2f} '
+                      f'deg: a = {intercept * MM:.2f} - {-slope:.4f} R')
     edges = sorted(polygon[:, 0].min() for polygon in polygons if len(polygon))
     for index, left in enumerate(edges):
         ax.axvline(left * MM, color='gray', linestyle=':', linewidth=1.0,
@@ -152,13 +175,26 @@ def plot_adaptivity_area(params: RigidJawParams, path: Path) -> Path:
     ax.set_ylabel('initial distance from the stop S, a (mm)')
     top = ax.secondary_xaxis('top', functions=(lambda r: 2.0 * r, lambda d: d / 2.0))
     top.set_xlabel('diameter 2R (mm)')
-    return _finish(fig, ax, path, 'Fig. 6: adaptivity areas of the rigid jaw in the (R, a) plane')
+    title = 'Fig. 6: adaptivity areas of the rigid jaw in the (R, a) plane'
+    if model != 'paper':
+        title += (f'\nfriction on both faces (f2 = {params.f2:g}, f7 = {params.f7:g}) beside '
+                  "the paper's eq. (14)")
+    return _finish(fig, ax, path, title, below=model != 'paper')
 
 
-def _finish(fig: plt.Figure, ax: plt.Axes, path: Path, title: str) -> Path:
-    """Add title, legend and grid, write the PNG and free the figure."""
+def _right_corner(params: RigidJawParams, model: str) -> float:
+    """Return R_max, where the top line meets a = 0, in m (0 when no angle is left)."""
+    line = top_line(params, model)
+    return 0.0 if line is None else -line[0] / line[1]
+
+
+def _finish(fig: plt.Figure, ax: plt.Axes, path: Path, title: str, below: bool = False) -> Path:
+    """Add title, legend (below the axes if asked) and grid, write the PNG, free the figure."""
     ax.set_title(title, fontsize=10)
-    ax.legend(loc='upper right', fontsize=8)
+    if below:
+        ax.legend(loc='upper center', bbox_to_anchor=(0.5, -0.12), fontsize=8, ncol=2)
+    else:
+        ax.legend(loc='upper right', fontsize=8)
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
     fig.savefig(path)
@@ -177,15 +213,18 @@ def _label_place(radius: float, gap: float, r_max: float, left_edge: float,
     return (-6, -4), 'right'  # on the line (16): left of it is inside the area
 
 
-def plot_figures(params: RigidJawParams, folder: Path) -> list[Path]:
+def plot_figures(params: RigidJawParams, folder: Path, model: str = 'paper') -> list[Path]:
     """
     Write both figures into ``folder`` (created if needed).
 
     :param params: the design
     :param folder: output directory
+    :param model: ``'paper'`` writes Fig. 6 as :data:`FIG6_FILE`; ``'coulomb'`` as
+        :data:`FIG6_COULOMB_FILE`, with the paper's areas beside
     :return: the written PNG paths, Fig. 5 then Fig. 6
     :raises ValueError: when ``folder`` cannot be created or written
     """
+    check_model(model)
     folder = Path(folder)
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -193,4 +232,5 @@ def plot_figures(params: RigidJawParams, folder: Path) -> list[Path]:
         raise ValueError(f'cannot create the plot folder {folder}: '
                          f'{exc.strerror or exc}') from None
     return [plot_configuration_space(params, folder / FIG5_FILE),
-            plot_adaptivity_area(params, folder / FIG6_FILE)]
+            plot_adaptivity_area(params, folder / (FIG6_FILE if model == 'paper'
+                                                   else FIG6_COULOMB_FILE), model)]
