@@ -252,3 +252,66 @@ def test_unsigned_exponents_are_numbers(tmp_path: Path, capsys: pytest.CaptureFi
     path.write_text(text.replace('0.01', '1e-2').replace('0.02', '2E-2').replace('10.0', '1.0e1'))
     assert path.read_text() != text
     assert run_json(capsys, ['supports', str(path), '--json']) == expected
+
+
+def test_analyze_default_model_is_the_papers(capsys: pytest.CaptureFixture) -> None:
+    data = run_json(capsys, ['analyze', '--json'])
+    assert data['model'] == 'paper' and 'paper' not in data
+    assert data['alpha_min_deg'] == data['alpha_min_prism_deg']  # eq. (14) for both shapes
+    assert main(['analyze', '--model', 'paper']) == 0
+    out = capsys.readouterr().out
+    assert "(16')" not in out and 'two faces' not in out
+
+
+def test_analyze_coulomb_json_beside_the_papers(capsys: pytest.CaptureFixture) -> None:
+    data = run_json(capsys, ['analyze', '--model', 'coulomb', '--json'])
+    assert ANALYZE_KEYS | {'model', 'f7', 'alpha_min_prism_deg', 'paper'} <= set(data)
+    assert data['model'] == 'coulomb' and data['f7'] == 0.2
+    assert data['alpha_min_deg'] == pytest.approx(22.620, abs=5e-4)
+    assert data['a_line_intercept'] == pytest.approx(0.097) and data['a_line_slope'] == -6.0
+    assert data['R_max'] == pytest.approx(0.016167, abs=5e-7)
+    assert [len(area['polygon']) for area in data['adaptivity_area']] == [3, 3]
+    paper = data['paper']
+    assert ANALYZE_KEYS <= set(paper) and paper['model'] == 'paper'
+    assert paper['alpha_min_deg'] == pytest.approx(14.574, abs=5e-4)
+    assert paper['R_max'] == pytest.approx(0.01907, abs=5e-6)
+
+
+def test_analyze_coulomb_report_and_figure(tmp_path: Path,
+                                           capsys: pytest.CaptureFixture) -> None:
+    assert main(['analyze', '--model', 'coulomb', '--plot', str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "line (16'): i" in out and 'two faces' in out and 'eq. (14)' in out
+    assert 'l = 40.0 mm: triangle (4.00, 0.00), (16.17, 0.00), (4.00, 73.00)' in out
+    assert 'l = 40.0 mm: quadrangle (4.00, 0.00), (19.07, 0.00), (10.00, 80.00)' in out
+    figure = tmp_path / 'fig6_adaptivity_area_coulomb.png'
+    assert figure.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and len(figure.read_bytes()) > 20000
+    assert not (tmp_path / 'fig6_adaptivity_area.png').exists()
+
+
+def test_analyze_coulomb_with_no_angle_left(tmp_path: Path,
+                                            capsys: pytest.CaptureFixture) -> None:
+    design = {**load_params().as_dict(), 'f1': 0.6, 'f2': 0.6, 'f7': 0.6}
+    path = tmp_path / 'sticky.yaml'
+    path.write_text(yaml.safe_dump(design))
+    data = run_json(capsys, ['analyze', '--params', str(path), '--model', 'coulomb', '--json'])
+    assert data['R_max'] is None and data['a_line_intercept'] is None
+    assert [area['polygon'] for area in data['adaptivity_area']] == [[], []]
+    assert data['paper']['R_max'] > 0.0
+    assert main(['analyze', '--params', str(path), '--model', 'coulomb']) == 0
+    assert 'none' in capsys.readouterr().out
+
+
+def test_analyze_help_names_both_models(capsys: pytest.CaptureFixture) -> None:
+    with pytest.raises(SystemExit) as exited:
+        main(['analyze', '--help'])
+    assert exited.value.code == 0
+    text = ' '.join(capsys.readouterr().out.split())
+    assert 'paper (the default): eq. (14)' in text and 'arctan(k_f f2)' in text
+    assert 'coulomb: friction on the base and on link 7' in text
+    assert '2 arctan(min(f2, f7))' in text
+
+
+def test_analyze_unknown_model_is_refused(capsys: pytest.CaptureFixture) -> None:
+    line = run_bad(capsys, ['analyze', '--model', 'viscous', '--json'])
+    assert 'invalid choice' in line and 'viscous' in line

@@ -2,7 +2,8 @@
 
 from dataclasses import replace
 
-from adaptive_gripper.theory.plots import corner_labels, FIG5_FILE, FIG6_FILE, plot_figures
+from adaptive_gripper.theory.plots import (corner_labels, FIG5_FILE, FIG6_COULOMB_FILE, FIG6_FILE,
+                                          plot_figures)
 from adaptive_gripper.theory.rigid_jaw import adaptivity_polygon, load_params
 import numpy as np
 import pytest
@@ -44,3 +45,15 @@ def test_plot_folder_that_is_a_file_is_refused(tmp_path) -> None:
     blocker.write_text('')
     with pytest.raises(ValueError, match='cannot create the plot folder'):
         plot_figures(load_params(), blocker)
+
+
+def test_the_two_face_figure_has_its_own_name(tmp_path) -> None:
+    written = plot_figures(load_params(), tmp_path / 'out', 'coulomb')
+    assert [path.name for path in written] == [FIG5_FILE, FIG6_COULOMB_FILE]
+    assert written[1].read_bytes()[:4] == b'\x89PNG'
+
+
+def test_an_unknown_model_writes_nothing(tmp_path) -> None:
+    with pytest.raises(ValueError, match='unknown friction model'):
+        plot_figures(load_params(), tmp_path / 'out', 'viscous')
+    assert not (tmp_path / 'out').exists()
