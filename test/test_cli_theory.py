@@ -281,7 +281,7 @@ def test_analyze_coulomb_report_and_figure(tmp_path: Path,
                                            capsys: pytest.CaptureFixture) -> None:
     assert main(['analyze', '--model', 'coulomb', '--plot', str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert "line (16'): i" in out and 'two faces' in out and 'eq. (14)' in out
+    assert "line (16')/(16): a = i + s R, i" in out and 'two faces' in out and 'eq. (14)' in out
     assert 'l = 40.0 mm: triangle (4.00, 0.00), (16.17, 0.00), (4.00, 73.00)' in out
     assert 'l = 40.0 mm: quadrangle (4.00, 0.00), (19.07, 0.00), (10.00, 80.00)' in out
     figure = tmp_path / 'fig6_adaptivity_area_coulomb.png'

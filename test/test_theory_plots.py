@@ -3,7 +3,7 @@
 from dataclasses import replace
 
 from adaptive_gripper.theory.plots import (corner_labels, FIG5_FILE, FIG6_COULOMB_FILE, FIG6_FILE,
-                                          plot_figures)
+                                           plot_figures)
 from adaptive_gripper.theory.rigid_jaw import adaptivity_polygon, load_params
 import numpy as np
 import pytest

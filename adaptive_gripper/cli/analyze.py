@@ -13,7 +13,7 @@ HELP = 'rigid-jaw analysis of Section 3.1 (adaptivity area)'
 MODEL_HELP = (
     "friction model of the lower bound on link 7's angle alpha. paper (the default): eq. (14) "
     "as printed, link 7's push against the base friction alone, alpha > arctan(k_f f2) "
-    '(14.57 deg for the example). coulomb: friction on the base and on link 7\'s face too (f7, '
+    "(14.57 deg for the example). coulomb: friction on the base and on link 7's face too (f7, "
     'default f1): a cylinder self-locks while tan(alpha/2) <= min(f2, f7), so alpha > 2 '
     'arctan(min(f2, f7)) (22.62 deg), a part that cannot roll needs alpha > arctan f2 + '
     "arctan f7; no safety factor; printed and plotted beside the paper's model")
@@ -44,8 +44,8 @@ _ROWS = (
 
 # The rows' labels in the two-face model, where they differ.
 _COULOMB_LABELS = {
-    'alpha_min_deg': 'alpha_min, 2 atan min(f2,f7)', 'a_line_intercept': "line (16'): i",
-    'a_line_slope': "line (16'): slope s",
+    'alpha_min_deg': 'alpha_min, cylinder', 'a_line_intercept': "line (16')/(16): a = i + s R, i",
+    'a_line_slope': "line (16')/(16): slope s",
 }
 
 
@@ -75,16 +75,17 @@ def report(result: RigidJawAnalysis, with_paper: bool,
     columns = [('two faces' if coulomb else 'this design', result)]
     if beside is not None:
         columns.append(('eq. (14)', beside))
-    header = f'{"quantity":30s}' + ''.join(f' {name:>12s}' for name, _ in columns) + ' unit'
+    width = 32 if coulomb else 30
+    header = f'{"quantity":{width}s}' + ''.join(f' {name:>12s}' for name, _ in columns) + ' unit'
     title = 'Rigid non-parallel jaw, Section 3.1'
     if coulomb:
         title += ": friction on both faces, beside the paper's eq. (14)"
     lines = [title, header + ('   paper' if with_paper else '')]
-    rows = _ROWS + ((('alpha_min, prism (wedge)', 'alpha_min_prism_deg', 'deg', 1.0),)
+    rows = _ROWS + ((('alpha_min, prism', 'alpha_min_prism_deg', 'deg', 1.0),)
                     if coulomb else ())
     for label, key, unit, scale in rows:
         label = _COULOMB_LABELS.get(key, label) if coulomb else label
-        line = f'{label:30s}' + ''.join(f' {_cell(getattr(item, key), scale)}'
+        line = f'{label:{width}s}' + ''.join(f' {_cell(getattr(item, key), scale)}'
                                         for _, item in columns) + f' {unit:4s}'
         if with_paper and key in PAPER_VALUES:
             line += f' {PAPER_VALUES[key]:7g}'
