@@ -85,8 +85,8 @@ def report(result: RigidJawAnalysis, with_paper: bool,
                     if coulomb else ())
     for label, key, unit, scale in rows:
         label = _COULOMB_LABELS.get(key, label) if coulomb else label
-        line = f'{label:{width}s}' + ''.join(f' {_cell(getattr(item, key), scale)}'
-                                        for _, item in columns) + f' {unit:4s}'
+        cells = ''.join(f' {_cell(getattr(item, key), scale)}' for _, item in columns)
+        line = f'{label:{width}s}{cells} {unit:4s}'
         if with_paper and key in PAPER_VALUES:
             line += f' {PAPER_VALUES[key]:7g}'
         lines.append(line.rstrip())
