@@ -5,8 +5,7 @@ import math
 
 from adaptive_gripper.theory.rigid_jaw import (adaptivity_polygon, alpha_bounds, alpha_cur,
                                                analyze, cylinder_locking_angle, inside,
-                                               load_params, long_position_ok, lower_bound,
-                                               moves_toward_stop, no_self_braking,
+                                               load_params, lower_bound, moves_toward_stop,
                                                params_from_mapping, RigidJawParams, top_line,
                                                wedge_locking_angle)
 import numpy as np
@@ -119,26 +118,6 @@ def test_the_two_face_area_lies_within_the_papers(paper: RigidJawParams) -> None
     assert coulomb.sum() > 0.1 * len(radii)
     assert np.all(papers[coulomb])
     assert (papers & ~coulomb).sum() > 0.1 * len(radii)  # the band between (16) and (16')
-
-
-@pytest.mark.parametrize('model', ['paper', 'coulomb'])
-def test_inside_agrees_with_the_conditions_point_by_point(paper: RigidJawParams,
-                                                          model: str) -> None:
-    rng = np.random.default_rng(22)
-    count = 20000
-    radii = rng.uniform(-1 * MM, 25 * MM, count)
-    gaps = rng.uniform(-5 * MM, 90 * MM, count)
-    lengths = rng.uniform(34 * MM, 41 * MM, count)
-    alpha_min, alpha_max = alpha_bounds(paper, model)
-    with np.errstate(invalid='ignore'):
-        expected = (long_position_ok(lengths, paper) & (radii > 0)
-                    & no_self_braking(2 * radii, lengths, paper.b, paper.f3)
-                    & (gaps >= 0) & (gaps <= paper.a_max)
-                    & (alpha_cur(gaps, radii, paper) >= alpha_min)
-                    & (alpha_cur(0.0, radii, paper) <= alpha_max))
-    got = inside(radii, gaps, lengths, paper, model)
-    assert 0.02 * count < got.sum() < 0.5 * count
-    np.testing.assert_array_equal(got, expected)
 
 
 def test_high_friction_leaves_no_two_face_area(paper: RigidJawParams) -> None:

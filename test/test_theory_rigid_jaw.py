@@ -137,26 +137,28 @@ def test_polygon_vertices_are_inside_and_points_beyond_edges_are_not(
         assert inside(within[:, 0], within[:, 1], length, paper).all()
 
 
-def test_inside_agrees_with_the_conditions_point_by_point(paper: RigidJawParams) -> None:
+@pytest.mark.parametrize('model', ['paper', 'coulomb'])
+def test_inside_agrees_with_the_conditions_point_by_point(paper: RigidJawParams,
+                                                          model: str) -> None:
     rng = np.random.default_rng(12)
     count = 20000
     radii = rng.uniform(-1 * MM, 25 * MM, count)
     gaps = rng.uniform(-5 * MM, 90 * MM, count)
     lengths = rng.uniform(34 * MM, 41 * MM, count)
-    alpha_min, alpha_max = alpha_bounds(paper)
+    alpha_min, alpha_max = alpha_bounds(paper, model)
     with np.errstate(invalid='ignore'):
         expected = (long_position_ok(lengths, paper) & (radii > 0)
                     & no_self_braking(2 * radii, lengths, paper.b, paper.f3)
                     & (gaps >= 0) & (gaps <= paper.a_max)
                     & (alpha_cur(gaps, radii, paper) >= alpha_min)
                     & (alpha_cur(0.0, radii, paper) <= alpha_max))
-    got = inside(radii, gaps, lengths, paper)
+    got = inside(radii, gaps, lengths, paper, model)
     assert got.shape == (count,)
-    assert 0.05 * count < got.sum() < 0.5 * count
+    assert 0.02 * count < got.sum() < 0.5 * count
     np.testing.assert_array_equal(got, expected)
     for length in (35 * MM, 38 * MM, 40 * MM):  # a scalar l gives the same as an array
-        scalar = inside(radii, gaps, length, paper)
-        assert np.array_equal(scalar, inside(radii, gaps, np.full(count, length), paper))
+        scalar = inside(radii, gaps, length, paper, model)
+        assert np.array_equal(scalar, inside(radii, gaps, np.full(count, length), paper, model))
 
 
 def test_inside_broadcasts_and_rejects_lengths_outside_9(paper: RigidJawParams) -> None:
