@@ -38,7 +38,7 @@ def main() -> None:
     try:
         for case in cases(args.count, args.seed):
             result = compare(gripper, case.goal, case.spawned, case.scheme, case.offset,
-                             case.label)
+                             case.label, pinned=case.pinned)
             results.append(result)
             kinds.append(case.kind)
             residual = '' if math.isnan(result.residual) else f'{result.residual:6.3f}'

@@ -13,6 +13,7 @@ import json
 import math
 from pathlib import Path
 
+from adaptive_gripper.files import config_path
 from adaptive_gripper.control.loop import DriverLoop, GraspGoal
 from adaptive_gripper.grasp import ERROR_INVALID_GOAL
 from adaptive_gripper.hardware.interface import (Capabilities, DriveCommand, GripperHardware,
@@ -37,12 +38,12 @@ def load(name: str) -> dict:
     return json.loads((DATA / f'motor_{name}.json').read_text())
 
 
-def replay(trace: dict) -> tuple[ModelLocator, list]:
+def replay(trace: dict, config: 'ModelConfig | None' = None) -> tuple[ModelLocator, list]:
     """Feed a trace's samples to a fresh model; return it and the snapshot of every sample."""
     goal = trace['goal']
     part = make_part(goal['preset'], goal['shape'], goal['radius'], goal['length'],
                      goal['section'] if goal['shape'] == 'prism' else None)
-    model = ModelLocator()
+    model = ModelLocator(config)
     model.start(0.0, part)
     snapshots = [model.update(t, angle, current, bool(limiting), bool(locked))
                  for t, angle, current, limiting, locked in trace['samples']]
@@ -96,6 +97,26 @@ def test_basic_trace_approaches_until_the_load_and_locates_only_at_the_stall():
     limiting = [t for t, _, _, flag, _ in trace['samples'] if flag and t > 0.1]
     assert limiting and mine['LOCATED'] >= limiting[0] - 1e-9
     assert all(s.stage == APPROACH for s in snapshots if s.stamp < theirs['ADAPTING'])
+
+
+def test_require_step_refuses_a_bare_stall_and_keeps_the_step():
+    strict = ModelConfig.from_file(require_step=True)
+    model, snapshots = replay(load('t2_basic'), strict)
+    assert max(s.stage for s in snapshots) == LOCATING
+    assert 'no step' in model.refusal and 'require_step' in model.refusal
+    model, snapshots = replay(load('t1_joint_b_fixed'), strict)
+    assert snapshots[-1].stage >= LOCATED and not model.refusal
+
+
+def test_require_step_must_be_a_boolean(tmp_path):
+    shipped = config_path('sensorless.yaml').read_text()
+    assert 'require_step: false' in shipped
+    path = tmp_path / 'strict.yaml'
+    path.write_text(shipped.replace('require_step: false', 'require_step: true'))
+    assert ModelConfig.from_file(str(path)).require_step is True
+    path.write_text(shipped.replace('require_step: false', 'require_step: 1'))
+    with pytest.raises(ValueError, match='require_step must be true or false'):
+        ModelConfig.from_file(str(path))
 
 
 def test_cylinder_on_the_stop_is_located_with_its_own_turn_free():

@@ -640,6 +640,11 @@ class SimulatedGripper(GripperHardware, SimulationControls):
         """Return the part in the gripper, or None."""
         return self._part_spec
 
+    @property
+    def part_body(self) -> Optional[int]:
+        """Return the pybullet body id of the part in the gripper, or None."""
+        return self._part
+
     def _part_frame(self) -> tuple[tuple, tuple, NDArray[np.float64]]:
         """
         Return the part's frame: position (m), quaternion [x, y, z, w], rotation matrix (3, 3).

@@ -212,6 +212,10 @@ class ModelConfig:
     :param end_margin: a load this close to the motor's end stop is the end stop, rad
     :param knee: where the free-running current exceeds this times its median (the empty
         linkage reaching its joints' ranges), a load is not taken as a contact
+    :param require_step: the stop S counts only on a step of the current; the drive merely
+        stalling at its limit is then not taken as the part on the stop. With joint B free the
+        motor shows no step at S (docs/sim/sensorless.md): such a grasp then ends unlocated
+        ("stalled") instead of located on the mechanism's word
     """
 
     contact_current: dict = field(default_factory=lambda: {'basic': 0.004,
@@ -230,6 +234,7 @@ class ModelConfig:
     free_start: dict = field(default_factory=dict)
     end_margin: float = 0.05
     knee: float = 1.5
+    require_step: bool = False
 
     def __post_init__(self) -> None:
         """Validate: positive times and currents, ordered ratios, a table per scheme."""
@@ -262,6 +267,11 @@ class ModelConfig:
             if name in section:
                 values[name] = {k: (tuple(float(x) for x in v) if isinstance(v, list)
                                     else float(v)) for k, v in section.pop(name).items()}
+        if 'require_step' in section:
+            value = section.pop('require_step')
+            if not isinstance(value, bool):
+                raise ValueError(f'require_step must be true or false, got {value!r}')
+            values['require_step'] = value
         values.update({k: float(v) for k, v in section.items()})
         values.update(overrides)
         return cls(**values)
@@ -442,7 +452,12 @@ class ModelLocator:
                 felt = stepped or limiting
                 residual = self._angle_residual(predicted, angle, scheme) if felt else math.nan
                 low, high = config.residual_window[scheme]
-                if felt and self._plausible(least, most, stepped) and low <= residual <= high:
+                if felt and not stepped and config.require_step:
+                    if not self.refusal:
+                        self.refusal = (f'the drive stalled at {angle:.3f} rad with no step of '
+                                        'its current: no sign of the part on the stop S '
+                                        '(require_step)')
+                elif felt and self._plausible(least, most, stepped) and low <= residual <= high:
                     self.stop_angle = angle
                     self.residual = residual
                     on_stop, gap = True, 0.0

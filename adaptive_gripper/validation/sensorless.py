@@ -20,6 +20,7 @@ from adaptive_gripper.locating.stages import LOCATED, stage_name
 from adaptive_gripper.parts import make_part, PartSpec, same_part
 from adaptive_gripper.sim.run import driver_settings, run_grasp
 import numpy as np
+import pybullet
 
 #: Width of the angle bins of the free-running current, rad.
 CALIBRATION_BIN = 0.02
@@ -102,13 +103,37 @@ class Comparison:
         return dict(self.__dict__)
 
 
+def pin_part(gripper: SimulatedGripper) -> None:
+    """
+    Hold the spawned part where it lies, as a burr or a chip on the guide would: a jam.
+
+    A fixed constraint stronger than anything the drive can push (its 10 A limit); the part
+    then never reaches the stop S.
+    """
+    body = gripper.part_body
+    if body is None:
+        raise ValueError('pin_part needs a part in the gripper: spawn one first')
+    client = gripper.client
+    position, orientation = pybullet.getBasePositionAndOrientation(body,
+                                                                   physicsClientId=client)
+    constraint = pybullet.createConstraint(body, -1, -1, -1, pybullet.JOINT_FIXED, (0, 0, 0),
+                                           (0, 0, 0), position, (0, 0, 0, 1), orientation,
+                                           physicsClientId=client)
+    pybullet.changeConstraint(constraint, maxForce=1e4, physicsClientId=client)
+
+
 def _grasp(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
-           offset: float, source: str, timeout: float) -> tuple[Any, CompareLocator]:
+           offset: float, source: str, timeout: float,
+           pinned: bool = False) -> tuple[Any, CompareLocator]:
     """Grasp once deciding on ``source`` with the other beside it; return (run, locator)."""
     made: list[CompareLocator] = []
     build = factory(source, compare=True)
 
     def tracked() -> CompareLocator:
+        # Built once with the loop, before the spawn, and again as the grasp starts, after
+        # it: the part is pinned then.
+        if pinned and len(made) == 1:
+            pin_part(gripper)
         made.append(build())
         return made[-1]
     run = run_grasp(gripper, spawned, scheme, offset, timeout=timeout, locator_factory=tracked,
@@ -117,9 +142,14 @@ def _grasp(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme:
 
 
 def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
-            offset: float, label: str, timeout: float = 3.0) -> Comparison:
-    """Grasp ``spawned`` at ``offset`` for a goal naming ``goal``, on contacts then the model."""
-    runs = {source: _grasp(gripper, goal, spawned, scheme, offset, source, timeout)
+            offset: float, label: str, timeout: float = 3.0,
+            pinned: bool = False) -> Comparison:
+    """
+    Grasp ``spawned`` at ``offset`` for a goal naming ``goal``, on contacts then the model.
+
+    :param pinned: the part is held where it lies (:func:`pin_part`): a jam short of S
+    """
+    runs = {source: _grasp(gripper, goal, spawned, scheme, offset, source, timeout, pinned)
             for source in ('contacts', 'model')}
     times = {source: locator.primary.machine.location_time
              for source, (_, locator) in runs.items()}
@@ -143,7 +173,11 @@ def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme
 
 @dataclass(frozen=True)
 class Case:
-    """A grasp to validate: the goal's part, the part spawned, scheme, offset a (m), kind."""
+    """
+    A grasp to validate: the goal's part, the part spawned, scheme, offset a (m), kind.
+
+    ``pinned``: the part is held where it lies, a jam short of the stop S.
+    """
 
     label: str
     goal: PartSpec
@@ -151,6 +185,7 @@ class Case:
     scheme: str
     offset: float
     kind: str
+    pinned: bool = False
 
 
 def random_part(rng: np.random.Generator) -> tuple[str, PartSpec]:
@@ -177,8 +212,8 @@ def cases(count: int = 40, seed: int = 8) -> list[Case]:
     Return the validation grasps: Table I, ``count`` randomized parts, jams and misses.
 
     Jams and misses (kind 'jam'): a goal naming another part than the one in the gripper (each
-    preset for each other, and randomized parts for presets), and parts out of the contact
-    link's reach; none of them may end located.
+    preset for another), parts out of the contact link's reach, and parts held where they lie
+    short of the stop (:func:`pin_part`); none of them may end located.
     """
     presets = {name: make_part(name) for name in ('T1', 'T2', 'C', 'P')}
     schemes = ('basic', 'joint_b_fixed')
@@ -203,6 +238,10 @@ def cases(count: int = 40, seed: int = 8) -> list[Case]:
         for scheme in schemes:
             jams.append(Case(f'{name} out of reach (a 110 mm), {scheme}', presets[name],
                              presets[name], scheme, 0.11, 'jam'))
+    for name, offset in (('T1', 0.03), ('T2', 0.015), ('C', 0.03), ('P', 0.045)):
+        for scheme in schemes:
+            jams.append(Case(f'{name} jammed at a {offset * 1e3:.0f} mm, {scheme}',
+                             presets[name], presets[name], scheme, offset, 'jam', pinned=True))
     return table + randomized + jams
 
 
