@@ -13,8 +13,8 @@ import json
 import math
 from pathlib import Path
 
-from adaptive_gripper.files import config_path
 from adaptive_gripper.control.loop import DriverLoop, GraspGoal
+from adaptive_gripper.files import config_path
 from adaptive_gripper.grasp import ERROR_INVALID_GOAL
 from adaptive_gripper.hardware.interface import (Capabilities, DriveCommand, GripperHardware,
                                                  HardwareState, MotorReading, SimulationControls)
