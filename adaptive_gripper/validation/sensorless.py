@@ -14,7 +14,7 @@ import math
 from typing import Any
 
 from adaptive_gripper.hardware.sim_backend import SimulatedGripper
-from adaptive_gripper.locating.model import LinkageGeometry
+from adaptive_gripper.locating.linkage import LinkageGeometry
 from adaptive_gripper.locating.sources import CompareLocator, factory
 from adaptive_gripper.locating.stages import LOCATED, stage_name
 from adaptive_gripper.parts import make_part, PartSpec, same_part
