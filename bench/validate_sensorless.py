@@ -1,13 +1,14 @@
 """
 The sensorless (model) locating source against the contact source, in simulation.
 
-Run: ``.venv/bin/python bench/validate_sensorless.py [--count N] [--seed S] [--json FILE]``.
+Run: ``.venv/bin/python bench/validate_sensorless.py [--count N] [--seed S] [--json FILE]
+[--require-step]``.
 Every grasp decides on the model (the motor alone); the contact source runs beside it on the
 same samples. Prints one line per grasp and then the issue's numbers: Table I and ``--count``
 randomized custom parts and offsets (located exactly when the contact source locates; the
 location times within 2 control periods; the share of samples with the same stage), jams and
-misses (a goal naming another part than the one held, parts out of reach: none may end
-located), and the cost per sample of each source (wall clock; the machine is shared).
+misses (a goal naming another part than the one held, parts out of reach, parts pinned short
+of the stop: none may end located), and the cost per sample of each source (wall clock; the machine is shared).
 """
 
 import argparse
@@ -16,6 +17,7 @@ import math
 import os
 
 from adaptive_gripper.hardware.sim_backend import create_simulation
+from adaptive_gripper.locating.model import ModelConfig
 from adaptive_gripper.validation.sensorless import cases, compare, summary
 
 
@@ -29,7 +31,10 @@ def main() -> None:
     parser.add_argument('--count', type=int, default=40, help='randomized parts (default 40)')
     parser.add_argument('--seed', type=int, default=8, help='their random seed (default 8)')
     parser.add_argument('--json', default=None, help='write every result and the summary here')
+    parser.add_argument('--require-step', action='store_true',
+                        help='the model takes only a current step as the stop (require_step)')
     args = parser.parse_args()
+    model_config = ModelConfig.from_file(require_step=True) if args.require_step else None
     print(f'{os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f} at the start')
     print(f'{"case":50} {"kind":6} {"on model":>9} {"on cont.":>9} {"lt model":>8} '
           f'{"lt cont":>7} {"agree":>6} {"resid":>6}')
@@ -38,7 +43,7 @@ def main() -> None:
     try:
         for case in cases(args.count, args.seed):
             result = compare(gripper, case.goal, case.spawned, case.scheme, case.offset,
-                             case.label, pinned=case.pinned)
+                             case.label, pinned=case.pinned, model_config=model_config)
             results.append(result)
             kinds.append(case.kind)
             residual = '' if math.isnan(result.residual) else f'{result.residual:6.3f}'

@@ -123,11 +123,11 @@ def pin_part(gripper: SimulatedGripper) -> None:
 
 
 def _grasp(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
-           offset: float, source: str, timeout: float,
-           pinned: bool = False) -> tuple[Any, CompareLocator]:
+           offset: float, source: str, timeout: float, pinned: bool = False,
+           model_config: Any = None) -> tuple[Any, CompareLocator]:
     """Grasp once deciding on ``source`` with the other beside it; return (run, locator)."""
     made: list[CompareLocator] = []
-    build = factory(source, compare=True)
+    build = factory(source, compare=True, model_config=model_config)
 
     def tracked() -> CompareLocator:
         # Built once with the loop, before the spawn, and again as the grasp starts, after
@@ -142,14 +142,17 @@ def _grasp(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme:
 
 
 def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
-            offset: float, label: str, timeout: float = 3.0,
-            pinned: bool = False) -> Comparison:
+            offset: float, label: str, timeout: float = 3.0, pinned: bool = False,
+            model_config: Any = None) -> Comparison:
     """
     Grasp ``spawned`` at ``offset`` for a goal naming ``goal``, on contacts then the model.
 
     :param pinned: the part is held where it lies (:func:`pin_part`): a jam short of S
+    :param model_config: the model's :class:`~adaptive_gripper.locating.model.ModelConfig`
+        (None: the packaged one)
     """
-    runs = {source: _grasp(gripper, goal, spawned, scheme, offset, source, timeout, pinned)
+    runs = {source: _grasp(gripper, goal, spawned, scheme, offset, source, timeout, pinned,
+                           model_config)
             for source in ('contacts', 'model')}
     times = {source: locator.primary.machine.location_time
              for source, (_, locator) in runs.items()}
