@@ -8,7 +8,8 @@ same samples. Prints one line per grasp and then the issue's numbers: Table I an
 randomized custom parts and offsets (located exactly when the contact source locates; the
 location times within 2 control periods; the share of samples with the same stage), jams and
 misses (a goal naming another part than the one held, parts out of reach, parts pinned short
-of the stop: none may end located), and the cost per sample of each source (wall clock; the machine is shared).
+of the stop: none may end located), and the cost per sample of each source (wall clock; the
+machine is shared).
 """
 
 import argparse
