@@ -21,6 +21,9 @@ simulation:
   contact_tolerance: 0.0002   # m: a gap up to this counts as touching
   merge_distance: 0.0005      # m: pybullet contact points closer than this on one surface merge
   render_size: [640, 480]     # px, PNG frames of --render
+  cylinder_sides: 12          # a cylinder collides as a prism of this many sides (its size true:
+                              # the collision margin is taken off every face); 48 rolls like a
+                              # cylinder, 12 rocks over its edges
 jaw1:
   guide_length: 0.20          # m along X from the stop
   guide_width: 0.08           # m along Y from the wall

@@ -16,6 +16,9 @@ simulation:
   contact_tolerance: 0.0002
   merge_distance: 0.0005
   render_size: [640, 480]
+  cylinder_sides: 12          # a cylinder collides as a prism of this many sides (its size true:
+                              # the collision margin is taken off every face); 48 rolls like a
+                              # cylinder, 12 rocks over its edges
 jaw1:
   guide_length: 0.20
   wall_height: 0.05

@@ -80,11 +80,9 @@ with _quiet_output():
 # linkage passes beside jaw 1 (a planar model of links in planes of their own).
 _PART_GROUP, _SURFACE_GROUP, _CLAMP_GROUP = 1, 2, 4
 
-# A cylinder is simulated as a prism of this many sides lying on a flat: its line contacts become
-# narrow faces. With 12 sides (flats 0.27 R wide) the supports of a cylinder on the stop keep
-# the support matrix's smallest singular value above the observer's rank tolerance; with many
-# more sides the turn about the cylinder's own axis (a symmetry) would count as free.
-_CYLINDER_SIDES = 12
+# Collision margin of a convex hull (pybullet's default for shapes it creates), m: Bullet adds
+# it around the hull's vertices, so a part's hull is made this much smaller on every face.
+_HULL_MARGIN = 0.001
 
 # The engine may apply up to this multiple of the gearmotor's torque at its current limit to
 # hold the motor joint at the motor model's speed (beyond it, the gear train gives).
@@ -572,12 +570,13 @@ class SimulatedGripper(GripperHardware, SimulationControls):
             raise ValueError(f'part length {part.length:.4f} m exceeds the '
                              f'{reach.max_length:.4f} m between the walls')
         self.reset()
-        polygon = part.polygon(_CYLINDER_SIDES)
+        polygon = part.polygon(self.model.settings.cylinder_sides)
         centroid = polygon_centroid(polygon)
         section = polygon - centroid
         half = part.length / 2
-        # Section (u, v) -> (x, z); axis along y. Vertices relative to the centre of mass.
-        vertices = np.array([[u, y, v] for u, v in section for y in (-half, half)])
+        # Section (u, v) -> (x, z); axis along y. Vertices relative to the centre of mass: the
+        # nominal outline, which the geometric queries (gap, pose, pictures) read.
+        vertices = _extrude(section, half)
         mass = part.mass(self.model.part_density)
         inertia, orientation = _part_inertia(polygon, part.length, mass)
         rotation = np.array(pybullet.getMatrixFromQuaternion(
@@ -587,8 +586,13 @@ class SimulatedGripper(GripperHardware, SimulationControls):
         centre = np.array([offset - placed[:, 0].min(), wall_y + 2e-4 - placed[:, 1].min(),
                            1e-4 - placed[:, 2].min()])
         client = self._client
-        shape = pybullet.createCollisionShape(pybullet.GEOM_MESH, vertices=vertices.tolist(),
-                                              physicsClientId=client)
+        # A convex hull's margin lies outside its vertices: the hull is the section moved in by
+        # the margin on every face, so that hull and margin make the nominal prism (a cylinder's
+        # many-sided prism with edges rounded by the margin).
+        shrunk = _inset(section, _HULL_MARGIN)
+        shape = pybullet.createCollisionShape(
+            pybullet.GEOM_MESH, vertices=_extrude(shrunk, half - _HULL_MARGIN).tolist(),
+            physicsClientId=client)
         visual = pybullet.createVisualShape(pybullet.GEOM_MESH, vertices=vertices.tolist(),
                                             indices=_hull_indices(len(section)),
                                             rgbaColor=(0.95, 0.75, 0.1, 1),
@@ -830,6 +834,27 @@ def _quaternion(matrix: NDArray[np.float64]) -> tuple[float, float, float, float
     q[k] = (matrix[k, i] + matrix[i, k]) / s
     q[3] = (matrix[k, j] - matrix[j, k]) / s
     return tuple(q)
+
+
+def _extrude(section: NDArray[np.float64], half: float) -> NDArray[np.float64]:
+    """Return the vertices (u, -half, v), (u, +half, v) of a section (K, 2) extruded along Y."""
+    return np.array([[u, y, v] for u, v in section for y in (-half, half)])
+
+
+def _inset(section: NDArray[np.float64], distance: float) -> NDArray[np.float64]:
+    """
+    Return a convex polygon (K, 2), either orientation, with every edge moved in by ``distance``.
+
+    Each vertex goes to the meeting point of its two edges' moved lines: along the bisector of
+    the inward normals by distance / cos(half the turn between them).
+    """
+    edges = np.roll(section, -1, axis=0) - section
+    edges /= np.linalg.norm(edges, axis=1)[:, None]
+    sign = 1.0 if polygon_area(section) > 0 else -1.0
+    normals = sign * np.column_stack([-edges[:, 1], edges[:, 0]])   # inward, edge k
+    before = np.roll(normals, 1, axis=0)                              # edge k - 1
+    bisector = normals + before
+    return section + distance * bisector / (1.0 + np.sum(normals * before, axis=1))[:, None]
 
 
 def _hull_indices(count: int) -> list[int]:

@@ -59,6 +59,7 @@ class SimSettings:
     contact_tolerance: float
     merge_distance: float
     render_size: tuple[int, int]
+    cylinder_sides: int = 12
 
     @property
     def gravity_vector(self) -> NDArray[np.float64]:
@@ -137,11 +138,15 @@ def _settings(data: dict, where: str) -> SimSettings:
         settle_time=_number(sim, 'settle_time', where),
         contact_tolerance=_number(sim, 'contact_tolerance', where),
         merge_distance=_number(sim, 'merge_distance', where),
-        render_size=(int(size[0]), int(size[1])))
+        render_size=(int(size[0]), int(size[1])),
+        cylinder_sides=int(_number(sim, 'cylinder_sides', where)) if 'cylinder_sides' in sim
+        else 12)
     if not 1e-4 <= settings.time_step <= 0.01:
         raise ValueError(f'{where}: time_step must be within [1e-4, 0.01] s')
     if settings.solver_iterations < 1:
         raise ValueError(f'{where}: solver_iterations must be at least 1')
+    if settings.cylinder_sides < 8:
+        raise ValueError(f'{where}: cylinder_sides must be at least 8')
     for name in ('gravity', 'settle_time', 'contact_tolerance', 'merge_distance'):
         if getattr(settings, name) < 0:
             raise ValueError(f'{where}: {name} must not be negative')
@@ -433,6 +438,7 @@ def _rigid_model(data: dict) -> GripperModel:
         closures=(), springs={}, motor_joint='joint_n', lockable_joint='', lock_force=0.0,
         points={'N': (float(hinge[0]), float(hinge[1]))}, reach=reach,
         surface_boxes={name: _box_extent(box) for name, box in fixed.items()},
+        carried_shapes=tuple(data.get('carried_shapes', ())),
         extra={'params': params, 'alpha_open': alpha0})
 
 

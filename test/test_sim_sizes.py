@@ -1,0 +1,90 @@
+"""
+The simulated parts' true sizes: collision margins compensated, a many-sided cylinder rolls.
+
+pybullet adds a collision margin around a convex hull; the backend builds every part's hull
+that much smaller, so the part's contact surfaces lie where its nominal outline says.
+"""
+
+import math
+
+from adaptive_gripper.hardware.sim_backend import _inset, create_simulation
+from adaptive_gripper.parts import make_part, preset
+from adaptive_gripper.sim.model import load_config
+import numpy as np
+import pybullet
+import pytest
+
+#: The contact surfaces of a settled part lie this close to jaw 1's faces, m.
+TOLERANCE = 1e-4
+
+
+@pytest.fixture(scope='module')
+def gripper():
+    sim = create_simulation('adaptive')
+    yield sim
+    sim.close()
+
+
+def test_inset_moves_every_edge_in_by_the_distance() -> None:
+    square = np.array([[0.0, 0.0], [0.01, 0.0], [0.01, 0.01], [0.0, 0.01]])
+    shrunk = _inset(square, 0.001)
+    assert np.allclose(shrunk, [[0.001, 0.001], [0.009, 0.001], [0.009, 0.009], [0.001, 0.009]])
+    # Clockwise: the same square.
+    assert np.allclose(_inset(square[::-1], 0.001), shrunk[::-1])
+
+
+@pytest.mark.parametrize('name', ('T1', 'T2', 'C', 'P'))
+def test_a_settled_preset_rests_on_its_nominal_faces(gripper, name: str) -> None:
+    part = preset(name)
+    gripper.spawn_part(part, 0.03)
+    gripper.step(0.2)
+    vertices = gripper.part_vertices()
+    # On the guide (z = 0) and against the wall (y = 0), neither floating on the margin (the
+    # hull's 1 mm) nor sunk in.
+    assert abs(vertices[:, 2].min()) < TOLERANCE
+    assert abs(vertices[:, 1].min()) < TOLERANCE
+    assert abs(vertices[:, 1].max() - part.length) < TOLERANCE
+
+
+def test_a_rigid_jaw_cylinder_rests_on_its_nominal_faces() -> None:
+    sim = create_simulation('rigid')
+    try:
+        sim.spawn_part(make_part('C', radius=0.01, length=0.038), 0.04)
+        sim.step(0.2)
+        position, _ = sim.part_pose()
+        wall = -sim.model.extra['params'].b
+        assert abs(position[2] - 0.01) < TOLERANCE
+        assert abs(sim.part_vertices()[:, 1].min() - wall) < TOLERANCE
+    finally:
+        sim.close()
+
+
+def _rolling_height(sides: int) -> float:
+    """Roll a cylinder of R = 20 mm half a turn along the guide; return its centre's rise, m."""
+    config = load_config(design='adaptive')
+    config['simulation']['cylinder_sides'] = sides
+    sim = create_simulation('adaptive', config)
+    try:
+        radius = 0.02
+        sim.spawn_part(make_part('C', radius=radius, length=0.038), 0.11)
+        client = sim.client
+        body = pybullet.getBodyUniqueId(pybullet.getNumBodies(physicsClientId=client) - 1,
+                                        physicsClientId=client)
+        # Rolling toward S at 0.25 rad/s (0.03 m/s at the centre) and kept at that rate.
+        spin = -0.03 / radius
+        heights = []
+        for _ in range(int(math.pi / abs(spin) / 0.005)):
+            pybullet.resetBaseVelocity(body, (-0.03, 0.0, 0.0), (0.0, spin, 0.0),
+                                       physicsClientId=client)
+            sim.step(0.005)
+            heights.append(sim.part_pose()[0][2])
+        return max(heights) - radius
+    finally:
+        sim.close()
+
+
+def test_a_many_sided_cylinder_rolls_without_rocking() -> None:
+    # 48 sides with edges rounded by the margin: the centre stays within 0.1 mm of R; the
+    # shipped 12 sides rock by most of a millimetre.
+    assert _rolling_height(48) < TOLERANCE
+    assert _rolling_height(12) > 3 * TOLERANCE
