@@ -19,6 +19,8 @@ simulation:
   cylinder_sides: 12          # a cylinder collides as a prism of this many sides (its size true:
                               # the collision margin is taken off every face); 48 rolls like a
                               # cylinder, 12 rocks over its edges
+  friction_anchor: true       # the part's contacts hold where they stick (Bullet's friction
+                              # anchors): a wedged part stays, as Coulomb friction says
 jaw1:
   guide_length: 0.20
   wall_height: 0.05

@@ -606,8 +606,13 @@ class SimulatedGripper(GripperHardware, SimulationControls):
         pybullet.setCollisionFilterGroupMask(self._part, -1, _PART_GROUP,
                                              _SURFACE_GROUP | _CLAMP_GROUP,
                                              physicsClientId=client)
+        # With friction anchors a contact holds the point where it started sticking and its
+        # friction corrects the drift from it (Bullet's positional friction correction); without
+        # them the iterative solver lets a part wedged within its friction cone creep.
         pybullet.changeDynamics(self._part, -1, lateralFriction=self.model.friction['part'],
-                                localInertiaDiagonal=inertia.tolist(), physicsClientId=client)
+                                localInertiaDiagonal=inertia.tolist(),
+                                frictionAnchor=int(self.model.settings.friction_anchor),
+                                physicsClientId=client)
         self._part_spec = part
         self._part_vertices = vertices
         self._part_mass = mass
