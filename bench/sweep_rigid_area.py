@@ -90,6 +90,18 @@ def main() -> int:
           f'{summary["near_steps"]:g} grid steps of the boundary, '
           f'{summary["far_disagreements"]} farther); largest distance '
           f'{summary["max_distance_mm"]:.1f} mm = {summary["max_grid_distance"]:.1f} steps')
+    print(f"corrected area (line 16' at arctan f2 + arctan f7 = "
+          f'{summary["coulomb_alpha_min_deg"]:.2f} deg): predicted inside '
+          f'{summary["predicted_inside_coulomb"]}, agreement '
+          f'{summary["agreement_coulomb"] * 100:.1f} %')
+    print(f'right of R_min ({summary["right_of_R_min"]} points): agreement with the corrected '
+          f'area {summary["agreement_right_coulomb"] * 100:.1f} %, with the paper\'s '
+          f'{summary["agreement_right_paper"] * 100:.1f} %')
+    print(f'{"region":15} {"points":>6} {"located":>7} {"agree paper":>11} '
+          f'{"agree corrected":>15}')
+    for name, counts in summary['regions'].items():
+        print(f'{name:15} {counts["points"]:6d} {counts["located"]:7d} '
+              f'{counts["agree_paper"]:11d} {counts["agree_coulomb"]:15d}')
     print(f'  predicted inside but failed: {summary["inside_but_failed"]} '
           f'{summary["failures_inside"]}')
     print(f'  predicted outside but located: {summary["outside_but_located"]}, conditions '

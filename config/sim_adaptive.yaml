@@ -24,8 +24,9 @@ simulation:
   cylinder_sides: 12          # a cylinder collides as a prism of this many sides (its size true:
                               # the collision margin is taken off every face); 48 rolls like a
                               # cylinder, 12 rocks over its edges
-  friction_anchor: true       # the part's contacts hold where they stick (Bullet's friction
-                              # anchors): a wedged part stays, as Coulomb friction says
+  friction_anchor: false      # no friction anchors here (see sim_rigid.yaml): they keep a sliding
+                              # prism's contact points together, and the contact locator then
+                              # sees rank 4 where the supports give 5
 jaw1:
   guide_length: 0.20          # m along X from the stop
   guide_width: 0.08           # m along Y from the wall

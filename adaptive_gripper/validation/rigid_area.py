@@ -52,6 +52,81 @@ STROKE = 'a_max'
 NEGATIVE_GAP = 'a<0'
 
 
+def coulomb_alpha_min(params: RigidJawParams, f7: 'float | None' = None) -> float:
+    """
+    Return the smallest angle of link 7 that slides a cylinder toward S with friction on both faces.
+
+    Eqs. (11)-(14) balance link 7's push against the base friction only. With friction f7 on
+    link 7's face as well, the cylinder between the guide (f2) and the face is a wedge that
+    self-locks while ``alpha <= arctan f2 + arctan f7``: that sum replaces ``arctan(k_f f2)``
+    as the lower bound of (14) (line 16'). Example: f2 = f7 = 0.2 give 22.62 deg.
+
+    :param params: the design
+    :param f7: friction factor between link 7's face and the part (None: f1, the design's
+        part-on-steel factor)
+    :return: the bound in rad
+    """
+    face = params.f1 if f7 is None else float(f7)
+    if not (math.isfinite(face) and 0.0 <= face <= 1.0):
+        raise ValueError(f'f7 must be a friction factor in [0, 1], got {f7!r}')
+    return math.atan(params.f2) + math.atan(face)
+
+
+def coulomb_inside(R: ArrayLike, a: ArrayLike, length: float, params: RigidJawParams,
+                   f7: 'float | None' = None) -> NDArray[np.bool_]:
+    """
+    Test whether a cylinder (R, l) at the gap a lies in the corrected adaptivity area.
+
+    The paper's area (``rigid_jaw.inside``) with its top edge, line (16) at ``arctan(k_f f2)``,
+    replaced by the line (16') at :func:`coulomb_alpha_min`: every other condition ((9), (10),
+    ``0 <= a <= a_max``) is the paper's.
+    """
+    intercept, slope = a_line(coulomb_alpha_min(params, f7), params)
+    below = np.asarray(a, dtype=np.float64) <= intercept + slope * np.asarray(R) + 1e-12
+    return inside(R, a, length, params) & below
+
+
+def coulomb_polygon(length: float, params: RigidJawParams,
+                    f7: 'float | None' = None) -> NDArray[np.float64]:
+    """Return the corrected area at length l as a polygon ``[[R, a], ...]`` in m (K = 0: none)."""
+    polygon = adaptivity_polygon(length, params)
+    if not len(polygon):
+        return polygon
+    intercept, slope = a_line(coulomb_alpha_min(params, f7), params)
+    # Clip the paper's polygon by a <= intercept + slope R (one convex cut).
+    kept = []
+    for start, end in zip(polygon, np.roll(polygon, -1, axis=0)):
+        inside_start = start[1] <= intercept + slope * start[0] + 1e-12
+        inside_end = end[1] <= intercept + slope * end[0] + 1e-12
+        if inside_start:
+            kept.append(start)
+        if inside_start != inside_end:
+            # Where the edge meets the line.
+            d = end - start
+            t = (intercept + slope * start[0] - start[1]) / (d[1] - slope * d[0])
+            kept.append(start + t * d)
+    return np.array(kept, dtype=np.float64).reshape(-1, 2)
+
+
+#: Regions of the (R, a) plane at psi = 0, for the agreement per region (see :func:`region`).
+REGIONS = ('inside_both', 'between_lines', 'above_lines', 'left_of_R_min', 'beyond_a_max')
+
+
+def region(R: float, a: float, length: float, params: RigidJawParams,
+           f7: 'float | None' = None) -> str:
+    """
+    Return the region of a point: inside both areas, between the lines (16) and (16') (inside
+    the paper's area only), above both lines, left of R_min, or beyond a_max (right of R_min).
+    """
+    if R < float(radius_min(length, params)) - 1e-12:
+        return 'left_of_R_min'
+    if a > params.a_max + 1e-12:
+        return 'beyond_a_max'
+    if bool(coulomb_inside(R, a, length, params, f7)):
+        return 'inside_both'
+    return 'between_lines' if bool(inside(R, a, length, params)) else 'above_lines'
+
+
 @dataclass(frozen=True)
 class PointResult:
     """
@@ -71,6 +146,8 @@ class PointResult:
     :param grid_distance: the same distance measured in grid steps (R and a scaled by their
         grid spacing), dimensionless
     :param violated: the analytic conditions the point breaks (empty inside the area)
+    :param predicted_coulomb: the corrected area (:func:`coulomb_inside`) contains the point
+    :param region: the point's region (:data:`REGIONS`)
     """
 
     R: float
@@ -86,11 +163,18 @@ class PointResult:
     distance: float
     grid_distance: float
     violated: tuple[str, ...] = ()
+    predicted_coulomb: bool = False
+    region: str = ''
 
     @property
     def agree(self) -> bool:
         """Whether the simulated outcome is the analytic prediction."""
         return self.predicted == self.success
+
+    @property
+    def agree_coulomb(self) -> bool:
+        """Whether the simulated outcome is the corrected area's prediction."""
+        return self.predicted_coulomb == self.success
 
     def as_dict(self) -> dict:
         """Return the point as plain JSON-ready values (SI units)."""
@@ -101,7 +185,8 @@ class PointResult:
                 'alpha_start_deg': (math.degrees(self.alpha_start)
                                     if math.isfinite(self.alpha_start) else None),
                 'distance': self.distance, 'grid_distance': self.grid_distance,
-                'violated': list(self.violated)}
+                'violated': list(self.violated), 'predicted_coulomb': self.predicted_coulomb,
+                'agree_coulomb': self.agree_coulomb, 'region': self.region}
 
 
 @dataclass(frozen=True)
@@ -187,8 +272,25 @@ class SweepResult:
         for point in points:
             if point.success and point.location_time is not None and locking is not None:
                 (below if point.alpha_start < locking else above).append(point.location_time)
+        right = [p for p in points if p.region != 'left_of_R_min']
+        regions = {}
+        for name in REGIONS:
+            chosen = [p for p in points if p.region == name]
+            regions[name] = {'points': len(chosen), 'located': sum(p.success for p in chosen),
+                             'agree_paper': sum(p.agree for p in chosen),
+                             'agree_coulomb': sum(p.agree_coulomb for p in chosen)}
         return {
             'length': self.length, 'yaw': self.yaw, 'points': len(points),
+            'coulomb_alpha_min_deg': math.degrees(coulomb_alpha_min(self.params)),
+            'predicted_inside_coulomb': sum(p.predicted_coulomb for p in points),
+            'agreement_coulomb': (sum(p.agree_coulomb for p in points) / len(points)
+                                  if points else math.nan),
+            'right_of_R_min': len(right),
+            'agreement_right_paper': (sum(p.agree for p in right) / len(right) if right
+                                      else math.nan),
+            'agreement_right_coulomb': (sum(p.agree_coulomb for p in right) / len(right)
+                                        if right else math.nan),
+            'regions': regions,
             'solver_iterations': self.solver_iterations, 'face_friction': self.face_friction,
             'R_grid': [float(self.radii[0]), float(self.radii[-1]), len(self.radii)],
             'a_grid': [float(self.gaps[0]), float(self.gaps[-1]), len(self.gaps)],
@@ -343,15 +445,23 @@ def simulate_point(gripper: SimulatedGripper, R: float, a: float, length: float,
     wall, cpu = time.perf_counter(), time.process_time()
     run = run_grasp(gripper, part, 'basic', a, yaw, config=config or GraspConfig())
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+    return _point_result(float(R), float(a), length, params, scale, success=bool(run.success),
+                         error=run.error, location_time=run.location_time,
+                         sim_time=run.sim_time, wall_time=wall, cpu_time=cpu)
+
+
+def _point_result(R: float, a: float, length: float, params: RigidJawParams,
+                  scale: tuple[float, float], **outcome) -> PointResult:
+    """Return a point's result: the simulated ``outcome`` beside both analytic predictions."""
     polygon = adaptivity_polygon(length, params)
     return PointResult(
-        R=float(R), a=float(a), predicted=bool(inside(R, a, length, params)),
-        success=bool(run.success), error=run.error, location_time=run.location_time,
-        sim_time=run.sim_time, wall_time=wall, cpu_time=cpu,
+        R=R, a=a, predicted=bool(inside(R, a, length, params)),
         alpha_start=float(alpha_cur(a, R, params)),
         distance=float(signed_distance(R, a, polygon)),
         grid_distance=float(signed_distance(R, a, polygon, scale)),
-        violated=violated_conditions(R, a, length, params))
+        violated=violated_conditions(R, a, length, params),
+        predicted_coulomb=bool(coulomb_inside(R, a, length, params)),
+        region=region(R, a, length, params), **outcome)
 
 
 def check_grid(radii: NDArray[np.float64], gaps: NDArray[np.float64], length: float,
@@ -485,20 +595,14 @@ def run_spec(spec: dict, out: 'str | Path | None' = None, workers: int = 1,
         if own:
             sim.close()
     scale = (_spacing(radii), _spacing(gaps))
-    polygon = adaptivity_polygon(length, params)
 
     def point(row: dict) -> PointResult:
         row = parse_row(row)
-        R, a = float(row['part.radius']), float(row['offset'])
-        return PointResult(
-            R=R, a=a, predicted=bool(inside(R, a, length, params)),
+        return _point_result(
+            float(row['part.radius']), float(row['offset']), length, params, scale,
             success=bool(row['success']), error=row['error'] or '',
             location_time=row['location_time'], sim_time=float(row['sim_time']),
-            wall_time=row.get('wall_time', math.nan), cpu_time=row.get('cpu_time', math.nan),
-            alpha_start=float(alpha_cur(a, R, params)),
-            distance=float(signed_distance(R, a, polygon)),
-            grid_distance=float(signed_distance(R, a, polygon, scale)),
-            violated=violated_conditions(R, a, length, params))
+            wall_time=row.get('wall_time', math.nan), cpu_time=row.get('cpu_time', math.nan))
 
     def report(done: int, total: int, _elapsed: float, row: dict) -> None:
         if progress is not None:
@@ -549,16 +653,17 @@ def plot_agreement(result: SweepResult, path: 'str | Path') -> Path:
     """
     Draw the simulated outcomes over the analytic adaptivity polygons; write a PNG.
 
-    The area at the sweep's length is filled; the Fig. 6 polygons at l_min and l_max are drawn
-    dashed when they differ from it; the line (16) without the safety factor (``alpha =
-    arctan f2``) is dotted. Circles: located in simulation; crosses: failed. Green: agrees with
-    the prediction; red: disagrees. Axes in mm.
+    The paper's area at the sweep's length is filled; the Fig. 6 polygons at l_min and l_max are
+    drawn dashed when they differ from it; the corrected area (:func:`coulomb_polygon`) is
+    outlined in red. Circles: located in simulation; crosses: failed. Green: agrees with the
+    corrected area's prediction; red: disagrees. Axes in mm.
 
     :param result: the sweep
     :param path: PNG file to write (its folder must exist)
     :return: the path written
     """
     params = result.params
+    summary = result.summary()
     fig, ax = plt.subplots(figsize=(8.0, 6.4), dpi=110)
     polygon = adaptivity_polygon(result.length, params)
     if len(polygon):
@@ -571,17 +676,18 @@ def plot_agreement(result: SweepResult, path: 'str | Path') -> Path:
             if len(other):
                 ax.plot(*(np.vstack([other, other[:1]]) * MM).T, color='0.35', lw=1.0,
                         linestyle=style, label=f'Fig. 6 area, l = {length * MM:g} mm')
-    intercept, slope = a_line(math.atan(params.f2), params)
-    r_line = np.array([result.radii[0], result.radii[-1]])
-    ax.plot(r_line * MM, (intercept + slope * r_line) * MM, color='#8a5a00', lw=1.0,
-            linestyle=':', label=f'eq. 16 at arctan(f2) = {math.degrees(math.atan(params.f2)):.1f}'
-                                 ' deg (no k_f)')
+    corrected = coulomb_polygon(result.length, params)
+    if len(corrected):
+        ax.plot(*(np.vstack([corrected, corrected[:1]]) * MM).T, color='#c0392b', lw=1.6,
+                label=f"corrected area (line 16' at arctan f2 + arctan f7 = "
+                      f'{math.degrees(coulomb_alpha_min(params)):.1f} deg)')
     groups = {(True, True): ('o', '#2a9d3a', 'located, agrees'),
               (False, True): ('x', '#2a9d3a', 'failed, agrees'),
               (True, False): ('o', '#d62728', 'located, predicted outside'),
               (False, False): ('x', '#d62728', 'failed, predicted inside')}
     for (success, agree), (marker, colour, label) in groups.items():
-        chosen = [p for p in result.points if p.success == success and p.agree == agree]
+        chosen = [p for p in result.points
+                  if p.success == success and p.agree_coulomb == agree]
         if not chosen:
             continue
         xy = np.array([[p.R, p.a] for p in chosen]) * MM
@@ -598,9 +704,10 @@ def plot_agreement(result: SweepResult, path: 'str | Path') -> Path:
     ax.set_title(f'Rigid jaw: simulation vs analytic adaptivity area (l = '
                  f'{result.length * MM:g} mm, psi = {math.degrees(result.yaw):g} deg, '
                  f'{result.solver_iterations} solver iterations)\n'
-                 f'{result.agreement * 100:.1f} % of {len(result.points)} points agree, '
-                 f'{len(result.far_disagreements())} disagreements more than '
-                 f'{NEAR_STEPS:g} grid steps from the boundary', fontsize=10)
+                 f'of {len(result.points)} points {summary["agreement_coulomb"] * 100:.1f} % '
+                 f'agree with the corrected area (markers), {result.agreement * 100:.1f} % with '
+                 f"the paper's;\nright of R_min {summary['agreement_right_coulomb'] * 100:.1f} "
+                 f"% and {summary['agreement_right_paper'] * 100:.1f} %", fontsize=9)
     ax.grid(True, color='0.9', lw=0.6)
     ax.legend(loc='upper right', fontsize=7.5, framealpha=0.92)
     fig.tight_layout()
