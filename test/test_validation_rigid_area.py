@@ -1,21 +1,24 @@
 """
-The rigid jaw in simulation against the analytic adaptivity area (Fig. 6).
+The rigid jaw in simulation against the analytic adaptivity area (Fig. 6) and the corrected one.
 
-Geometry helpers against the paper's polygons, then a handful of simulated grasps far from the
-boundary: clearly inside must locate, clearly above the line (16) must fail. Points left of the
-area (condition 10) or beyond a_max are not used: at psi = 0 nothing in the mechanics makes them
-fail (docs/sim/rigid_area.md).
+Geometry helpers against the paper's polygons and the corrected area, then a handful of simulated
+grasps far from the boundary: clearly inside must locate, clearly above the line (16) must fail,
+between the lines (16) and (16') (the corrected area's top edge) the part must stay wedged.
+Points left of the area (condition 10) or beyond a_max are not used: at psi = 0 their outcome
+is not what the analysis is about (docs/sim/rigid_area.md).
 """
 
 import math
 
+from adaptive_gripper.grasp import GraspConfig
 from adaptive_gripper.hardware.sim_backend import create_simulation
 from adaptive_gripper.theory.rigid_jaw import adaptivity_polygon, inside, load_params
-from adaptive_gripper.validation.rigid_area import (grid_axes, LEFT_EDGE, NEGATIVE_GAP,
-                                                    plot_agreement, plot_location_times,
-                                                    signed_distance,
-                                                    simulate_point, STROKE, sweep,
-                                                    TOP_LINE, violated_conditions)
+from adaptive_gripper.validation.rigid_area import (coulomb_alpha_min, coulomb_inside,
+                                                    coulomb_polygon, grid_axes, LEFT_EDGE,
+                                                    NEGATIVE_GAP, plot_agreement,
+                                                    plot_location_times, region,
+                                                    signed_distance, simulate_point, STROKE,
+                                                    sweep, TOP_LINE, violated_conditions)
 import numpy as np
 import pytest
 
@@ -117,6 +120,46 @@ def test_simulated_outcome_matches_prediction_far_from_the_boundary(
         assert point.error
 
 
+def test_the_corrected_bound_and_area(params) -> None:
+    # arctan 0.2 + arctan 0.2 (f7 = f1 by default); frictionless face: the base friction alone.
+    assert math.degrees(coulomb_alpha_min(params)) == pytest.approx(22.620, abs=1e-3)
+    assert coulomb_alpha_min(params, 0.0) == pytest.approx(math.atan(params.f2))
+    with pytest.raises(ValueError, match='f7'):
+        coulomb_alpha_min(params, 1.5)
+    corners = coulomb_polygon(LENGTH, params) / MM
+    np.testing.assert_allclose(corners, [[7.416, 0.0], [16.167, 0.0], [7.416, 52.503]],
+                               atol=1e-3)
+    r, a = np.meshgrid(np.linspace(1, 24, 47) * MM, np.linspace(0, 120, 61) * MM)
+    corrected = coulomb_inside(r, a, LENGTH, params)
+    # A part of the paper's area, and the same as its polygon away from the boundary.
+    assert not np.any(corrected & ~inside(r, a, LENGTH, params))
+    distance = signed_distance(r, a, coulomb_polygon(LENGTH, params))
+    clear = np.abs(distance) > 1e-9
+    np.testing.assert_array_equal((distance > 0)[clear], corrected[clear])
+
+
+@pytest.mark.parametrize('radius, gap, expected', [
+    (10.0, 20.0, 'inside_both'), (12.0, 40.0, 'between_lines'), (15.0, 60.0, 'above_lines'),
+    (5.0, 20.0, 'left_of_R_min'), (8.0, 100.0, 'beyond_a_max')])
+def test_regions(params, radius, gap, expected) -> None:
+    assert region(radius * MM, gap * MM, LENGTH, params) == expected
+
+
+# Between the lines (16) and (16'), over 1.5 grid steps inside the paper's edge and 3 deg below
+# the corrected bound: the paper says located, Coulomb friction says wedged.
+BETWEEN_LINES = [(12.0, 45.0), (10.0, 60.0)]
+
+
+@pytest.mark.parametrize('radius, gap', BETWEEN_LINES)
+def test_between_the_lines_the_part_stays_wedged(rigid, params, radius, gap) -> None:
+    point = simulate_point(rigid, radius * MM, gap * MM, LENGTH, params,
+                           scale=(1 * MM, 5 * MM), config=GraspConfig(timeout=1.5))
+    assert point.region == 'between_lines' and point.grid_distance > 1.5
+    assert math.degrees(point.alpha_start) < math.degrees(coulomb_alpha_min(params)) - 3.0
+    assert point.predicted and not point.predicted_coulomb
+    assert not point.success and point.agree_coulomb, point.error
+
+
 def test_sweep_summary_and_figure(rigid, tmp_path) -> None:
     result = sweep([10 * MM, 19 * MM], [30 * MM, 110 * MM], LENGTH, gripper=rigid)
     assert [(p.R, p.a) for p in result.points] == [
@@ -130,6 +173,9 @@ def test_sweep_summary_and_figure(rigid, tmp_path) -> None:
     assert summary['wall_time_per_point'] > 0
     # Face friction 0.2 x part 1.0 (pybullet multiplies them), f2 = 0.2: 2 atan(0.2).
     assert summary['locking_angle_deg'] == pytest.approx(22.62, abs=0.01)
+    assert summary['coulomb_alpha_min_deg'] == pytest.approx(22.62, abs=0.01)
+    assert summary['right_of_R_min'] == 4
+    assert sum(counts['points'] for counts in summary['regions'].values()) == 4
     for png in (plot_agreement(result, tmp_path / 'agreement.png'),
                 plot_location_times(result, tmp_path / 'times.png')):
         assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'

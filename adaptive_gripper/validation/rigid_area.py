@@ -5,7 +5,8 @@ A grid of cylinders (radius R, initial gap a to the basing stop S, one length l 
 grasped one by one by the simulated rigid jaw of Section 3.1 (``create_simulation('rigid')``
 and :func:`~adaptive_gripper.sim.run.run_grasp`: link 7 driven by the DC motor until the grasp
 controller says located or names a failure). Each outcome is compared with the analytic
-prediction :func:`~adaptive_gripper.theory.rigid_jaw.inside`, and each point gets its signed
+prediction :func:`~adaptive_gripper.theory.rigid_jaw.inside` and with the area corrected for
+friction on link 7's face (:func:`coulomb_inside`), and each point gets its signed
 distance to the boundary of :func:`~adaptive_gripper.theory.rigid_jaw.adaptivity_polygon` and
 the list of analytic conditions it breaks, so that disagreements far from the boundary can be
 traced to the condition (and the mechanics behind it) that the simulation does not reproduce.
@@ -54,7 +55,7 @@ NEGATIVE_GAP = 'a<0'
 
 def coulomb_alpha_min(params: RigidJawParams, f7: 'float | None' = None) -> float:
     """
-    Return the smallest angle of link 7 that slides a cylinder toward S with friction on both faces.
+    Return the least angle of link 7 that slides a cylinder toward S, friction on both faces.
 
     Eqs. (11)-(14) balance link 7's push against the base friction only. With friction f7 on
     link 7's face as well, the cylinder between the guide (f2) and the face is a wedge that
@@ -115,8 +116,10 @@ REGIONS = ('inside_both', 'between_lines', 'above_lines', 'left_of_R_min', 'beyo
 def region(R: float, a: float, length: float, params: RigidJawParams,
            f7: 'float | None' = None) -> str:
     """
-    Return the region of a point: inside both areas, between the lines (16) and (16') (inside
-    the paper's area only), above both lines, left of R_min, or beyond a_max (right of R_min).
+    Return the region of a point, one of :data:`REGIONS`.
+
+    Inside both areas, between the lines (16) and (16') (inside the paper's area only), above
+    both lines, left of R_min, or beyond a_max (right of R_min).
     """
     if R < float(radius_min(length, params)) - 1e-12:
         return 'left_of_R_min'

@@ -12,4 +12,6 @@ yaws: [0.0]
 parameters:                    # radius-major, as Fig. 6's columns
   part.radius: {first: 0.002, last: 0.022, step: 0.001}   # m
   offset: {first: 0.0, last: 0.115, step: 0.005}          # m, a
+  grasp.timeout: [3.0]         # s: a wedged part stays wedged (the grasp then ends by the
+                               # timeout); every located point is located within 1.5 s
 plot: {x: part.radius, y: offset, metric: success}
