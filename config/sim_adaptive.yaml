@@ -21,9 +21,11 @@ simulation:
   contact_tolerance: 0.0002   # m: a gap up to this counts as touching
   merge_distance: 0.0005      # m: pybullet contact points closer than this on one surface merge
   render_size: [640, 480]     # px, PNG frames of --render
-  cylinder_sides: 12          # a cylinder collides as a prism of this many sides (its size true:
-                              # the collision margin is taken off every face); 48 rolls like a
-                              # cylinder, 12 rocks over its edges
+  cylinder_sides: 12          # a cylinder collides as a prism of this many sides: 12 rocks over
+                              # its edges; 48 (with true_size) rolls like a cylinder
+  true_size: false            # the parts collide grown by pybullet's 1 mm hull margin: the
+                              # sensorless model's tuning (config/sensorless.yaml) is fitted
+                              # to them; true: hulls made smaller by the margin (true sizes)
   friction_anchor: false      # no friction anchors here (see sim_rigid.yaml): they keep a sliding
                               # prism's contact points together, and the contact locator then
                               # sees rank 4 where the supports give 5

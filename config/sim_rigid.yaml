@@ -16,9 +16,10 @@ simulation:
   contact_tolerance: 0.0002
   merge_distance: 0.0005
   render_size: [640, 480]
-  cylinder_sides: 12          # a cylinder collides as a prism of this many sides (its size true:
-                              # the collision margin is taken off every face); 48 rolls like a
-                              # cylinder, 12 rocks over its edges
+  cylinder_sides: 12          # a cylinder collides as a prism of this many sides: 12 rocks over
+                              # its edges; 48 (with true_size) rolls like a cylinder
+  true_size: true             # hulls made smaller by pybullet's 1 mm margin: every part's
+                              # contact faces where its nominal outline says
   friction_anchor: true       # the part's contacts hold where they stick (Bullet's friction
                               # anchors): a wedged part stays, as Coulomb friction says
 jaw1:

@@ -1,8 +1,9 @@
 """
 The simulated parts' true sizes: collision margins compensated, a many-sided cylinder rolls.
 
-pybullet adds a collision margin around a convex hull; the backend builds every part's hull
-that much smaller, so the part's contact surfaces lie where its nominal outline says.
+pybullet adds a collision margin around a convex hull; with ``simulation.true_size`` (shipped
+for the rigid jaw) the backend builds every part's hull that much smaller, so the part's contact
+surfaces lie where its nominal outline says.
 """
 
 import math
@@ -18,9 +19,15 @@ import pytest
 TOLERANCE = 1e-4
 
 
+def _adaptive(**settings):
+    config = load_config(design='adaptive')
+    config['simulation'].update(settings)
+    return create_simulation('adaptive', config)
+
+
 @pytest.fixture(scope='module')
 def gripper():
-    sim = create_simulation('adaptive')
+    sim = _adaptive(true_size=True)
     yield sim
     sim.close()
 
@@ -46,6 +53,16 @@ def test_a_settled_preset_rests_on_its_nominal_faces(gripper, name: str) -> None
     assert abs(vertices[:, 1].max() - part.length) < TOLERANCE
 
 
+def test_without_true_size_a_part_collides_grown_by_the_margin() -> None:
+    sim = _adaptive(true_size=False)
+    try:
+        sim.spawn_part(preset('P'), 0.03)
+        sim.step(0.2)
+        assert sim.part_vertices()[:, 2].min() == pytest.approx(0.001, abs=2e-4)
+    finally:
+        sim.close()
+
+
 def test_a_rigid_jaw_cylinder_rests_on_its_nominal_faces() -> None:
     sim = create_simulation('rigid')
     try:
@@ -61,9 +78,7 @@ def test_a_rigid_jaw_cylinder_rests_on_its_nominal_faces() -> None:
 
 def _rolling_height(sides: int) -> float:
     """Roll a cylinder of R = 20 mm half a turn along the guide; return its centre's rise, m."""
-    config = load_config(design='adaptive')
-    config['simulation']['cylinder_sides'] = sides
-    sim = create_simulation('adaptive', config)
+    sim = _adaptive(cylinder_sides=sides, true_size=True)
     try:
         radius = 0.02
         sim.spawn_part(make_part('C', radius=radius, length=0.038), 0.11)

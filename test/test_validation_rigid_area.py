@@ -121,11 +121,8 @@ def test_simulated_outcome_matches_prediction_far_from_the_boundary(
 
 
 def test_the_corrected_bound_and_area(params) -> None:
-    # arctan 0.2 + arctan 0.2 (f7 = f1 by default); frictionless face: the base friction alone.
+    # arctan 0.2 + arctan 0.2 (f7 = f1 by default).
     assert math.degrees(coulomb_alpha_min(params)) == pytest.approx(22.620, abs=1e-3)
-    assert coulomb_alpha_min(params, 0.0) == pytest.approx(math.atan(params.f2))
-    with pytest.raises(ValueError, match='f7'):
-        coulomb_alpha_min(params, 1.5)
     corners = coulomb_polygon(LENGTH, params) / MM
     np.testing.assert_allclose(corners, [[7.416, 0.0], [16.167, 0.0], [7.416, 52.503]],
                                atol=1e-3)

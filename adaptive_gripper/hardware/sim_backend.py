@@ -586,12 +586,14 @@ class SimulatedGripper(GripperHardware, SimulationControls):
         centre = np.array([offset - placed[:, 0].min(), wall_y + 2e-4 - placed[:, 1].min(),
                            1e-4 - placed[:, 2].min()])
         client = self._client
-        # A convex hull's margin lies outside its vertices: the hull is the section moved in by
-        # the margin on every face, so that hull and margin make the nominal prism (a cylinder's
-        # many-sided prism with edges rounded by the margin).
-        shrunk = _inset(section, _HULL_MARGIN)
+        # A convex hull's margin lies outside its vertices: with true_size the hull is the
+        # section moved in by the margin on every face, so that hull and margin make the nominal
+        # prism (a cylinder's many-sided prism with edges rounded by the margin); without it the
+        # part collides as its outline grown by the margin.
+        margin = _HULL_MARGIN if self.model.settings.true_size else 0.0
         shape = pybullet.createCollisionShape(
-            pybullet.GEOM_MESH, vertices=_extrude(shrunk, half - _HULL_MARGIN).tolist(),
+            pybullet.GEOM_MESH,
+            vertices=_extrude(_inset(section, margin), half - margin).tolist(),
             physicsClientId=client)
         visual = pybullet.createVisualShape(pybullet.GEOM_MESH, vertices=vertices.tolist(),
                                             indices=_hull_indices(len(section)),

@@ -61,6 +61,7 @@ class SimSettings:
     render_size: tuple[int, int]
     cylinder_sides: int = 12
     friction_anchor: bool = True
+    true_size: bool = True
 
     @property
     def gravity_vector(self) -> NDArray[np.float64]:
@@ -142,7 +143,8 @@ def _settings(data: dict, where: str) -> SimSettings:
         render_size=(int(size[0]), int(size[1])),
         cylinder_sides=int(_number(sim, 'cylinder_sides', where)) if 'cylinder_sides' in sim
         else 12,
-        friction_anchor=bool(sim.get('friction_anchor', True)))
+        friction_anchor=bool(sim.get('friction_anchor', True)),
+        true_size=bool(sim.get('true_size', True)))
     if not 1e-4 <= settings.time_step <= 0.01:
         raise ValueError(f'{where}: time_step must be within [1e-4, 0.01] s')
     if settings.solver_iterations < 1:

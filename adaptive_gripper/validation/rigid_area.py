@@ -53,68 +53,34 @@ STROKE = 'a_max'
 NEGATIVE_GAP = 'a<0'
 
 
-def coulomb_alpha_min(params: RigidJawParams, f7: 'float | None' = None) -> float:
+def coulomb_alpha_min(params: RigidJawParams) -> float:
     """
     Return the least angle of link 7 that slides a cylinder toward S, friction on both faces.
 
-    Eqs. (11)-(14) balance link 7's push against the base friction only. With friction f7 on
-    link 7's face as well, the cylinder between the guide (f2) and the face is a wedge that
-    self-locks while ``alpha <= arctan f2 + arctan f7``: that sum replaces ``arctan(k_f f2)``
-    as the lower bound of (14) (line 16'). Example: f2 = f7 = 0.2 give 22.62 deg.
-
-    :param params: the design
-    :param f7: friction factor between link 7's face and the part (None: f1, the design's
-        part-on-steel factor)
-    :return: the bound in rad
+    Eqs. (11)-(14) balance link 7's push against the base friction only; with friction f7 on
+    link 7's face as well (``params.f7``, f1 by default) the cylinder self-locks below the
+    theory's ``'coulomb'`` lower bound (22.62 deg for the paper's example), which replaces
+    ``arctan(k_f f2)`` as the top edge of the area (line 16').
     """
-    face = params.f1 if f7 is None else float(f7)
-    if not (math.isfinite(face) and 0.0 <= face <= 1.0):
-        raise ValueError(f'f7 must be a friction factor in [0, 1], got {f7!r}')
-    return math.atan(params.f2) + math.atan(face)
+    return alpha_bounds(params, 'coulomb')[0]
 
 
-def coulomb_inside(R: ArrayLike, a: ArrayLike, length: float, params: RigidJawParams,
-                   f7: 'float | None' = None) -> NDArray[np.bool_]:
-    """
-    Test whether a cylinder (R, l) at the gap a lies in the corrected adaptivity area.
-
-    The paper's area (``rigid_jaw.inside``) with its top edge, line (16) at ``arctan(k_f f2)``,
-    replaced by the line (16') at :func:`coulomb_alpha_min`: every other condition ((9), (10),
-    ``0 <= a <= a_max``) is the paper's.
-    """
-    intercept, slope = a_line(coulomb_alpha_min(params, f7), params)
-    below = np.asarray(a, dtype=np.float64) <= intercept + slope * np.asarray(R) + 1e-12
-    return inside(R, a, length, params) & below
+def coulomb_inside(R: ArrayLike, a: ArrayLike, length: float,
+                   params: RigidJawParams) -> NDArray[np.bool_]:
+    """Test whether a cylinder (R, l) at the gap a lies in the corrected adaptivity area."""
+    return inside(R, a, length, params, model='coulomb')
 
 
-def coulomb_polygon(length: float, params: RigidJawParams,
-                    f7: 'float | None' = None) -> NDArray[np.float64]:
+def coulomb_polygon(length: float, params: RigidJawParams) -> NDArray[np.float64]:
     """Return the corrected area at length l as a polygon ``[[R, a], ...]`` in m (K = 0: none)."""
-    polygon = adaptivity_polygon(length, params)
-    if not len(polygon):
-        return polygon
-    intercept, slope = a_line(coulomb_alpha_min(params, f7), params)
-    # Clip the paper's polygon by a <= intercept + slope R (one convex cut).
-    kept = []
-    for start, end in zip(polygon, np.roll(polygon, -1, axis=0)):
-        inside_start = start[1] <= intercept + slope * start[0] + 1e-12
-        inside_end = end[1] <= intercept + slope * end[0] + 1e-12
-        if inside_start:
-            kept.append(start)
-        if inside_start != inside_end:
-            # Where the edge meets the line.
-            d = end - start
-            t = (intercept + slope * start[0] - start[1]) / (d[1] - slope * d[0])
-            kept.append(start + t * d)
-    return np.array(kept, dtype=np.float64).reshape(-1, 2)
+    return adaptivity_polygon(length, params, model='coulomb')
 
 
 #: Regions of the (R, a) plane at psi = 0, for the agreement per region (see :func:`region`).
 REGIONS = ('inside_both', 'between_lines', 'above_lines', 'left_of_R_min', 'beyond_a_max')
 
 
-def region(R: float, a: float, length: float, params: RigidJawParams,
-           f7: 'float | None' = None) -> str:
+def region(R: float, a: float, length: float, params: RigidJawParams) -> str:
     """
     Return the region of a point, one of :data:`REGIONS`.
 
@@ -125,7 +91,7 @@ def region(R: float, a: float, length: float, params: RigidJawParams,
         return 'left_of_R_min'
     if a > params.a_max + 1e-12:
         return 'beyond_a_max'
-    if bool(coulomb_inside(R, a, length, params, f7)):
+    if bool(coulomb_inside(R, a, length, params)):
         return 'inside_both'
     return 'between_lines' if bool(inside(R, a, length, params)) else 'above_lines'
 
