@@ -2,12 +2,14 @@
 Sweep the simulated rigid jaw over a grid of (R, a) and compare with the analytic area (Fig. 6).
 
 The grid is a sweep specification (default ``config/sweeps/rigid_area.yaml``; also
-``rigid_area_yaw15.yaml``, ``rigid_area_small.yaml``), run by the sweep engine on local
-processes or a Dask cluster. Every grid point is one simulated grasp of a cylinder (radius R,
-initial gap a to the stop S); its outcome (located or a named failure) is compared with
-``rigid_jaw.inside``. Prints the grid, the agreement fraction, the disagreements with their
-distance to the polygon boundary and the conditions they break, and the time per simulated
-point; writes the overlay PNG (and, with ``--json``, every point). Progress goes to stderr.
+``rigid_area_psi_max.yaml``, ``rigid_area_yaw15.yaml``, ``rigid_area_small.yaml``), run by the
+sweep engine on local processes or a Dask cluster. Every grid point is one simulated grasp of a
+cylinder (radius R, initial gap a to the stop S); its outcome (located or a named failure) is
+compared with ``rigid_jaw.inside`` in the paper's model and in the corrected (``'coulomb'``)
+one, overall, right of R_min and per region. Prints the grid, the agreements, the
+disagreements with their distance to the polygon boundary and the conditions they break, and
+the time per simulated point; writes the overlay PNG (and, with ``--json``, every point).
+Progress goes to stderr.
 
 Run: ``.venv/bin/python bench/sweep_rigid_area.py [--spec FILE] [--workers N] [--csv FILE]``.
 """
