@@ -2,12 +2,14 @@
 Sweep the simulated rigid jaw over a grid of (R, a) and compare with the analytic area (Fig. 6).
 
 The grid is a sweep specification (default ``config/sweeps/rigid_area.yaml``; also
-``rigid_area_yaw15.yaml``, ``rigid_area_small.yaml``), run by the sweep engine on local
-processes or a Dask cluster. Every grid point is one simulated grasp of a cylinder (radius R,
-initial gap a to the stop S); its outcome (located or a named failure) is compared with
-``rigid_jaw.inside``. Prints the grid, the agreement fraction, the disagreements with their
-distance to the polygon boundary and the conditions they break, and the time per simulated
-point; writes the overlay PNG (and, with ``--json``, every point). Progress goes to stderr.
+``rigid_area_psi_max.yaml``, ``rigid_area_yaw15.yaml``, ``rigid_area_small.yaml``), run by the
+sweep engine on local processes or a Dask cluster. Every grid point is one simulated grasp of a
+cylinder (radius R, initial gap a to the stop S); its outcome (located or a named failure) is
+compared with ``rigid_jaw.inside`` in the paper's model and in the corrected (``'coulomb'``)
+one, overall, right of R_min and per region. Prints the grid, the agreements, the
+disagreements with their distance to the polygon boundary and the conditions they break, and
+the time per simulated point; writes the overlay PNG (and, with ``--json``, every point).
+Progress goes to stderr.
 
 Run: ``.venv/bin/python bench/sweep_rigid_area.py [--spec FILE] [--workers N] [--csv FILE]``.
 """
@@ -90,6 +92,18 @@ def main() -> int:
           f'{summary["near_steps"]:g} grid steps of the boundary, '
           f'{summary["far_disagreements"]} farther); largest distance '
           f'{summary["max_distance_mm"]:.1f} mm = {summary["max_grid_distance"]:.1f} steps')
+    print(f"corrected area (line 16' at arctan f2 + arctan f7 = "
+          f'{summary["coulomb_alpha_min_deg"]:.2f} deg): predicted inside '
+          f'{summary["predicted_inside_coulomb"]}, agreement '
+          f'{summary["agreement_coulomb"] * 100:.1f} %')
+    print(f'right of R_min ({summary["right_of_R_min"]} points): agreement with the corrected '
+          f'area {summary["agreement_right_coulomb"] * 100:.1f} %, with the paper\'s '
+          f'{summary["agreement_right_paper"] * 100:.1f} %')
+    print(f'{"region":15} {"points":>6} {"located":>7} {"agree paper":>11} '
+          f'{"agree corrected":>15}')
+    for name, counts in summary['regions'].items():
+        print(f'{name:15} {counts["points"]:6d} {counts["located"]:7d} '
+              f'{counts["agree_paper"]:11d} {counts["agree_coulomb"]:15d}')
     print(f'  predicted inside but failed: {summary["inside_but_failed"]} '
           f'{summary["failures_inside"]}')
     print(f'  predicted outside but located: {summary["outside_but_located"]}, conditions '
