@@ -34,3 +34,13 @@ def module_ros_domain_id() -> int:
         patch.setenv('ROS_LOCALHOST_ONLY', '0')
         patch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
         yield domain
+
+
+_ROS_FIXTURES = frozenset({'ros_domain_id', 'module_ros_domain_id'})
+
+
+def pytest_collection_modifyitems(items: 'list[pytest.Item]') -> None:
+    """Mark ``ros`` every test that takes a ROS domain: ``pytest -m 'not ros'`` runs the rest."""
+    for item in items:
+        if _ROS_FIXTURES & set(getattr(item, 'fixturenames', ())):
+            item.add_marker(pytest.mark.ros)

@@ -28,6 +28,7 @@ def test_contract_subcommands_are_registered():
         assert name in listed.stdout
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('name', sorted(SUBCOMMANDS))
 def test_subcommand_help(name):
     shown = run(name, '--help')
@@ -61,13 +62,18 @@ def test_bad_arguments_exit_2_with_one_line(args, reason):
 
 
 def test_simulate_names_the_design_of_its_config():
-    text = run('simulate', '--part', 'T2', '--config', SIM_RIGID)
-    assert text.returncode in (0, 1), text.stderr
+    # 1 s is too short for the rigid jaw to take T2 (it is still adapting): exit 1, a timeout.
+    short = ('simulate', '--part', 'T2', '--config', SIM_RIGID, '--timeout', '1')
+    text = run(*short)
+    assert text.returncode == 1, text.stderr
     assert text.stdout.startswith('rigid gripper, part T2'), text.stdout
-    data = json.loads(run('simulate', '--part', 'T2', '--config', SIM_RIGID, '--json').stdout)
-    assert data['design'] == 'rigid'
+    answer = run(*short, '--json')
+    assert answer.returncode == 1, answer.stderr
+    data = json.loads(answer.stdout)
+    assert data['design'] == 'rigid' and data['error'] == 'timeout' and not data['success']
 
 
+@pytest.mark.slow
 def test_simulate_on_the_model_alone_locates_t1():
     data = json.loads(run('simulate', '--part', 'T1', '--estimator', 'model', '--json').stdout)
     assert data['success'] and data['error'] == '', data

@@ -219,6 +219,7 @@ def test_analyze_design_that_clamps_nothing(tmp_path: Path,
     assert 'clamps no cylinder' in capsys.readouterr().out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('argv', [['supports', '{path}'], ['analyze', '--params', '{path}']])
 @pytest.mark.parametrize('suffix', ['.yaml', '.json'])
 def test_deeply_nested_files_are_refused_in_one_line(tmp_path: Path, argv: list, suffix: str

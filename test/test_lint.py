@@ -23,6 +23,7 @@ def run_linter(module: str) -> subprocess.CompletedProcess:
                           text=True, timeout=240, cwd=TOP)
 
 
+@pytest.mark.slow
 @pytest.mark.flake8
 @pytest.mark.linter
 def test_flake8():
@@ -30,6 +31,7 @@ def test_flake8():
     assert report.returncode == 0, f'code style errors:\n{report.stdout}{report.stderr}'
 
 
+@pytest.mark.slow
 @pytest.mark.linter
 @pytest.mark.pep257
 def test_pep257():

@@ -254,6 +254,7 @@ class LockstepRoboClaw(RoboClawGripper):
         return super().step(0.0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('part', ['T1', 'P'])
 @pytest.mark.parametrize('scheme', ['basic', 'joint_b_fixed'])
 def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulation(part, scheme):
@@ -291,6 +292,7 @@ def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulatio
     assert outcome.location_time == pytest.approx(reference.location_time, rel=0.1)
 
 
+@pytest.mark.slow
 def test_emulate_prints_its_port_serves_it_and_stops_cleanly(tmp_path):
     import subprocess
     import sys

@@ -48,9 +48,14 @@ class Recorder:
             items.clear()
 
 
-@pytest.fixture
-def gripper(ros_domain_id):
-    """Yield a client of a fresh bring-up; check that the bring-up stops cleanly after."""
+@pytest.fixture(scope='module')
+def gripper(module_ros_domain_id):
+    """
+    Yield a client of the module's bring-up; check that the bring-up stops cleanly after.
+
+    The tests share it: each spawns its own part and leaves the driver idle, with the default
+    parameters.
+    """
     bringup = BringupProcess(real_time_factor=0.0).start()
     try:
         with client_session('test_client') as client:
@@ -100,12 +105,13 @@ def grasp_until_stage(client, goal, stage, timeout=20.0):
 def test_grasp_each_preset_stages_and_ranks(gripper, part):
     recorder = gripper.recorder
     assert gripper.spawn(preset_part(part), 0.03).success
-    gripper.spin_until(lambda: False, 0.2)
+    # the spawn's idle state is out before the grasp starts
+    assert gripper.spin_until(lambda: recorder.states and
+                              recorder.states[-1].stage == STAGE.STAGE_IDLE, 10.0)
     recorder.clear()
     feedback = []
     result = gripper.grasp(make_goal(preset_part(part), 'basic', timeout=10.0), feedback.append,
                            timeout=120)
-    gripper.spin_until(lambda: False, 0.3)
     assert result.success, result.message
     assert result.error_code == RESULT.ERROR_NONE
     assert 0.0 < result.location_time <= result.total_time
@@ -114,6 +120,8 @@ def test_grasp_each_preset_stages_and_ranks(gripper, part):
 
     # the grasp's states: from its start to the state it ended on (the clamp then holds)
     end = stamp_key(result.final_state)
+    assert gripper.spin_until(
+        lambda: any(stamp_key(state) >= end for state in recorder.states), 5.0)
     states = [state for state in recorder.states
               if state.stage != STAGE.STAGE_IDLE and stamp_key(state) <= end]
     assert all(state.source == 'contacts' for state in states)
@@ -145,9 +153,11 @@ def test_grasp_each_preset_stages_and_ranks(gripper, part):
     full = {(6, 0), (5, 1)} if part == 'C' else {(6, 0)}
     assert entered and all(rank in full for rank in entered), entered
     # the part stays held: LOCATED or CLAMPED until release
-    gripper.spin_until(lambda: False, 0.3)
-    after = [state.stage for state in recorder.states if stamp_key(state) > end]
-    assert after and all(stage in (STAGE.STAGE_LOCATED, STAGE.STAGE_CLAMPED)
+    def held_states():
+        return [state.stage for state in recorder.states if stamp_key(state) > end]
+    assert gripper.spin_until(lambda: len(held_states()) >= 5, 5.0)
+    after = held_states()
+    assert all(stage in (STAGE.STAGE_LOCATED, STAGE.STAGE_CLAMPED)
                          for stage in after), after
 
     released = gripper.trigger('release', timeout=30.0)
@@ -277,7 +287,11 @@ def test_invalid_parameters_are_refused(gripper):
     second = gripper.send_grasp(make_goal(preset_part('P'), timeout=0.5))
     preempted = gripper.grasp_result(first, timeout=10.0)
     assert preempted.error_code == RESULT.ERROR_CANCELED and 'preempted' in preempted.message
-    assert gripper.grasp_result(second, timeout=30.0).error_code != RESULT.ERROR_BUSY
+    # the second grasp ran (not refused as busy) and ended on its own 0.5 s limit
+    assert gripper.grasp_result(second, timeout=30.0).error_code == RESULT.ERROR_TIMEOUT
+    response = gripper.call(client, SetParameters.Request(
+        parameters=[parameter('goal_policy', 'reject')]))
+    assert response.results[0].successful
 
 
 def test_rigid_design_refuses_parts_outside_the_adaptivity_area(ros_domain_id):
@@ -298,5 +312,5 @@ def test_rigid_design_refuses_parts_outside_the_adaptivity_area(ros_domain_id):
                                    STAGE.STAGE_APPROACH)
         assert client.trigger('stop').success
         result = client.grasp_result(handle, timeout=10.0)
-        assert result.error_code != RESULT.ERROR_OUTSIDE_ADAPTIVITY_AREA, result.message
+        assert result.error_code == RESULT.ERROR_STOPPED, result.message
         assert not bringup.log().count('Traceback')

@@ -174,6 +174,7 @@ def test_crank_scale_moves_the_frame_pivots_only(scale) -> None:
 
 # --- engines ------------------------------------------------------------------------------------
 
+@pytest.mark.slow
 def test_two_local_workers_give_the_same_csv(reference, tmp_path) -> None:
     out = tmp_path / 'two.csv'
     done = _sweep_cli(str(SMALL), '--out', str(out), '--workers', '2', '--plot',
@@ -193,6 +194,7 @@ def test_two_local_workers_give_the_same_csv(reference, tmp_path) -> None:
         assert row['final_rank'] in ((5, 6) if row['success'] else range(7))
 
 
+@pytest.mark.slow
 def test_a_rerun_skips_finished_points(reference, tmp_path) -> None:
     out = tmp_path / 'partial.csv'
     lines = reference.read_text().splitlines(keepends=True)
@@ -204,6 +206,7 @@ def test_a_rerun_skips_finished_points(reference, tmp_path) -> None:
     assert 'sweep: 6/16 points' in done.stderr.splitlines()[0]
 
 
+@pytest.mark.slow
 def test_resume_refuses_another_specs_csv(reference, tmp_path) -> None:
     out = tmp_path / 'other.csv'
     out.write_text('key,index,design\n')
@@ -226,6 +229,7 @@ def _wait(condition, timeout: float, what: str) -> None:
         time.sleep(0.05)
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not DASK.exists(), reason='distributed is not installed')
 def test_dask_cluster_gives_the_same_csv_and_survives_a_lost_worker(reference,
                                                                     tmp_path) -> None:

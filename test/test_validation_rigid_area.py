@@ -101,6 +101,7 @@ CLEARLY_INSIDE = [(10.0, 20.0), (12.0, 10.0), (11.0, 25.0)]
 CLEARLY_ABOVE_LINE = [(10.0, 115.0), (19.0, 60.0), (15.0, 100.0)]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('radius, gap', CLEARLY_INSIDE + CLEARLY_ABOVE_LINE)
 def test_simulated_outcome_matches_prediction_far_from_the_boundary(
         rigid, params, radius, gap) -> None:
@@ -117,6 +118,7 @@ def test_simulated_outcome_matches_prediction_far_from_the_boundary(
         assert point.error
 
 
+@pytest.mark.slow
 def test_sweep_summary_and_figure(rigid, tmp_path) -> None:
     result = sweep([10 * MM, 19 * MM], [30 * MM, 110 * MM], LENGTH, gripper=rigid)
     assert [(p.R, p.a) for p in result.points] == [
