@@ -23,9 +23,9 @@ from rclpy.executors import SingleThreadedExecutor
 PEER = os.path.join(os.path.dirname(__file__), 'interfaces_peer.py')
 
 
-@pytest.fixture
-def peer(ros_domain_id):
-    """Start the peer process and stop it (SIGTERM) after the test."""
+@pytest.fixture(scope='module')
+def peer(module_ros_domain_id):
+    """Start the module's peer process (it keeps no state between tests); SIGTERM it after."""
     proc = subprocess.Popen([sys.executable, PEER], stdout=subprocess.PIPE, text=True)
     assert proc.stdout.readline().strip() == 'ready'
     yield proc
@@ -38,7 +38,7 @@ def peer(ros_domain_id):
 
 
 @pytest.fixture
-def client_node(ros_domain_id):
+def client_node(peer):
     """Yield a client node in a private context, with its own single-threaded executor."""
     context = rclpy.Context()
     rclpy.init(context=context)

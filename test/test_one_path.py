@@ -79,7 +79,8 @@ class GraspThroughRos:
         last = stamps.index(end)
         samples = [state for state in self.states[:last + 1]
                    if state.stage != LocatingState.STAGE_IDLE]
-        client.spin_until(lambda: False, 0.1)
+        # a few of the held states after the result, before the release
+        assert client.spin_until(lambda: len(self.states) > last + 5, 5.0)
         after = [state.stage for state in self.states[last + 1:]]
         released = client.trigger('release', timeout=30.0)
         assert released.success, released.message
@@ -99,9 +100,9 @@ def bringup_session(real_time_factor: float, ros_args: 'list[str] | None' = None
     assert code == 0, f'bring-up exited with {code}:\n{bringup.log()}'
 
 
-@pytest.fixture
-def fast(ros_domain_id):
-    """Yield a session on a bring-up at sim.real_time_factor 0."""
+@pytest.fixture(scope='module')
+def fast(module_ros_domain_id):
+    """Yield a session on the module's bring-up at sim.real_time_factor 0 (grasps spawn)."""
     yield from bringup_session(0.0)
 
 
@@ -111,9 +112,9 @@ def fast_model(ros_domain_id):
     yield from bringup_session(0.0, ['-p', 'source:=model'])
 
 
-@pytest.fixture
-def real_time(ros_domain_id):
-    """Yield a session on a bring-up at sim.real_time_factor 1."""
+@pytest.fixture(scope='module')
+def real_time(module_ros_domain_id):
+    """Yield a session on the module's bring-up at sim.real_time_factor 1 (grasps spawn)."""
     yield from bringup_session(1.0)
 
 

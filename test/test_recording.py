@@ -4,7 +4,9 @@ import signal
 
 from adaptive_gripper.ros.client import client_session, make_goal, preset_part
 from adaptive_gripper.ros.process import BringupProcess
-from adaptive_gripper.ros.recording import schema_text, TOPICS
+from adaptive_gripper.ros.recording import full_topic, schema_text, TOPICS
+from adaptive_gripper_interfaces.msg import LocatingState
+from diagnostic_msgs.msg import DiagnosticArray
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 import pytest
@@ -33,15 +35,24 @@ def test_a_recorded_grasp_has_every_topic_and_every_sample(bringup, tmp_path):
             running('record', str(path), '--duration', '60') as recorder:
         assert client.wait_for_driver(30.0), bringup.log()
         assert recorder.stdout.readline().startswith('recording')
-        # the recorder's subscriptions are matched before the grasp starts
-        assert client.spin_until(lambda: client.node.count_subscribers(
-            '/gripper/motor_state') >= 1 and client.node.count_subscribers(
-            '/gripper/locating_state') >= 1, 20.0)
-        client.spin_until(lambda: False, 0.5)
+        # the recorder subscribes to every topic before the grasp starts
+        names = [full_topic('/gripper', topic) for topic in TOPICS]
+        assert client.spin_until(lambda: all(client.node.count_subscribers(name) >= 1
+                                             for name in names), 20.0)
+        diagnostics, states = [], []
+        client.node.create_subscription(DiagnosticArray, '/diagnostics', diagnostics.append, 10)
+        client.node.create_subscription(LocatingState, '/gripper/locating_state',
+                                        states.append, 1000)
         assert client.spawn(preset_part('T1'), 0.03).success
         result = client.grasp(make_goal(preset_part('T1'), timeout=10.0), timeout=60.0)
         assert result.success
-        client.spin_until(lambda: False, 1.5)
+        # the recorder gets what this client gets: a held state after the result and the next
+        # diagnostics (published once a second)
+        end = result.final_state.header.stamp
+        seen = len(diagnostics)
+        assert client.spin_until(lambda: len(diagnostics) > seen and any(
+            (state.header.stamp.sec, state.header.stamp.nanosec) > (end.sec, end.nanosec)
+            for state in states), 10.0)
         recorder.send_signal(signal.SIGINT)
         out, _ = recorder.communicate(timeout=20)
     assert recorder.returncode == 0 and 'wrote' in out, out

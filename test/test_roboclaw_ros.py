@@ -43,10 +43,14 @@ def start_rig(folder, part='T1', offset=0.03):
     return emulator, bringup, port
 
 
-@pytest.fixture
-def rig(ros_domain_id, tmp_path):
-    """Yield (client, emulator, port) of an emulator and a RoboClaw bring-up."""
-    emulator, bringup, port = start_rig(tmp_path)
+@pytest.fixture(scope='module')
+def rig(module_ros_domain_id, tmp_path_factory):
+    """
+    Yield (client, emulator, port) of the module's emulator and RoboClaw bring-up.
+
+    Each test leaves the line up, no fault latched and no grasp running.
+    """
+    emulator, bringup, port = start_rig(tmp_path_factory.mktemp('rig'))
     try:
         with client_session('roboclaw_client') as client:
             assert client.wait_for_driver(30.0), bringup.log()
@@ -67,9 +71,19 @@ def running_grasp(client, part='T1', scheme='basic'):
     return handle
 
 
-def test_no_simulation_services_and_no_contacts_on_the_serial_backend(rig):
+def test_no_simulation_services_on_the_serial_backend(rig):
     client, _, _ = rig
-    assert not client.spin_until(client.spawn_client.service_is_ready, 2.0)
+    # the driver's services come with its node's graph entry: once its stop service is listed,
+    # the simulation's would be too
+    def services():
+        if ('gripper_driver', '/gripper') not in client.node.get_node_names_and_namespaces():
+            return set()
+        return {name for name, _ in client.node.get_service_names_and_types_by_node(
+            'gripper_driver', '/gripper')}
+    assert client.spin_until(lambda: '/gripper/stop' in services(), 10.0)
+    listed = services()
+    assert '/gripper/sim/spawn_part' not in listed and '/gripper/sim/inject_fault' not in listed
+    assert not client.spawn_client.service_is_ready()
     assert not client.inject_client.service_is_ready()
 
 
@@ -89,8 +103,7 @@ def test_a_line_fault_ends_the_grasp_with_error_hardware_and_reset_recovers(rig,
     # in one process); here the lenient timeouts (up to 3 x 60 ms), the pipe and DDS add to it.
     assert latency < 0.4
     # The controller's motor is stopped: by the backend's blind stop, or by its serial timeout.
-    assert client.spin_until(lambda: False, 0.4) is False
-    assert 'duty M1 0 ' in emulator.status()
+    assert client.spin_until(lambda: 'duty M1 0 ' in emulator.status(), 1.0), emulator.status()
     # While the fault is latched, goals are refused; reset fails while the line is down.
     refused = client.grasp(make_goal(preset_part('T1')), timeout=10.0)
     assert refused.error_code == RESULT.ERROR_HARDWARE and 'reset' in refused.message

@@ -14,9 +14,9 @@ import pytest
 CLI = [sys.executable, '-m', 'adaptive_gripper.cli.main']
 
 
-@pytest.fixture
-def bringup(ros_domain_id):
-    """Yield a bring-up (simulation as fast as possible) on the test's ROS_DOMAIN_ID."""
+@pytest.fixture(scope='module')
+def bringup(module_ros_domain_id):
+    """Yield the module's bring-up (simulation as fast as possible); each command spawns."""
     process = BringupProcess(real_time_factor=0.0).start()
     yield process
     assert process.stop() == 0, process.log()
@@ -78,8 +78,8 @@ def test_grasp_command_ctrl_c_cancels(bringup):
 def test_monitor_prints_stage_changes(bringup):
     with running('monitor', '--changes', '4', '--duration', '60') as monitor:
         assert monitor.stdout.readline().startswith('watching /gripper/locating_state')
-        assert cli('grasp', '--part', 'T2', '--offset', '0.03', '--timeout', '10').returncode \
-            in (0, 1)
+        grasped = cli('grasp', '--part', 'T2', '--offset', '0.03', '--timeout', '10')
+        assert grasped.returncode == 0, grasped.stdout + grasped.stderr
         out, _ = monitor.communicate(timeout=60)
     assert monitor.returncode == 0
     lines = out.strip().splitlines()
@@ -95,8 +95,8 @@ def test_monitor_prints_stage_changes(bringup):
 
 def test_experiment_json_through_the_action(bringup, tmp_path):
     done = cli('experiment', '--json', '--attach', '--timeout', '10', '--record', str(tmp_path),
-               timeout=600)
-    assert done.returncode in (0, 1), done.stderr
+               timeout=240)
+    assert done.returncode == 0, done.stderr
     data = json.loads(done.stdout)
     rows = data['rows']
     assert [(row['part'], row['scheme']) for row in rows] == [
@@ -105,7 +105,7 @@ def test_experiment_json_through_the_action(bringup, tmp_path):
         assert set(row) >= {'part', 'scheme', 'success', 'location_time'}
         assert (row['location_time'] is not None and row['location_time'] > 0) == row['success']
     assert 'mean_reduction' in data
-    assert done.returncode == (0 if all(row['success'] for row in rows) else 1)
+    assert all(row['success'] for row in rows), rows
     # one recording per grasp, each with its grasp's locating states
     from mcap.reader import make_reader
     for part in PARTS:
