@@ -22,7 +22,16 @@ def test_steady_speed_is_v_minus_ir_over_ke(params: MotorParams, voltage: float,
     expected = (voltage - current * params.resistance) / (params.back_emf_constant
                                                           * params.gear_ratio)
     assert speed == pytest.approx(expected, rel=1e-3)
-    assert steady_speed(params, voltage, current) == pytest.approx(expected)
+
+
+@pytest.mark.parametrize('voltage, current, speed', [
+    (12.0, 0.2, 0.78667),  # the shipped motor unloaded: about 0.8 rad/s (config/motor.yaml)
+    (12.0, 12.0, 0.0),     # at the stall current V / R
+    (6.0, 1.0, 0.33333),
+])
+def test_steady_speed_of_the_shipped_motor(params: MotorParams, voltage: float, current: float,
+                                           speed: float) -> None:
+    assert steady_speed(params, voltage, current) == pytest.approx(speed, abs=1e-5)
 
 
 def test_more_load_draws_more_current_and_runs_slower(params: MotorParams) -> None:
@@ -55,10 +64,11 @@ def test_limiting_flag_and_chopper_voltage(params: MotorParams) -> None:
     assert motor.voltage == pytest.approx(1.0 * params.resistance)
 
 
-@pytest.mark.parametrize('current', [0.0, 0.3, 1.0, 7.5])
-def test_output_torque_at_rest_is_kt_i_n_eta(params: MotorParams, current: float) -> None:
-    expected = (params.torque_constant * current * params.gear_ratio * params.efficiency)
-    assert params.output_torque(current, 0.0) == pytest.approx(expected)
+# The shipped motor at rest: 0.02 N m/A behind 750:1 at 70 %, 10.5 N m per ampere at the output.
+@pytest.mark.parametrize('current, torque', [(0.0, 0.0), (0.3, 3.15), (1.0, 10.5), (7.5, 78.75)])
+def test_output_torque_of_the_shipped_motor_at_rest(params: MotorParams, current: float,
+                                                    torque: float) -> None:
+    assert params.output_torque(current, 0.0) == pytest.approx(torque)
 
 
 def test_friction_opposes_motion(params: MotorParams) -> None:
