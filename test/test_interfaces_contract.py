@@ -64,17 +64,27 @@ def test_constants(holder, constants):
         assert getattr(holder, name) == value, f'{holder.__name__}.{name}'
 
 
-def test_the_pure_core_uses_the_messages_codes():
-    # The core (grasp executor, stage machine, schemes) has no message imports: its constants
-    # are copies, kept equal to the interfaces' here.
+def message_constants(holder, prefix: str) -> dict:
+    """Return the constants of a message class whose names start with ``prefix``."""
+    return {name: getattr(holder, name) for name in dir(holder)
+            if name.startswith(prefix) and name.isupper()}
+
+
+def test_the_pure_core_has_every_code_of_the_interfaces():
+    # The core (grasp executor, stage machine, schemes) imports no messages: its constants are
+    # copies, kept equal here, every one of them, both ways.
     from adaptive_gripper import grasp
     from adaptive_gripper.locating import stages
-    for name in ERRORS:
-        assert getattr(grasp, name) == getattr(Grasp.Result, name), name
-    for name in STAGES:
-        assert getattr(stages, name[len('STAGE_'):]) == getattr(LocatingState, name), name
-        assert stages.STAGE_NAMES[getattr(LocatingState, name)] == name[len('STAGE_'):]
-    assert grasp.SCHEMES == {'basic': Grasp.Goal.SCHEME_BASIC,
-                             'joint_b_fixed': Grasp.Goal.SCHEME_JOINT_B_FIXED}
-    assert {getattr(Part, f'SHAPE_{name.upper()}') for name in ('unset', 'cylinder', 'prism')} \
-        == {0, 1, 2}
+    errors = message_constants(Grasp.Result, 'ERROR_')
+    assert set(ERRORS) <= set(errors)
+    assert message_constants(grasp, 'ERROR_') == errors
+    assert message_constants(Locate.Response, 'ERROR_') == errors
+    stage_codes = message_constants(LocatingState, 'STAGE_')
+    assert stage_codes == STAGES
+    assert {f'STAGE_{name}': code for code, name in stages.STAGE_NAMES.items()} == stage_codes
+    for name, code in stage_codes.items():
+        assert getattr(stages, name[len('STAGE_'):]) == code, name
+    schemes = message_constants(Grasp.Goal, 'SCHEME_')
+    assert message_constants(Locate.Request, 'SCHEME_') == schemes
+    assert grasp.SCHEMES == {name[len('SCHEME_'):].lower(): code for name, code in schemes.items()}
+    assert {name: getattr(grasp, name) for name in schemes} == schemes

@@ -76,10 +76,10 @@ DEFAULTS = DriverSettings()
 PARAMETERS = [
     ParameterSpec('backend', 'simulation', 'hardware backend, by its entry-point name (group '
                   'adaptive_gripper.backends)', choices=backend_names(), read_only=True),
-    ParameterSpec('serial.port', '', "serial backends: the device ('': the backend's config "
-                  'file)', read_only=True),
-    ParameterSpec('serial.baud', 0, "serial backends: bit/s (0: the backend's config file)",
-                  read_only=True),
+    ParameterSpec('serial.port', '', 'serial port of a serial backend, e.g. /dev/ttyACM0 '
+                  "('': the one in the backend's config file)", read_only=True),
+    ParameterSpec('serial.baud', 0, 'line speed of a serial backend, bit/s (0: the one in the '
+                  "backend's config file)", read_only=True),
     ParameterSpec('backend_config', '', "the backend's YAML file ('': its default, e.g. "
                   'config/roboclaw.yaml)', read_only=True),
     ParameterSpec('design', 'adaptive', 'mechanism: the adaptive jaw (Section 3.2) or the rigid '
@@ -112,8 +112,8 @@ PARAMETERS = [
                   'ERROR_BUSY, or preempt (cancel) the active grasp',
                   choices=('reject', 'preempt')),
     ParameterSpec('stall_window', DEFAULTS.stall_window,
-                  'stall: current held at the limit without progress for '
-                  'this long, s', minimum=0.01, maximum=60.0),
+                  'a grasp is stalled when the motor current stays at its limit without '
+                  'progress for this long, s', minimum=0.01, maximum=60.0),
     ParameterSpec('feedback_rate', DEFAULTS.feedback_rate,
                   'grasp action feedback rate, Hz of backend time (at '
                   'least 20)', minimum=20.0, maximum=1000.0),

@@ -56,20 +56,22 @@ STAGE_PARAMETERS = ('confirm_time', 'drop_time', 'moving_speed', 'speed_window')
 PARAMETERS = [
     ParameterSpec('cluster_distance', 0.003, 'contacts on one surface closer than this are one '
                   'support, m', minimum=1e-6, maximum=0.1),
-    ParameterSpec('cluster_angle', 0.35, 'contacts within cluster_distance are one support only '
-                  'when their normals differ by less than this, rad', minimum=1e-3, maximum=3.1),
+    ParameterSpec('cluster_angle', 0.35, 'two contacts closer than cluster_distance are one '
+                  'support only when their normals differ by less than this angle, rad',
+                  minimum=1e-3, maximum=3.1),
     ParameterSpec('rank_tolerance', 1e-3, 'rank of the support matrix: singular values below '
                   'this times the largest count as 0', minimum=1e-12, maximum=0.5),
     ParameterSpec('min_force', 0.0, 'contacts lighter than this are ignored, N', minimum=0.0,
                   maximum=1000.0),
     ParameterSpec('confirm_time', 0.02, "a stage's condition must hold this long before it is "
                   'entered, s', minimum=0.0, maximum=10.0),
-    ParameterSpec('drop_time', 0.1, 'full rank must be lost this long before LOCATED falls '
-                  'back, s', minimum=0.0, maximum=10.0),
-    ParameterSpec('moving_speed', 0.003, 'the part moves toward the stop above this speed, m/s',
-                  minimum=0.0, maximum=10.0),
-    ParameterSpec('speed_window', 0.04, 'that speed is measured over this window, s',
-                  minimum=1e-3, maximum=10.0),
+    ParameterSpec('drop_time', 0.1, 'a LOCATED part falls back to LOCATING only after the '
+                  'support matrix has lost full rank for this long, s', minimum=0.0,
+                  maximum=10.0),
+    ParameterSpec('moving_speed', 0.003, 'the part counts as moving toward the stop S above '
+                  'this speed, m/s', minimum=0.0, maximum=10.0),
+    ParameterSpec('speed_window', 0.04, "the window over which the part's speed toward the "
+                  'stop S is measured (against moving_speed), s', minimum=1e-3, maximum=10.0),
     ParameterSpec('source', 'auto', 'locating source: contacts (sensed contacts), model (the '
                   'motor alone) or auto (contacts when the backend senses them, else model)',
                   choices=SOURCE_CHOICES),
