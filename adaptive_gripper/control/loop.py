@@ -18,8 +18,9 @@ and nothing moves). In ``idle`` the loop reads the backend without stepping it: 
 gripper then holds still, so a part spawned and grasped later starts from the same state
 however long it waited.
 
-Requests from other threads (:meth:`submit`, :meth:`stop_active`, :meth:`submit_grasp`) are
-queued under a lock and carried out at the start of the next tick, in order. No exception leaves
+Requests from other threads (``control/requests.py``: :meth:`submit`, :meth:`submit_grasp`,
+:meth:`stop_active`, ...) are queued under a lock and carried out at the start of the next tick,
+in order. No exception leaves
 :meth:`tick`: a failure inside it ends the active grasp with ERROR_HARDWARE, cuts the motor and
 latches a fault until :meth:`reset`. So does a fault the backend reports in its state (the
 grasp ends with the fault's own code) and a control tick that came late: a grasp tick whose
@@ -30,23 +31,28 @@ The loop knows no concrete backend: a simulation is recognised by its
 """
 
 from concurrent.futures import Future
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 import math
 import threading
 import time
 from typing import Any, Callable
 
+from adaptive_gripper.control.jobs import (DriverSettings, FeedbackCallback, GraspGoal, GraspJob,
+                                           GraspOutcome, idle_snapshot, TickOutput)
+from adaptive_gripper.control.requests import LoopRequests
 from adaptive_gripper.control.stall import StallDetector
-from adaptive_gripper.grasp import (ERROR_BUSY, ERROR_CANCELED, ERROR_HARDWARE,
-                                    ERROR_INVALID_GOAL, ERROR_NONE, ERROR_STOPPED, GraspConfig,
-                                    GraspController, GraspStatus)
-from adaptive_gripper.hardware.interface import (check_sim_fault, GripperHardware,
-                                                 HardwareState, SimulationControls)
-from adaptive_gripper.locating.locator import ContactLocator, LocatingSnapshot
-from adaptive_gripper.locating.stages import (APPROACH, FAILED, IDLE, RELEASING,
-                                              stage_name)
-from adaptive_gripper.parts import PartSpec, same_part
-import numpy as np
+from adaptive_gripper.grasp import (ERROR_HARDWARE, ERROR_INVALID_GOAL, ERROR_NONE, GraspConfig,
+                                    GraspController)
+from adaptive_gripper.hardware.interface import GripperHardware, HardwareState, SimulationControls
+from adaptive_gripper.locating.locator import ContactLocator
+from adaptive_gripper.locating.stages import APPROACH, FAILED, IDLE, stage_name
+from adaptive_gripper.parts import PartSpec
+
+# The loop's records, importable from here as from control.jobs.
+__all__ = ['DriverLoop', 'DriverSettings', 'FeedbackCallback', 'GraspGoal', 'GraspJob',
+           'GraspOutcome', 'idle_snapshot', 'jaws_open', 'TickOutput', 'MODES', 'OPEN_ANGLE',
+           'OPEN_BLOCKED_SPEED', 'OPEN_BLOCKED_TIME', 'OPEN_SPEED', 'REST_SPEED', 'REST_TIME',
+           'SETTLE_LIMIT']
 
 #: Motor angle (rad) within which the jaws count as open (0 is the open pose; 0.1 rad ~ 6 deg of
 #: a ~1.2 rad stroke: the simulated drive creeps the last tenth of a radian in against friction).
@@ -71,150 +77,7 @@ def jaws_open(state: HardwareState) -> bool:
     return motor.position <= OPEN_ANGLE and abs(motor.velocity) < OPEN_SPEED
 
 
-@dataclass(frozen=True)
-class DriverSettings:
-    """
-    The driver's settings (the ``gripper_driver`` parameters of the same names, SI units).
-
-    :param control_rate: control ticks per second of backend time, Hz
-    :param supply_voltage: motor voltage while closing and clamping, V
-    :param default_current: current limit of a goal asking for 0 A, A
-    :param max_current: the largest current limit a goal may ask for (and the opening's), A
-    :param default_timeout: timeout of a goal asking for 0 s, s of backend time
-    :param goal_policy: 'reject' a goal during a grasp (ERROR_BUSY) or 'preempt' the grasp
-    :param stall_window: the motor counts as stalled after this long at its current limit
-        without progress, s
-    :param feedback_rate: grasp feedback per second of backend time, Hz
-    :param default_offset: simulation: a goal whose part is not in the gripper spawns it this
-        far from the stop S, m ...
-    :param default_yaw: ... turned by this angle about Z, rad
-    :param tick_watchdog: a grasp tick later than this after the previous one ends the grasp
-        (ERROR_CONTROL_STUCK), s of backend time
-    """
-
-    control_rate: float = 250.0
-    # The grasp executor's own defaults: one source for both.
-    supply_voltage: float = GraspConfig.close_voltage
-    default_current: float = GraspConfig.current_limit
-    max_current: float = 10.0
-    default_timeout: float = GraspConfig.timeout
-    goal_policy: str = 'reject'
-    stall_window: float = GraspConfig.stall_time
-    feedback_rate: float = 25.0
-    default_offset: float = 0.03
-    default_yaw: float = 0.0
-    tick_watchdog: float = 0.1
-
-    def __post_init__(self) -> None:
-        """Validate the rate and the policy (the node checks ranges on set)."""
-        if not (math.isfinite(self.control_rate) and self.control_rate > 0):
-            raise ValueError(f'control_rate must be positive, got {self.control_rate}')
-        if self.goal_policy not in ('reject', 'preempt'):
-            raise ValueError(f"goal_policy must be reject or preempt, got '{self.goal_policy}'")
-
-    @property
-    def period(self) -> float:
-        """Return the control period in s."""
-        return 1.0 / self.control_rate
-
-    def grasp_config(self) -> GraspConfig:
-        """Return the grasp executor's configuration of these settings."""
-        return GraspConfig(close_voltage=self.supply_voltage, current_limit=self.default_current,
-                           timeout=self.default_timeout, stall_time=self.stall_window)
-
-    @classmethod
-    def from_values(cls, values: dict) -> 'DriverSettings':
-        """Return the settings among ``values`` (parameter name -> value; others ignored)."""
-        names = {'sim.default_offset': 'default_offset', 'sim.default_yaw': 'default_yaw'}
-        known = set(cls.__dataclass_fields__)
-        picked = {names.get(name, name): value for name, value in values.items()
-                  if names.get(name, name) in known}
-        return cls(**picked)
-
-
-@dataclass(frozen=True)
-class GraspGoal:
-    """A validated grasp goal, defaults filled in (SI units)."""
-
-    part: PartSpec
-    scheme: str
-    max_current: float
-    timeout: float
-
-
-@dataclass(frozen=True)
-class GraspOutcome:
-    """
-    How a grasp ended (the fields of the contract's Grasp result).
-
-    :param success: located (and clamped or held)
-    :param error_code: ERROR_* of :mod:`adaptive_gripper.grasp`
-    :param message: what happened, in words
-    :param location_time: first contact until located, s (0 when not located)
-    :param total_time: from the start of closing until the end, s of backend time
-    :param final: the locating state the grasp ended on
-    :param error: short failure name ('' on success)
-    :param start_stamp: backend time at the start of the grasp, s (nan: it never started)
-    :param history: (onset time, stage) of the grasp's stages, backend time
-    """
-
-    success: bool
-    error_code: int
-    message: str
-    location_time: float
-    total_time: float
-    final: LocatingSnapshot
-    error: str = ''
-    start_stamp: float = math.nan
-    history: tuple = ()
-
-
-FeedbackCallback = Callable[[LocatingSnapshot, HardwareState, float], None]
-
-
-@dataclass
-class GraspJob:
-    """One grasp handed to the loop: the goal, its future, its feedback and a stop request."""
-
-    goal: GraspGoal
-    future: Future
-    feedback: 'FeedbackCallback | None' = None
-    stop: 'tuple[int, str] | None' = None
-    status: GraspStatus = field(default_factory=GraspStatus)
-    start_stamp: float = math.nan
-
-
-@dataclass(frozen=True)
-class TickOutput:
-    """
-    What one tick did, for the caller to publish.
-
-    :param state: the hardware state of the tick
-    :param locating: the locating state of the tick (what the grasp decided on)
-    :param stalled: the motor is stalled (see :class:`StallDetector`)
-    :param stepped: the backend advanced this tick (False: idle, a plain read)
-    :param grasp_sample: a grasp ran this tick: ``locating`` is one of its control samples
-    :param stage_changed: the locating stage differs from the previous tick's
-    """
-
-    state: HardwareState
-    locating: LocatingSnapshot
-    stalled: bool
-    stepped: bool
-    grasp_sample: bool
-    stage_changed: bool
-
-
-def idle_snapshot(stamp: float, stage: int = IDLE) -> LocatingSnapshot:
-    """Return a locating state with nothing known (no contacts analysed), at ``stage``."""
-    return LocatingSnapshot(stamp=float(stamp), stage=stage, stage_name=stage_name(stage),
-                            rank=0, dof=6, determinant=0.0, condition_number=math.inf,
-                            free_motions=np.eye(6), reactions=np.zeros(0),
-                            reactions_positive=False, distance_to_stop=math.nan,
-                            contact_count=0)
-
-
-class DriverLoop:
+class DriverLoop(LoopRequests):
     """Runs the gripper one control tick at a time; see the module docstring."""
 
     def __init__(self, hardware: GripperHardware, settings: 'DriverSettings | None' = None,
@@ -264,128 +127,6 @@ class DriverLoop:
     def _grasp_config(self) -> GraspConfig:
         return self.grasp_config or self.settings.grasp_config()
 
-    # -- requests (any thread) ----------------------------------------------------------------
-
-    @property
-    def busy(self) -> bool:
-        """Whether a grasp is running or waiting to start."""
-        with self._lock:
-            return self._job is not None or self._queued is not None
-
-    @property
-    def locating(self) -> LocatingSnapshot:
-        """Return the latest locating state."""
-        return self._locating
-
-    @property
-    def state(self) -> HardwareState:
-        """Return the latest hardware state."""
-        return self._state
-
-    def submit(self, command: Callable[[], Any]) -> Future:
-        """
-        Run ``command`` at the start of the next tick, in the loop's thread.
-
-        :return: a future of its return value (or of the exception it raised)
-        """
-        future: Future = Future()
-        with self._lock:
-            self._commands.append((command, future))
-        return future
-
-    def submit_grasp(self, goal: GraspGoal,
-                     feedback: 'FeedbackCallback | None' = None) -> Future:
-        """
-        Hand a validated goal to the loop; return a future of its :class:`GraspOutcome`.
-
-        While a grasp runs, the goal policy decides: 'reject' ends the new goal at once with
-        ERROR_BUSY, 'preempt' cancels the running grasp at the next tick and starts this one.
-        A latched fault ends it at once with ERROR_HARDWARE.
-        """
-        job = GraspJob(goal=goal, future=Future(), feedback=feedback)
-        with self._lock:
-            fault = self.fault
-            active = self._job or self._queued
-            if not fault and active is not None and self.settings.goal_policy == 'preempt':
-                for running in (self._job, self._queued):
-                    if running is not None and running.stop is None:
-                        running.stop = (ERROR_CANCELED, 'preempted by a newer goal')
-                active = None
-            if not fault and active is None:
-                self._queued = job
-        if fault:
-            self.refuse(job.future, ERROR_HARDWARE, f'the driver has a latched fault ({fault}): '
-                        'call reset, then send the goal again')
-        elif active is not None:
-            self.refuse(job.future, ERROR_BUSY, 'a grasp is already running: wait for it to '
-                        'end, cancel it, or call stop (goal_policy is reject)')
-        return job.future
-
-    def refuse(self, future: Future, code: int, message: str) -> None:
-        """End a goal that cannot run with ``code`` and ``message`` (nothing moves)."""
-        with self._lock:
-            self.counts['refused'] += 1
-        future.set_result(GraspOutcome(success=False, error_code=code, message=message,
-                                       location_time=0.0, total_time=0.0,
-                                       final=self._locating, error='refused'))
-
-    def stop_active(self, code: int, message: str) -> bool:
-        """Ask the loop to end the running (or waiting) grasp; return whether there was one."""
-        with self._lock:
-            jobs = [job for job in (self._job, self._queued) if job is not None]
-            for job in jobs:
-                if job.stop is None:
-                    job.stop = (code, message)
-        return bool(jobs)
-
-    def stop(self) -> Future:
-        """Cut the motor and end the active grasp (ERROR_STOPPED); a future of the answer."""
-        active = self.stop_active(ERROR_STOPPED, 'stopped by the stop service')
-
-        def command() -> str:
-            self._cut_motor()
-            return 'motor at 0 V' + (', grasp aborted' if active else '')
-        return self.submit(command)
-
-    def reset(self) -> Future:
-        """End the active grasp, cut the motor, clear latched faults; a future of the answer."""
-        self.stop_active(ERROR_STOPPED, 'ended by the reset service')
-
-        def command() -> str:
-            # First reconnect a lost link (clear_faults), then the motor can be commanded.
-            self.hardware.clear_faults()
-            self._cut_motor()
-            self._armed = None
-            if self.fault and isinstance(self.hardware, SimulationControls):
-                # After a fault the scene is suspect: the next goal spawns a fresh one.
-                self.spawned = None
-            self.fault = ''
-            return 'faults cleared, motor at 0 V'
-        return self.submit(command)
-
-    def inject_fault(self, kind: str, duration: float = 0.0, after: float = 0.0) -> Future:
-        """
-        Inject a simulated fault at the next tick (simulation only); a future of the answer.
-
-        :param after: > 0: arm it instead, to be injected once the active (or next) grasp has
-            run this long, s of backend time (``reset`` disarms it)
-        :return: a future of ``(what, stamp)``: the injection in words and the backend time at
-            which it took effect (or was armed), s; or of the ValueError of a bad request
-        """
-        def command() -> tuple[str, float]:
-            hardware = self.hardware
-            if not isinstance(hardware, SimulationControls):
-                raise ValueError('this backend cannot inject faults: it is not a simulation')
-            if not (math.isfinite(after) and 0.0 <= after <= 3600.0):
-                raise ValueError(f'after must be within [0, 3600] s, got {after}')
-            if after > 0.0:
-                check_sim_fault(kind, duration)
-                self._armed = (kind, float(duration), float(after))
-                return (f'{kind} armed: injected {after:g} s into the grasp',
-                        hardware.read().stamp)
-            return hardware.inject_fault(kind, duration), hardware.read().stamp
-        return self.submit(command)
-
     def _fire_armed(self) -> None:
         """Inject an armed fault once the running grasp has run long enough."""
         armed, job = self._armed, self._job
@@ -395,57 +136,6 @@ class DriverLoop:
         if self._state.stamp - job.start_stamp >= after - 1e-9:
             self._armed = None
             self.hardware.inject_fault(kind, duration)
-
-    def release(self) -> Future:
-        """
-        End the active grasp and open the jaws.
-
-        :return: a future of the outcome in words, set when the opening has ended: 'jaws open',
-            or why not; it raises RuntimeError when the jaws could not start opening
-        """
-        self.stop_active(ERROR_STOPPED, 'ended by the release service')
-        done: Future = Future()
-
-        def command() -> None:
-            self._finish_stopped()
-            if self._opening is not None:
-                self._opening.set_result('the opening was interrupted by another release')
-            # Open with the driver's full current: a grasp's own limit may not break a clamp.
-            self.hardware.set_current_limit(self.settings.max_current)
-            self.hardware.open_jaws()
-            self._opening = done
-            self._open_blocked_since = None
-            self._set_mode('opening')
-            self._locating = replace(self._locating, stage=RELEASING,
-                                     stage_name=stage_name(RELEASING))
-        started = self.submit(command)
-        started.add_done_callback(
-            lambda future: future.exception() is not None and not done.done()
-            and done.set_exception(RuntimeError(f'cannot open: {future.exception()}')))
-        return done
-
-    def spawn(self, part: PartSpec, offset: float, yaw: float = 0.0) -> None:
-        """
-        Spawn ``part`` in a fresh mechanism (open, joint B free): simulation, loop thread only.
-
-        :raises ValueError: the backend cannot spawn parts, or a placement it refuses
-        """
-        hardware = self.hardware
-        if not isinstance(hardware, SimulationControls):
-            raise ValueError('this backend cannot spawn parts: it is not a simulation')
-        hardware.reset()
-        hardware.spawn_part(part, offset, yaw)
-        self.spawned = (part, float(offset), float(yaw))
-        self._end_opening('the opening was interrupted by a spawn')
-        self._state = self.hardware.read()
-        self._locating = idle_snapshot(self._state.stamp)
-        # A fresh scene is at rest: nothing steps it until the next command.
-        self._set_mode('idle')
-
-    def in_gripper(self, part: PartSpec) -> bool:
-        """Return whether ``part`` is the part last spawned (simulation)."""
-        spawned = self.spawned
-        return spawned is not None and same_part(spawned[0], part)
 
     # -- the tick (the loop's thread) ---------------------------------------------------------
 
