@@ -37,18 +37,20 @@ from adaptive_gripper.grasp import ERROR_CANCELED, ERROR_HARDWARE
 from adaptive_gripper.hardware.interface import (HardwareError, HardwareState, SIM_FAULTS,
                                                  SimulationControls)
 from adaptive_gripper.locating.locator import LocatingSnapshot
+from adaptive_gripper.nodes.driver_parameters import check_currents, PARAMETERS
 from adaptive_gripper.nodes.estimator import LocatingEstimator
 from adaptive_gripper.ros import conversions
-from adaptive_gripper.ros.backend import (backend_names, create_backend, goal_limits, max_offset,
-                                          max_yaw)
-from adaptive_gripper.ros.goals import GoalRefused, part_extent, validate_goal, ValidGoal
-from adaptive_gripper.ros.parameters import declare_all, ParameterSpec, values
+from adaptive_gripper.ros.backend import create_backend, goal_limits, max_offset, max_yaw
+from adaptive_gripper.ros.diagnostics import driver_diagnostics
+from adaptive_gripper.ros.goals import (check_adaptivity_area, GoalRefused, validate_goal,
+                                        ValidGoal)
+from adaptive_gripper.ros.parameters import declare_all, values
 from adaptive_gripper.ros.spin import spin_node
 from adaptive_gripper.theory import rigid_jaw
 from adaptive_gripper_interfaces.action import Grasp
 from adaptive_gripper_interfaces.msg import ContactArray, MotorState
 from adaptive_gripper_interfaces.srv import InjectFault, Locate, SpawnPart
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
@@ -70,78 +72,6 @@ RELEASE_TIMEOUT = 20.0
 # goal of a long run in memory).
 RESULT_KEPT = 60
 
-# The defaults are the driver loop's (DriverSettings), which simulate uses too.
-DEFAULTS = DriverSettings()
-
-PARAMETERS = [
-    ParameterSpec('backend', 'simulation', 'hardware backend, by its entry-point name (group '
-                  'adaptive_gripper.backends)', choices=backend_names(), read_only=True),
-    ParameterSpec('serial.port', '', 'serial port of a serial backend, e.g. /dev/ttyACM0 '
-                  "('': the one in the backend's config file)", read_only=True),
-    ParameterSpec('serial.baud', 0, 'line speed of a serial backend, bit/s (0: the one in the '
-                  "backend's config file)", read_only=True),
-    ParameterSpec('backend_config', '', "the backend's YAML file ('': its default, e.g. "
-                  'config/roboclaw.yaml)', read_only=True),
-    ParameterSpec('design', 'adaptive', 'mechanism: the adaptive jaw (Section 3.2) or the rigid '
-                  'non-parallel jaw (Section 3.1)', choices=('adaptive', 'rigid'), read_only=True),
-    ParameterSpec('control_rate', DEFAULTS.control_rate,
-                  'control loop rate, Hz (backend steps per second of '
-                  'backend time; a serial drive at 115200 bit/s: at most about 200)',
-                  minimum=100.0, maximum=2000.0, read_only=True),
-    ParameterSpec('tick_watchdog', DEFAULTS.tick_watchdog,
-                  'a grasp tick later than this after the previous one '
-                  'ends the grasp (ERROR_CONTROL_STUCK), s of backend time', minimum=0.02,
-                  maximum=10.0),
-    ParameterSpec('idle_rate', 10.0, 'rate of joint_states, motor_state and locating_state '
-                  'while nothing is commanded and nothing moves, Hz (wall time)', minimum=1.0,
-                  maximum=250.0, read_only=True),
-    ParameterSpec('supply_voltage', DEFAULTS.supply_voltage,
-                  'motor voltage while closing and clamping, V',
-                  minimum=0.5, maximum=48.0),
-    ParameterSpec('default_current', DEFAULTS.default_current,
-                  'current limit of a goal that asks for 0 A, A',
-                  minimum=0.05, maximum=100.0),
-    ParameterSpec('max_current', DEFAULTS.max_current,
-                  'largest current limit a goal may ask for, A (the '
-                  "paper's prototype: 10 A)", minimum=0.05, maximum=100.0),
-    ParameterSpec('default_timeout', DEFAULTS.default_timeout,
-                  'timeout of a goal that asks for 0 s, s (backend '
-                  'time)', minimum=0.1, maximum=3600.0),
-    ParameterSpec('goal_policy', DEFAULTS.goal_policy,
-                  'a goal arriving during a grasp: reject it with '
-                  'ERROR_BUSY, or preempt (cancel) the active grasp',
-                  choices=('reject', 'preempt')),
-    ParameterSpec('stall_window', DEFAULTS.stall_window,
-                  'a grasp is stalled when the motor current stays at its limit without '
-                  'progress for this long, s', minimum=0.01, maximum=60.0),
-    ParameterSpec('feedback_rate', DEFAULTS.feedback_rate,
-                  'grasp action feedback rate, Hz of backend time (at '
-                  'least 20)', minimum=20.0, maximum=1000.0),
-    ParameterSpec('frame_id', 'gripper', 'frame of contacts and locating states (the gripper '
-                  'frame: origin at the basing stop S)', read_only=True),
-    ParameterSpec('joint_prefix', '', 'prefix of the joint names on joint_states',
-                  read_only=True),
-    ParameterSpec('rigid.params_file', '', 'rigid design: YAML file of the Section 3.1 '
-                  "parameters ('': the paper's example)", read_only=True),
-    ParameterSpec('sim.real_time_factor', 1.0, 'simulation speed: 1 real time, 0 as fast as '
-                  'possible (the node then publishes /clock)', minimum=0.0, maximum=100.0,
-                  read_only=True),
-    ParameterSpec('sim.default_offset', DEFAULTS.default_offset,
-                  'simulation: a goal whose part is not in the '
-                  'gripper spawns it this far from the stop S, m', minimum=0.0, maximum=1.0),
-    ParameterSpec('sim.default_yaw', DEFAULTS.default_yaw,
-                  'simulation: a goal whose part is not in the gripper '
-                  'spawns it turned by this angle about Z, rad', minimum=-math.pi,
-                  maximum=math.pi),
-]
-
-
-def _check_currents(values: dict) -> 'str | None':
-    if values['default_current'] > values['max_current']:
-        return (f"default_current {values['default_current']:g} A exceeds max_current "
-                f"{values['max_current']:g} A")
-    return None
-
 
 class GripperDriver(Node):
     """
@@ -155,7 +85,7 @@ class GripperDriver(Node):
         """Declare parameters; create the backend, the loop, the interfaces, start the loop."""
         kwargs.setdefault('namespace', NAMESPACE)
         super().__init__('gripper_driver', **kwargs)
-        declare_all(self, PARAMETERS, _check_currents)
+        declare_all(self, PARAMETERS, check_currents)
         self.real_time_factor = self._param('sim.real_time_factor')
         self.fast = self.real_time_factor == 0.0
         self._frame = self._param('frame_id')
@@ -315,38 +245,11 @@ class GripperDriver(Node):
                                        + ((self.loop.fault,) if self.loop.fault else ())))
 
     def _publish_diagnostics(self) -> None:
-        loop = self.loop
-        state = loop.state
-        counts = dict(loop.counts)
-        faults = tuple(dict.fromkeys(tuple(state.faults) + ((loop.fault,) if loop.fault else ())))
-        status = DiagnosticStatus(name=f'{self.get_namespace().strip("/")}/gripper_driver',
-                                  hardware_id=f'{self._backend_name}:{loop.hardware.design}')
-        if faults:
-            status.level, status.message = DiagnosticStatus.ERROR, '; '.join(faults)
-        elif self._overruns:
-            status.level = DiagnosticStatus.WARN
-            status.message = f'{self._overruns} control-loop overruns'
-        else:
-            status.level = DiagnosticStatus.OK
-            status.message = 'grasping' if loop.busy else loop.mode
-        motor = state.motor
-        values = {
-            'motor_current': motor.current, 'motor_voltage': motor.voltage,
-            'supply_voltage': state.supply_voltage,
-            'fault_kinds': ', '.join(state.fault_kinds) or 'none',
-            'current_limit': motor.current_limit, 'fault': '; '.join(faults) or 'none',
-            'mode': loop.mode, 'grasp_active': loop.busy, 'grasps': counts['grasps'],
-            'grasps_succeeded': counts['succeeded'], 'grasps_failed': counts['failed'],
-            'goals_refused': counts['refused'], 'last_error': loop.last_error or 'none',
-            'control_overruns': self._overruns, 'control_ticks': counts['ticks'],
-            'tick_wall_time': self._tick_wall, 'last_grasp_wall_time': loop.last_grasp_wall,
-            'backend_time': state.stamp,
-            'real_time_factor': self.real_time_factor,
-        }
-        status.values = [KeyValue(key=key, value=f'{value:.6g}' if isinstance(value, float)
-                                  else str(value)) for key, value in values.items()]
-        self.diagnostics_pub.publish(DiagnosticArray(header=self._header(state),
-                                                     status=[status]))
+        state = self.loop.state
+        self.diagnostics_pub.publish(driver_diagnostics(
+            self.loop, f'{self.get_namespace().strip("/")}/gripper_driver', self._backend_name,
+            self._header(state), overruns=self._overruns, tick_wall=self._tick_wall,
+            real_time_factor=self.real_time_factor))
 
     # -- requests (reentrant callback group) --------------------------------------------------
 
@@ -364,27 +267,11 @@ class GripperDriver(Node):
                              loop.settings.default_current, loop.settings.default_timeout)
         goal = validate_goal(message, limits)
         if self._rigid_params is not None:
-            self._check_adaptivity_area(goal)
+            # the gap a: the part's spawn offset, or the default offset it would be spawned at
+            offset = (loop.spawned[1] if loop.in_gripper(goal.part)
+                      else loop.settings.default_offset)
+            check_adaptivity_area(goal, offset, self._rigid_params)
         return goal
-
-    def _check_adaptivity_area(self, goal: ValidGoal) -> None:
-        """
-        Rigid design: refuse a part outside the adaptivity area (Section 3.1) before moving.
-
-        The part's radius is half its extent across the axis (a prism by its circumscribing
-        cylinder); the gap a is its spawn offset, or the default offset it would be spawned at.
-        """
-        spawned = self.loop.spawned
-        in_gripper = self.loop.in_gripper(goal.part)
-        offset = spawned[1] if in_gripper else self.loop.settings.default_offset
-        radius = 0.5 * part_extent(goal.part)
-        if not bool(rigid_jaw.inside(radius, offset, goal.part.length, self._rigid_params)):
-            raise GoalRefused(
-                ERROR.ERROR_OUTSIDE_ADAPTIVITY_AREA,
-                f'R = {radius * 1e3:.1f} mm, a = {offset * 1e3:.1f} mm, l = '
-                f'{goal.part.length * 1e3:.1f} mm lies outside the adaptivity area of the rigid '
-                'jaw (Section 3.1, see `adaptive-gripper analyze`): use the adaptive design or '
-                'a part inside the area')
 
     def _run_goal(self, message: Any, feedback: Any = None) -> Grasp.Result:
         """Run a goal; an unexpected error is the goal's answer (ERROR_HARDWARE), not a crash."""

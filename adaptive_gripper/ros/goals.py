@@ -13,6 +13,7 @@ from adaptive_gripper.control.loop import GraspGoal
 from adaptive_gripper.grasp import SCHEMES
 from adaptive_gripper.parts import PartSpec
 from adaptive_gripper.ros.conversions import part_from_msg
+from adaptive_gripper.theory import rigid_jaw
 from adaptive_gripper_interfaces.action import Grasp
 
 
@@ -102,3 +103,26 @@ def validate_goal(goal: Any, limits: GoalLimits) -> ValidGoal:
     return ValidGoal(part=part, scheme=scheme,
                      max_current=goal.max_current or limits.default_current,
                      timeout=goal.timeout or limits.default_timeout)
+
+
+def check_adaptivity_area(goal: ValidGoal, offset: float,
+                          params: rigid_jaw.RigidJawParams) -> None:
+    """
+    Rigid design: refuse a part outside the adaptivity area (Section 3.1) before anything moves.
+
+    :param goal: a validated goal
+    :param offset: the gap a between the part and the stop S, m
+    :param params: the rigid jaw's parameters
+    :raises GoalRefused: ERROR_OUTSIDE_ADAPTIVITY_AREA with the part's R, a and l
+
+    The part's radius is half its extent across the axis (a prism by its circumscribing
+    cylinder).
+    """
+    radius = 0.5 * part_extent(goal.part)
+    if not bool(rigid_jaw.inside(radius, offset, goal.part.length, params)):
+        raise GoalRefused(
+            Grasp.Result.ERROR_OUTSIDE_ADAPTIVITY_AREA,
+            f'R = {radius * 1e3:.1f} mm, a = {offset * 1e3:.1f} mm, l = '
+            f'{goal.part.length * 1e3:.1f} mm lies outside the adaptivity area of the rigid '
+            'jaw (Section 3.1, see `adaptive-gripper analyze`): use the adaptive design or '
+            'a part inside the area')

@@ -1,0 +1,86 @@
+"""
+The parameters of the ``gripper_driver`` node: name, typed default, description and range.
+
+Each reads alone in ``ros2 param describe``; the defaults are the driver loop's
+(:class:`~adaptive_gripper.control.jobs.DriverSettings`), which ``adaptive-gripper simulate``
+uses too. ``docs/CONTRACT.md`` lists them (``test/test_contract_doc.py`` keeps the two equal).
+"""
+
+import math
+
+from adaptive_gripper.control.jobs import DriverSettings
+from adaptive_gripper.ros.backend import backend_names
+from adaptive_gripper.ros.parameters import ParameterSpec
+
+# The defaults are the driver loop's (DriverSettings), which simulate uses too.
+DEFAULTS = DriverSettings()
+
+PARAMETERS = [
+    ParameterSpec('backend', 'simulation', 'hardware backend, by its entry-point name (group '
+                  'adaptive_gripper.backends)', choices=backend_names(), read_only=True),
+    ParameterSpec('serial.port', '', 'serial port of a serial backend, e.g. /dev/ttyACM0 '
+                  "('': the one in the backend's config file)", read_only=True),
+    ParameterSpec('serial.baud', 0, 'line speed of a serial backend, bit/s (0: the one in the '
+                  "backend's config file)", read_only=True),
+    ParameterSpec('backend_config', '', "the backend's YAML file ('': its default, e.g. "
+                  'config/roboclaw.yaml)', read_only=True),
+    ParameterSpec('design', 'adaptive', 'mechanism: the adaptive jaw (Section 3.2) or the rigid '
+                  'non-parallel jaw (Section 3.1)', choices=('adaptive', 'rigid'), read_only=True),
+    ParameterSpec('control_rate', DEFAULTS.control_rate,
+                  'control loop rate, Hz (backend steps per second of '
+                  'backend time; a serial drive at 115200 bit/s: at most about 200)',
+                  minimum=100.0, maximum=2000.0, read_only=True),
+    ParameterSpec('tick_watchdog', DEFAULTS.tick_watchdog,
+                  'a grasp tick later than this after the previous one '
+                  'ends the grasp (ERROR_CONTROL_STUCK), s of backend time', minimum=0.02,
+                  maximum=10.0),
+    ParameterSpec('idle_rate', 10.0, 'rate of joint_states, motor_state and locating_state '
+                  'while nothing is commanded and nothing moves, Hz (wall time)', minimum=1.0,
+                  maximum=250.0, read_only=True),
+    ParameterSpec('supply_voltage', DEFAULTS.supply_voltage,
+                  'motor voltage while closing and clamping, V',
+                  minimum=0.5, maximum=48.0),
+    ParameterSpec('default_current', DEFAULTS.default_current,
+                  'current limit of a goal that asks for 0 A, A',
+                  minimum=0.05, maximum=100.0),
+    ParameterSpec('max_current', DEFAULTS.max_current,
+                  'largest current limit a goal may ask for, A (the '
+                  "paper's prototype: 10 A)", minimum=0.05, maximum=100.0),
+    ParameterSpec('default_timeout', DEFAULTS.default_timeout,
+                  'timeout of a goal that asks for 0 s, s (backend '
+                  'time)', minimum=0.1, maximum=3600.0),
+    ParameterSpec('goal_policy', DEFAULTS.goal_policy,
+                  'a goal arriving during a grasp: reject it with '
+                  'ERROR_BUSY, or preempt (cancel) the active grasp',
+                  choices=('reject', 'preempt')),
+    ParameterSpec('stall_window', DEFAULTS.stall_window,
+                  'a grasp is stalled when the motor current stays at its limit without '
+                  'progress for this long, s', minimum=0.01, maximum=60.0),
+    ParameterSpec('feedback_rate', DEFAULTS.feedback_rate,
+                  'grasp action feedback rate, Hz of backend time (at '
+                  'least 20)', minimum=20.0, maximum=1000.0),
+    ParameterSpec('frame_id', 'gripper', 'frame of contacts and locating states (the gripper '
+                  'frame: origin at the basing stop S)', read_only=True),
+    ParameterSpec('joint_prefix', '', 'prefix of the joint names on joint_states',
+                  read_only=True),
+    ParameterSpec('rigid.params_file', '', 'rigid design: YAML file of the Section 3.1 '
+                  "parameters ('': the paper's example)", read_only=True),
+    ParameterSpec('sim.real_time_factor', 1.0, 'simulation speed: 1 real time, 0 as fast as '
+                  'possible (the node then publishes /clock)', minimum=0.0, maximum=100.0,
+                  read_only=True),
+    ParameterSpec('sim.default_offset', DEFAULTS.default_offset,
+                  'simulation: a goal whose part is not in the '
+                  'gripper spawns it this far from the stop S, m', minimum=0.0, maximum=1.0),
+    ParameterSpec('sim.default_yaw', DEFAULTS.default_yaw,
+                  'simulation: a goal whose part is not in the gripper '
+                  'spawns it turned by this angle about Z, rad', minimum=-math.pi,
+                  maximum=math.pi),
+]
+
+
+def check_currents(values: dict) -> 'str | None':
+    """Refuse a default current above the maximum current (the reason, or None)."""
+    if values['default_current'] > values['max_current']:
+        return (f"default_current {values['default_current']:g} A exceeds max_current "
+                f"{values['max_current']:g} A")
+    return None
