@@ -33,7 +33,7 @@ LAYERS = {
     'theory': 1,
     'hardware.interface': 2, 'hardware.registry': 2, 'hardware.motor': 2, 'parts': 2,
     'paper': 2,
-    'hardware': 3, 'sim.model': 3, 'sim.roboclaw_emulator': 3,
+    'hardware': 3, 'sim.model': 3, 'sim.roboclaw_device': 3, 'sim.roboclaw_emulator': 3,
     'locating': 4,
     'control': 5, 'grasp': 5, 'timeline': 5,
     'sim': 6, 'validation': 6,
