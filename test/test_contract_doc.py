@@ -76,4 +76,3 @@ def test_every_command_and_the_backend_entry_points() -> None:
     assert f'`{group.group(1)}`' in FLAT
     for name, target in re.findall(r"'(\w+) = ([\w.:]+)'", group.group(2)):
         assert f'`{name}` (`{target}`)' in FLAT, name
-

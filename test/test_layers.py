@@ -92,8 +92,8 @@ def imports(module: str) -> 'tuple[set[str], set[str]]':
             if node.level:
                 base = package.split('.') if package else []
                 base = base[:len(base) - node.level + 1]
-                source = '.'.join(['adaptive_gripper', *base, *([node.module] if node.module
-                                                                  else [])])
+                tail = [node.module] if node.module else []
+                source = '.'.join(['adaptive_gripper', *base, *tail])
             else:
                 source = node.module
             # ``from adaptive_gripper.x import y`` imports the module x.y when there is one

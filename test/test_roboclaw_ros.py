@@ -73,6 +73,7 @@ def running_grasp(client, part='T1', scheme='basic'):
 
 def test_no_simulation_services_on_the_serial_backend(rig):
     client, _, _ = rig
+
     # the driver's services come with its node's graph entry: once its stop service is listed,
     # the simulation's would be too
     def services():

@@ -152,13 +152,13 @@ def test_grasp_each_preset_stages_and_ranks(gripper, part):
                if now.stage >= STAGE.STAGE_LOCATED and now.stage != before.stage]
     full = {(6, 0), (5, 1)} if part == 'C' else {(6, 0)}
     assert entered and all(rank in full for rank in entered), entered
+
     # the part stays held: LOCATED or CLAMPED until release
     def held_states():
         return [state.stage for state in recorder.states if stamp_key(state) > end]
     assert gripper.spin_until(lambda: len(held_states()) >= 5, 5.0)
     after = held_states()
-    assert all(stage in (STAGE.STAGE_LOCATED, STAGE.STAGE_CLAMPED)
-                         for stage in after), after
+    assert all(stage in (STAGE.STAGE_LOCATED, STAGE.STAGE_CLAMPED) for stage in after), after
 
     released = gripper.trigger('release', timeout=30.0)
     assert released.success, released.message
