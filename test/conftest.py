@@ -27,7 +27,12 @@ def ros_domain_id(monkeypatch: pytest.MonkeyPatch) -> int:
 
 @pytest.fixture(scope='module')
 def module_ros_domain_id() -> int:
-    """Like ``ros_domain_id``, for a module's shared bring-up (one domain for the module)."""
+    """
+    Like ``ros_domain_id``, for a module's shared bring-up (one domain for the module).
+
+    One module-scoped bring-up a module: a second one on the same domain would answer the first
+    one's clients. Other bring-ups of the module take ``ros_domain_id``.
+    """
     domain = next_domain_id()
     with pytest.MonkeyPatch.context() as patch:
         patch.setenv('ROS_DOMAIN_ID', str(domain))

@@ -112,9 +112,9 @@ def fast_model(ros_domain_id):
     yield from bringup_session(0.0, ['-p', 'source:=model'])
 
 
-@pytest.fixture(scope='module')
-def real_time(module_ros_domain_id):
-    """Yield a session on the module's bring-up at sim.real_time_factor 1 (grasps spawn)."""
+@pytest.fixture
+def real_time(ros_domain_id):
+    """Yield a session on a fresh bring-up at sim.real_time_factor 1 (its own domain)."""
     yield from bringup_session(1.0)
 
 
