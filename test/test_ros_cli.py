@@ -8,7 +8,6 @@ import subprocess
 import sys
 
 from adaptive_gripper.cli.experiment import PARTS
-from adaptive_gripper.ros.client import client_session
 from adaptive_gripper.ros.process import BringupProcess
 import pytest
 
@@ -79,16 +78,16 @@ def test_grasp_command_ctrl_c_cancels(bringup):
 def test_monitor_prints_stage_changes(bringup):
     with running('monitor', '--changes', '4', '--duration', '60') as monitor:
         assert monitor.stdout.readline().startswith('watching /gripper/locating_state')
-        # the monitor's subscription is on the graph before the grasp starts
-        with client_session('monitor_test') as client:
-            assert client.spin_until(lambda: client.node.count_subscribers(
-                '/gripper/locating_state') >= 1, 20.0)
+        # the idle driver publishes its state at idle_rate: the monitor's first line shows that
+        # it receives before the grasp starts (bounded: the monitor ends after --duration)
+        first = monitor.stdout.readline()
+        assert 'rank' in first, first
         grasped = cli('grasp', '--part', 'T2', '--offset', '0.03', '--timeout', '10')
         assert grasped.returncode == 0, grasped.stdout + grasped.stderr
         out, _ = monitor.communicate(timeout=90)
     assert monitor.returncode == 0
-    lines = out.strip().splitlines()
-    assert len(lines) == 4
+    lines = [first.strip()] + out.strip().splitlines()
+    assert len(lines) == 4, lines
     names = [line.split()[2] for line in lines]
     assert 'APPROACH' in names and all('rank' in line and 'free motions' in line
                                        for line in lines)
