@@ -1,5 +1,6 @@
 """docs/CONTRACT.md against the code: the names it promises are the ones the package has."""
 
+import json
 from pathlib import Path
 import re
 
@@ -76,3 +77,18 @@ def test_every_command_and_the_backend_entry_points() -> None:
     assert f'`{group.group(1)}`' in FLAT
     for name, target in re.findall(r"'(\w+) = ([\w.:]+)'", group.group(2)):
         assert f'`{name}` (`{target}`)' in FLAT, name
+
+
+@pytest.mark.parametrize('argv, start', [
+    (['analyze', '--json'], '`analyze --json`:'),
+    (['supports', str(TOP / 'config' / 'supports_321_located.yaml'), '--json'],
+     '`supports FILE --json`:'),
+])
+def test_every_json_key_of_the_theory_commands(capsys, argv, start) -> None:
+    from adaptive_gripper.cli.main import main
+    assert main(argv) == 0
+    data = json.loads(capsys.readouterr().out)
+    paragraph = FLAT.split(start, 1)[1].split('\n\n', 1)[0]
+    paragraph = paragraph.split('`simulate --json`', 1)[0].split('`supports FILE --json`', 1)[0]
+    for key in data:
+        assert f'`{key}`' in paragraph, key
