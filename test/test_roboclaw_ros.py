@@ -45,10 +45,10 @@ def start_rig(folder, part='T1', offset=0.03):
     return emulator, bringup, port
 
 
-@pytest.fixture(scope='module')
+@pytest.fixture(scope='class')
 def rig(module_ros_domain_id, tmp_path_factory):
     """
-    Yield (client, emulator, port) of the module's emulator and RoboClaw bring-up.
+    Yield (client, emulator, port) of an emulator and a RoboClaw bring-up shared by a class.
 
     Each test leaves the line up, no fault latched and no grasp running.
     """
@@ -73,51 +73,59 @@ def running_grasp(client, part='T1', scheme='basic'):
     return handle
 
 
-def test_no_simulation_services_on_the_serial_backend(rig):
-    client, _, _ = rig
+class TestOneRig:
+    """
+    The tests that share one rig (``rig`` is class-scoped).
 
-    # the driver's services come with its node's graph entry: once its stop service is listed,
-    # the simulation's would be too
-    def services():
-        if ('gripper_driver', '/gripper') not in client.node.get_node_names_and_namespaces():
-            return set()
-        return {name for name, _ in client.node.get_service_names_and_types_by_node(
-            'gripper_driver', '/gripper')}
-    assert client.spin_until(lambda: '/gripper/stop' in services(), 10.0)
-    listed = services()
-    assert '/gripper/sim/spawn_part' not in listed and '/gripper/sim/inject_fault' not in listed
-    assert not client.spawn_client.service_is_ready()
-    assert not client.inject_client.service_is_ready()
+    The rig's emulator steps its physics in real time while it runs: it is stopped when these
+    tests are done, before the other tests of the module start rigs of their own.
+    """
 
+    def test_no_simulation_services_on_the_serial_backend(self, rig):
+        client, _, _ = rig
 
-@pytest.mark.parametrize('mode', ['drop', 'crc', 'hangup'])
-def test_a_line_fault_ends_the_grasp_with_error_hardware_and_reset_recovers(rig, mode):
-    client, emulator, port = rig
-    handle = running_grasp(client)
-    start = time.monotonic()
-    emulator.line(mode)
-    result = client.grasp_result(handle, 10.0)
-    latency = time.monotonic() - start
-    print(f'{mode}: grasp ended {latency * 1e3:.0f} ms after the line fault (wall, two '
-          f'processes and a pipe): {result.message}')
-    assert result.error_code == RESULT.ERROR_HARDWARE, result.message
-    assert port in result.message and 'reset' in result.message
-    # With the shipped timeouts the driver ends it within 0.1 s (test_roboclaw.py measures that
-    # in one process); here the lenient timeouts (up to 3 x 60 ms), the pipe and DDS add to it.
-    assert latency < 0.4
-    # The controller's motor is stopped: by the backend's blind stop, or by its serial timeout.
-    assert client.spin_until(lambda: 'duty M1 0 ' in emulator.status(), 1.0), emulator.status()
-    # While the fault is latched, goals are refused; reset fails while the line is down.
-    refused = client.grasp(make_goal(preset_part('T1')), timeout=10.0)
-    assert refused.error_code == RESULT.ERROR_HARDWARE and 'reset' in refused.message
-    if mode == 'hangup':
-        answer = client.trigger('reset')
-        assert not answer.success and port in answer.message
-    emulator.line('ok')
-    assert client.trigger('reset').success
-    handle = running_grasp(client)
-    assert client.trigger('stop').success
-    assert client.grasp_result(handle, 10.0).error_code == RESULT.ERROR_STOPPED
+        # the driver's services come with its node's graph entry: once its stop service is listed,
+        # the simulation's would be too
+        def services():
+            if ('gripper_driver', '/gripper') not in client.node.get_node_names_and_namespaces():
+                return set()
+            return {name for name, _ in client.node.get_service_names_and_types_by_node(
+                'gripper_driver', '/gripper')}
+        assert client.spin_until(lambda: '/gripper/stop' in services(), 10.0)
+        listed = services()
+        assert '/gripper/sim/spawn_part' not in listed
+        assert '/gripper/sim/inject_fault' not in listed
+        assert not client.spawn_client.service_is_ready()
+        assert not client.inject_client.service_is_ready()
+
+    @pytest.mark.parametrize('mode', ['drop', 'crc', 'hangup'])
+    def test_a_line_fault_ends_the_grasp_with_error_hardware_and_reset_recovers(self, rig, mode):
+        client, emulator, port = rig
+        handle = running_grasp(client)
+        start = time.monotonic()
+        emulator.line(mode)
+        result = client.grasp_result(handle, 10.0)
+        latency = time.monotonic() - start
+        print(f'{mode}: grasp ended {latency * 1e3:.0f} ms after the line fault (wall, two '
+              f'processes and a pipe): {result.message}')
+        assert result.error_code == RESULT.ERROR_HARDWARE, result.message
+        assert port in result.message and 'reset' in result.message
+        # With the shipped timeouts the driver ends it within 0.1 s (test_roboclaw.py measures that
+        # in one process); here the lenient timeouts (up to 3 x 60 ms), the pipe and DDS add to it.
+        assert latency < 0.4
+        # The controller's motor is stopped: by the backend's blind stop, or by its serial timeout.
+        assert client.spin_until(lambda: 'duty M1 0 ' in emulator.status(), 1.0), emulator.status()
+        # While the fault is latched, goals are refused; reset fails while the line is down.
+        refused = client.grasp(make_goal(preset_part('T1')), timeout=10.0)
+        assert refused.error_code == RESULT.ERROR_HARDWARE and 'reset' in refused.message
+        if mode == 'hangup':
+            answer = client.trigger('reset')
+            assert not answer.success and port in answer.message
+        emulator.line('ok')
+        assert client.trigger('reset').success
+        handle = running_grasp(client)
+        assert client.trigger('stop').success
+        assert client.grasp_result(handle, 10.0).error_code == RESULT.ERROR_STOPPED
 
 
 @pytest.mark.parametrize('part', ['T1', 'P'])
