@@ -27,10 +27,25 @@ def ros_domain_id(monkeypatch: pytest.MonkeyPatch) -> int:
 
 @pytest.fixture(scope='module')
 def module_ros_domain_id() -> int:
-    """Like ``ros_domain_id``, for a module's shared bring-up (one domain for the module)."""
+    """
+    Like ``ros_domain_id``, for a module's shared bring-up (one domain for the module).
+
+    One module-scoped bring-up a module: a second one on the same domain would answer the first
+    one's clients. Other bring-ups of the module take ``ros_domain_id``.
+    """
     domain = next_domain_id()
     with pytest.MonkeyPatch.context() as patch:
         patch.setenv('ROS_DOMAIN_ID', str(domain))
         patch.setenv('ROS_LOCALHOST_ONLY', '0')
         patch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
         yield domain
+
+
+_ROS_FIXTURES = frozenset({'ros_domain_id', 'module_ros_domain_id'})
+
+
+def pytest_collection_modifyitems(items: 'list[pytest.Item]') -> None:
+    """Mark ``ros`` every test that takes a ROS domain: ``pytest -m 'not ros'`` runs the rest."""
+    for item in items:
+        if _ROS_FIXTURES & set(getattr(item, 'fixturenames', ())):
+            item.add_marker(pytest.mark.ros)
