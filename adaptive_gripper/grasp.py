@@ -180,6 +180,16 @@ class GraspController:
             raise ValueError(f'max_current must be positive, got {max_current}')
         if not (math.isfinite(duration) and duration > 0):
             raise ValueError(f'timeout must be positive, got {timeout}')
+        # What the drive says it can do is checked before anything is commanded.
+        capabilities = getattr(self.hardware, 'capabilities', None)
+        if capabilities is not None:
+            if code == SCHEME_JOINT_B_FIXED and not capabilities.joint_b_lock:
+                raise ValueError('scheme joint_b_fixed needs joint B: this gripper cannot '
+                                 'lock one')
+            if not capabilities.min_current <= limit <= capabilities.max_current:
+                raise ValueError(f'max_current {limit} A refused: the drive takes '
+                                 f'{capabilities.min_current:g} to '
+                                 f'{capabilities.max_current:g} A')
         try:
             self.hardware.set_current_limit(limit)
         except (HardwareError, ValueError) as exc:

@@ -27,7 +27,10 @@ class ScriptedHardware(GripperHardware):
 
     design = 'scripted'
     time_step = 0.01
-    capabilities = Capabilities(senses_contacts=True)
+
+    @property
+    def capabilities(self) -> Capabilities:
+        return Capabilities(senses_contacts=True, joint_b_lock=self.joint_b, max_current=10.0)
 
     def write(self, command: DriveCommand) -> None:
         if command.current_limit is not None:
@@ -159,6 +162,7 @@ def test_bad_goals_change_nothing() -> None:
     with pytest.raises(ValueError, match='max_current'):
         run.controller.start('basic', max_current=20.0)
     assert run.hardware.voltage == 0.0 and not run.controller.active
+    assert run.hardware.limit == 10.0 and not run.hardware.locked
     run.controller.start('basic')
     with pytest.raises(ValueError, match='already running'):
         run.controller.start('basic')
