@@ -55,14 +55,12 @@ def plot_timeline(samples: Sequence[TimelineSample], path: 'str | Path', title: 
     """
     if not samples:
         raise ValueError('a timeline needs at least one sample')
-    import matplotlib
-    matplotlib.use('Agg')
-    from matplotlib import pyplot
+    from adaptive_gripper import figures
     from matplotlib.patches import Patch
 
     times = [sample.time for sample in samples]
-    figure, (top, middle, bottom) = pyplot.subplots(3, 1, sharex=True, figsize=(8, 6.5),
-                                                    gridspec_kw={'height_ratios': [1.2, 1, 1]})
+    figure, (top, middle, bottom) = figures.subplots(
+        3, 1, sharex=True, figsize=(8, 6.5), gridspec_kw={'height_ratios': [1.2, 1, 1]})
     step = (times[-1] - times[0]) / max(1, len(times) - 1) if len(times) > 1 else 0.004
     start = 0
     seen = []
@@ -102,5 +100,4 @@ def plot_timeline(samples: Sequence[TimelineSample], path: 'str | Path', title: 
     figure.tight_layout()
     path = Path(path)
     figure.savefig(path, dpi=110)
-    pyplot.close(figure)
     return path

@@ -3,7 +3,7 @@ Imports run one way: no module imports a module of a higher layer.
 
 The layers, lowest first (a module may import its own layer and the ones below):
 
-0. utilities: where the package's files are and how documents are read
+0. utilities: where the package's files are, how documents are read, figures without pyplot
 1. theory: the paper's formulas (numpy only)
 2. the hardware interface and the neutral data types every layer shares (parts, the paper's
    numbers, the DC-motor model, the backend registry)
@@ -29,7 +29,7 @@ PACKAGE = TOP / 'adaptive_gripper'
 
 # Module name prefixes (relative to the package) and their layer; the longest prefix decides.
 LAYERS = {
-    'files': 0, 'documents': 0,
+    'files': 0, 'documents': 0, 'figures': 0,
     'theory': 1,
     'hardware.interface': 2, 'hardware.registry': 2, 'hardware.motor': 2, 'parts': 2,
     'paper': 2,

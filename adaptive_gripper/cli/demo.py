@@ -42,9 +42,7 @@ def plot_table(data: dict, path: Path) -> Path:
     Two panels, each on its own scale (the simulated mechanism is not the plastic prototype):
     what compares is the pattern across parts and the reduction with joint B fixed.
     """
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
+    from adaptive_gripper import figures
 
     times = {(row['part'], row['scheme']): row['location_time'] for row in data['rows']}
     simulated = {scheme: [times.get((part, scheme)) for part in PARTS] for scheme in PAPER_TABLE}
@@ -53,7 +51,7 @@ def plot_table(data: dict, path: Path) -> Path:
     panels = ((f'simulation through ROS (mean reduction '
                f'{"n/a" if reduction is None else f"{reduction * 100:.0f} %"})', simulated),
               ("the paper's Table I (mean reduction 34 %)", paper))
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    fig, axes = figures.subplots(1, 2, figsize=(10, 4.2))
     width = 0.38
     for ax, (title, values) in zip(axes, panels):
         for index, (scheme, colour) in enumerate((('basic', '#1f77b4'),
@@ -76,7 +74,6 @@ def plot_table(data: dict, path: Path) -> Path:
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
-    plt.close(fig)
     return path
 
 

@@ -143,16 +143,14 @@ def _print_comparison(other: dict, selected: str) -> None:
 
 def _frame_writer(folder: Path):
     """Return an on_frame callback writing each frame as a PNG labelled with time and stage."""
-    import matplotlib
-    matplotlib.use('Agg')
-    from matplotlib import pyplot
+    from adaptive_gripper import figures
     start: list = []
 
     def write(name: str, gripper, snapshot) -> None:
         image = gripper.render()
         start.append(start[0] if start else snapshot.stamp)
-        figure = pyplot.figure(figsize=(image.shape[1] / 100, image.shape[0] / 100 + 0.35),
-                               dpi=100)
+        figure = figures.figure(figsize=(image.shape[1] / 100, image.shape[0] / 100 + 0.35),
+                                dpi=100)
         axes = figure.add_axes((0, 0, 1, image.shape[0] / (image.shape[0] + 35)))
         axes.imshow(image)
         axes.axis('off')
@@ -160,7 +158,6 @@ def _frame_writer(folder: Path):
                     f'after the first contact, {snapshot.stage_name}, rank {snapshot.rank}',
                     va='top', fontsize=10)
         figure.savefig(folder / f'{name}.png')
-        pyplot.close(figure)
     return write
 
 

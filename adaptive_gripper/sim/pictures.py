@@ -52,9 +52,7 @@ def joint_points(gripper: SimulatedGripper) -> dict[str, NDArray[np.float64]]:
 
 def linkage_picture(path: 'str | Path') -> Path:
     """Write the labelled picture of the adaptive linkage at first contact with part T1."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
+    from adaptive_gripper import figures
 
     gripper = create_simulation('adaptive')
     frames = {}
@@ -78,7 +76,7 @@ def linkage_picture(path: 'str | Path') -> Path:
              'link 8 (spring link)': (('Q', 'F'), (-150, -10)), 'link 5': (('E', 'F'), (-60, 8)),
              'link 4': (('E', 'G'), (-10, 22)), 'link 7': (('F', 'H'), (-10, -28)),
              'link 6 (contact, rubber)': (('G', 'H'), (30, 0))}
-    figure, axes = plt.subplots(figsize=(SIZE[0] / 100, SIZE[1] / 100), dpi=100)
+    figure, axes = figures.subplots(figsize=(SIZE[0] / 100, SIZE[1] / 100), dpi=100)
     axes.imshow(image)
     for name, (u, v) in pixels.items():
         label = {'O': 'O (motor 10)', 'B': 'joint B (lockable)'}.get(name, name)
@@ -98,19 +96,16 @@ def linkage_picture(path: 'str | Path') -> Path:
     axes.axis('off')
     target = Path(path)
     figure.savefig(target, bbox_inches='tight')
-    plt.close(figure)
     return target
 
 
 def fig10_picture(path: 'str | Path', parts: tuple[str, ...] = ('C', 'T2'),
                   scheme: str = 'joint_b_fixed') -> Path:
     """Write the frames of the paper's Fig. 10: a row per part, a column per frame."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
+    from adaptive_gripper import figures
 
-    figure, grid = plt.subplots(len(parts), len(FRAME_NAMES),
-                                figsize=(4 * len(FRAME_NAMES), 3.2 * len(parts)), dpi=100)
+    figure, grid = figures.subplots(len(parts), len(FRAME_NAMES),
+                                    figsize=(4 * len(FRAME_NAMES), 3.2 * len(parts)), dpi=100)
     for row, name in enumerate(parts):
         gripper = create_simulation('adaptive')
         frames = {}
@@ -129,7 +124,6 @@ def fig10_picture(path: 'str | Path', parts: tuple[str, ...] = ('C', 'T2'),
     figure.tight_layout()
     target = Path(path)
     figure.savefig(target)
-    plt.close(figure)
     return target
 
 

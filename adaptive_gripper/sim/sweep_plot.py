@@ -14,12 +14,11 @@ import math
 from pathlib import Path
 from typing import Optional
 
+from adaptive_gripper import figures
 from adaptive_gripper.sim.sweep import parse_row
 import matplotlib
 import numpy as np
 
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402, I100, I202  (after choosing the backend)
 
 #: Metrics a heat map can show.
 METRICS = ('location_time', 'success')
@@ -109,8 +108,8 @@ def plot_sweep(rows: list[dict], path: 'str | Path', x: str, y: str,
     count = len(panels)
     columns = min(count, 4)
     lines = math.ceil(count / columns)
-    fig, axes = plt.subplots(lines, columns, figsize=(3.4 * columns + 1.0, 3.0 * lines + 0.6),
-                             squeeze=False, sharex=True, sharey=True)
+    fig, axes = figures.subplots(lines, columns, figsize=(3.4 * columns + 1.0, 3.0 * lines + 0.6),
+                                 squeeze=False, sharex=True, sharey=True)
     values = []
     grids = {}
     for name, members in panels.items():
@@ -128,7 +127,8 @@ def plot_sweep(rows: list[dict], path: 'str | Path', x: str, y: str,
         values.extend(grid[np.isfinite(grid)].tolist())
     low, high = (0.0, 1.0) if metric == 'success' else (
         (min(values), max(values)) if values else (0.0, 1.0))
-    cmap = plt.get_cmap('RdYlGn' if metric == 'success' else 'viridis').with_extremes(bad='0.8')
+    colours = matplotlib.colormaps['RdYlGn' if metric == 'success' else 'viridis']
+    cmap = colours.with_extremes(bad='0.8')
     image = None
     for k, (name, grid) in enumerate(sorted(grids.items())):
         ax = axes[k // columns][k % columns]
@@ -163,5 +163,4 @@ def plot_sweep(rows: list[dict], path: 'str | Path', x: str, y: str,
         fig.suptitle(title, fontsize=10)
     target = Path(path)
     fig.savefig(target, dpi=110)
-    plt.close(fig)
     return target

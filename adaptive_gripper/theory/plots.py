@@ -1,5 +1,5 @@
 """
-Figures 5 and 6 of the paper, redrawn from a rigid-jaw design (matplotlib, Agg backend).
+Figures 5 and 6 of the paper, redrawn from a rigid-jaw design (matplotlib figures, PNG).
 
 Fig. 5: the (d, l) configuration space of a cylinder, between the lines l_min and l_max of (9)
 and outside the circle of (10). Fig. 6: the adaptivity areas in the (R, a) plane for l_min and
@@ -10,15 +10,15 @@ two-face friction model beside the paper's. Axes in mm.
 import math
 from pathlib import Path
 
+from adaptive_gripper import figures
 from adaptive_gripper.theory.jaw_area import adaptivity_polygon, radius_min, top_line
 from adaptive_gripper.theory.jaw_design import RigidJawParams
 from adaptive_gripper.theory.jaw_equations import (alpha_bounds, check_model, d_min_for_length,
                                                    lower_bound, radius_at_stop)
-import matplotlib
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 import numpy as np
 
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402, I100, I202  (after choosing the backend)
 
 MM = 1000.0
 FIG5_FILE = 'fig5_configuration_space.png'
@@ -70,7 +70,7 @@ def plot_configuration_space(params: RigidJawParams, path: Path) -> Path:
     """
     radius = 2.0 * params.b * math.sqrt(1.0 + params.f3 ** 2)
     d_top = max(1.25 * 2.0 * radius_at_stop(alpha_bounds(params)[0], params), 1.2 * radius)
-    fig, ax = plt.subplots(figsize=(7.0, 5.5), dpi=120)
+    fig, ax = figures.subplots(figsize=(7.0, 5.5), dpi=120)
     lengths = np.linspace(params.l_min, params.l_max, 200)
     d_left = d_min_for_length(lengths, params)
     ax.fill_betweenx(lengths * MM, d_left * MM, d_top * MM, facecolor='tab:blue', alpha=0.15,
@@ -119,7 +119,7 @@ def plot_adaptivity_area(params: RigidJawParams, path: Path, model: str = 'paper
     r_right = 1.25 * max([_right_corner(params, 'paper'), 2.0 * params.R_nom]
                          + [float(radius_min(length, params))
                             for length in (params.l_min, params.l_max)])
-    fig, ax = plt.subplots(figsize=(7.5, 5.8 if model == 'paper' else 7.6), dpi=120)
+    fig, ax = figures.subplots(figsize=(7.5, 5.8 if model == 'paper' else 7.6), dpi=120)
     styles = (('tab:orange', '//'), ('tab:blue', '\\\\'))
     drawn = set()
     for length, polygon, named, (color, hatch) in zip((params.l_min, params.l_max), polygons,
@@ -188,7 +188,7 @@ def _right_corner(params: RigidJawParams, model: str) -> float:
     return 0.0 if line is None else -line[0] / line[1]
 
 
-def _finish(fig: plt.Figure, ax: plt.Axes, path: Path, title: str, below: bool = False) -> Path:
+def _finish(fig: Figure, ax: Axes, path: Path, title: str, below: bool = False) -> Path:
     """Add title, legend (below the axes if asked) and grid, write the PNG, free the figure."""
     ax.set_title(title, fontsize=10)
     if below:
@@ -198,7 +198,6 @@ def _finish(fig: plt.Figure, ax: plt.Axes, path: Path, title: str, below: bool =
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
     fig.savefig(path)
-    plt.close(fig)
     return path
 
 

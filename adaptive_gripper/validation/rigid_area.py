@@ -21,6 +21,7 @@ from pathlib import Path
 import time
 from typing import Callable, Optional, Sequence
 
+from adaptive_gripper import figures
 from adaptive_gripper.grasp import GraspConfig
 from adaptive_gripper.hardware.sim_backend import create_simulation, SimulatedGripper
 from adaptive_gripper.parts import make_part, PRESET_LENGTH
@@ -30,12 +31,9 @@ from adaptive_gripper.sim.sweep import expand, load_spec, parse_row, run_sweep
 from adaptive_gripper.theory.rigid_jaw import (a_line, adaptivity_polygon, alpha_bounds,
                                                alpha_cur, inside, long_position_ok, radius_min,
                                                RigidJawParams)
-import matplotlib
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402, I100, I202  (after choosing the backend)
 
 MM = 1000.0
 #: File name of the overlay figure.
@@ -633,7 +631,7 @@ def plot_agreement(result: SweepResult, path: 'str | Path') -> Path:
     """
     params = result.params
     summary = result.summary()
-    fig, ax = plt.subplots(figsize=(8.0, 6.4), dpi=110)
+    fig, ax = figures.subplots(figsize=(8.0, 6.4), dpi=110)
     polygon = adaptivity_polygon(result.length, params)
     if len(polygon):
         ax.fill(*(polygon * MM).T, color='#cfe3f7', zorder=0,
@@ -682,7 +680,6 @@ def plot_agreement(result: SweepResult, path: 'str | Path') -> Path:
     fig.tight_layout()
     target = Path(path)
     fig.savefig(target)
-    plt.close(fig)
     return target
 
 
@@ -701,7 +698,7 @@ def plot_location_times(result: SweepResult, path: 'str | Path') -> Path:
     """
     located = [p for p in result.points if p.success and p.location_time is not None
                and math.isfinite(p.alpha_start)]
-    fig, ax = plt.subplots(figsize=(8.0, 4.8), dpi=110)
+    fig, ax = figures.subplots(figsize=(8.0, 4.8), dpi=110)
     if located:
         angles = np.degrees([p.alpha_start for p in located])
         times = np.array([p.location_time for p in located])
@@ -725,5 +722,4 @@ def plot_location_times(result: SweepResult, path: 'str | Path') -> Path:
     fig.tight_layout()
     target = Path(path)
     fig.savefig(target)
-    plt.close(fig)
     return target
