@@ -23,9 +23,9 @@ import sys
 import time
 
 from adaptive_gripper.sim.sweep import load_spec
-from adaptive_gripper.validation.rigid_area import (AGREEMENT_FILE, MM, plot_agreement,
+from adaptive_gripper.validation.rigid_area import (AGREEMENT_FILE, plot_agreement,
                                                     plot_location_times, PointResult, run_spec,
-                                                    spec_grid, TIMES_FILE)
+                                                    spec_grid, TIMES_FILE, TO_MM)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -34,8 +34,9 @@ def _progress(start: float):
     def report(index: int, total: int, point: PointResult) -> None:
         outcome = 'located' if point.success else f'failed ({point.error})'
         mark = '' if point.agree else '  DISAGREES'
-        sys.stderr.write(f'[{index}/{total}] R = {point.R * MM:5.1f} mm, a = {point.a * MM:6.1f}'
-                         f' mm: predicted {"inside" if point.predicted else "outside"}, '
+        sys.stderr.write(f'[{index}/{total}] R = {point.R * TO_MM:5.1f} mm, '
+                         f'a = {point.a * TO_MM:6.1f} mm: predicted '
+                         f'{"inside" if point.predicted else "outside"}, '
                          f'{outcome}, {point.wall_time:.2f} s{mark} '
                          f'({time.perf_counter() - start:.0f} s so far)\n')
         sys.stderr.flush()
@@ -81,9 +82,10 @@ def main() -> int:
     times_png = plot_location_times(result, args.times_png)
     print(f'specification: {args.spec}; simulation: {sim_config["_source"]}, solver '
           f'iterations {result.solver_iterations}')
-    print(f'grid: R {radii[0] * MM:g}..{radii[-1] * MM:g} mm ({len(radii)} values), '
-          f'a {gaps[0] * MM:g}..{gaps[-1] * MM:g} mm ({len(gaps)} values), '
-          f'l = {length * MM:g} mm, psi = {math.degrees(yaw):g} deg: {summary["points"]} points')
+    print(f'grid: R {radii[0] * TO_MM:g}..{radii[-1] * TO_MM:g} mm ({len(radii)} values), '
+          f'a {gaps[0] * TO_MM:g}..{gaps[-1] * TO_MM:g} mm ({len(gaps)} values), '
+          f'l = {length * TO_MM:g} mm, psi = {math.degrees(yaw):g} deg: '
+          f'{summary["points"]} points')
     print(f'predicted inside {summary["predicted_inside"]}, located in simulation '
           f'{summary["simulated_success"]}')
     print(f'agreement: {summary["agreement"] * 100:.1f} % '
@@ -123,8 +125,8 @@ def main() -> int:
         outcome = 'located' if point.success else f'failed ({point.error})'
         angle = (f'{math.degrees(point.alpha_start):5.1f} deg'
                  if math.isfinite(point.alpha_start) else '  n/a   ')
-        print(f'  R = {point.R * MM:5.1f} mm, a = {point.a * MM:6.1f} mm: {outcome:18s} '
-              f'distance {point.distance * MM:+6.1f} mm = {point.grid_distance:+5.1f} steps, '
+        print(f'  R = {point.R * TO_MM:5.1f} mm, a = {point.a * TO_MM:6.1f} mm: {outcome:18s} '
+              f'distance {point.distance * TO_MM:+6.1f} mm = {point.grid_distance:+5.1f} steps, '
               f'alpha at contact {angle}, breaks {",".join(point.violated) or "-"}')
     print(f'time per point: {summary["wall_time_per_point"]:.3f} s wall, '
           f'{summary["cpu_time_per_point"]:.3f} s CPU, for {summary["sim_time_per_point"]:.3f} '

@@ -18,7 +18,8 @@ MODEL_HELP = (
     'arctan(min(f2, f7)) (22.62 deg), a part that cannot roll needs alpha > arctan f2 + '
     "arctan f7; no safety factor; printed and plotted beside the paper's model")
 
-MM = 1000.0
+#: Metres to millimetres (the figures and reports are in mm, the code in SI units).
+TO_MM = 1000.0
 
 # The values the paper prints for its numerical example (mm, deg), shown beside ours when the
 # default design is analysed.
@@ -31,10 +32,10 @@ PAPER_VALUES = {
 _ROWS = (
     ('alpha_min (14)', 'alpha_min_deg', 'deg', 1.0),
     ('alpha_max (14)', 'alpha_max_deg', 'deg', 1.0),
-    ('line (16): a = i + s R, i', 'a_line_intercept', 'mm', MM),
+    ('line (16): a = i + s R, i', 'a_line_intercept', 'mm', TO_MM),
     ('line (16): slope s', 'a_line_slope', '', 1.0),
-    ('R_min (10), l = l_max', 'R_min', 'mm', MM),
-    ('R_max (17) at alpha_min', 'R_max', 'mm', MM),
+    ('R_min (10), l = l_max', 'R_min', 'mm', TO_MM),
+    ('R_max (17) at alpha_min', 'R_max', 'mm', TO_MM),
     ('K_int,R', 'K_int_R', '', 1.0),
     ('K_ex,a', 'K_ex_a', '', 1.0),
     ('K_int,l (9)', 'K_int_l', '', 1.0),
@@ -94,10 +95,10 @@ def report(result: RigidJawAnalysis, with_paper: bool,
         which = f', {_model_name(item.model)}' if beside is not None else ''
         lines.append(f'adaptivity area (R, a) in mm{which}:')
         for length, polygon in item.adaptivity_area:
-            corners = ', '.join(f'({r * MM:.2f}, {a * MM:.2f})' for r, a in polygon)
+            corners = ', '.join(f'({r * TO_MM:.2f}, {a * TO_MM:.2f})' for r, a in polygon)
             shape = {0: 'empty: the design clamps no cylinder of this length', 3: 'triangle',
                      4: 'quadrangle'}.get(len(polygon), 'polygon')
-            lines.append(f'  l = {length * MM:.1f} mm: {shape} {corners}'.rstrip())
+            lines.append(f'  l = {length * TO_MM:.1f} mm: {shape} {corners}'.rstrip())
     if with_paper:
         lines.append('paper: triangle ABC (l = 35 mm), quadrangle CDEF (l = 40 mm); its line '
                      '168.27 - 8.8237 R carries its rounding of the trigonometric values')

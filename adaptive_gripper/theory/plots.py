@@ -20,7 +20,8 @@ from matplotlib.figure import Figure
 import numpy as np
 
 
-MM = 1000.0
+#: Metres to millimetres (the figures and reports are in mm, the code in SI units).
+TO_MM = 1000.0
 FIG5_FILE = 'fig5_configuration_space.png'
 FIG6_FILE = 'fig6_adaptivity_area.png'
 #: Fig. 6 of the two-face friction model beside the paper's.
@@ -73,29 +74,31 @@ def plot_configuration_space(params: RigidJawParams, path: Path) -> Path:
     fig, ax = figures.subplots(figsize=(7.0, 5.5), dpi=120)
     lengths = np.linspace(params.l_min, params.l_max, 200)
     d_left = d_min_for_length(lengths, params)
-    ax.fill_betweenx(lengths * MM, d_left * MM, d_top * MM, facecolor='tab:blue', alpha=0.15,
+    ax.fill_betweenx(lengths * TO_MM, d_left * TO_MM, d_top * TO_MM,
+                     facecolor='tab:blue', alpha=0.15,
                      hatch='xx', edgecolor='tab:blue', linewidth=0.0,
                      label='adaptivity area: (9) and (10) hold')
     theta = np.linspace(0.0, math.pi / 2.0, 400)
-    ax.plot(radius * np.cos(theta) * MM, radius * np.sin(theta) * MM, color='tab:red',
-            label=f'circle (10): $d^2 + l^2 = 4b^2(1+f^2)$, radius {radius * MM:.2f} mm')
+    ax.plot(radius * np.cos(theta) * TO_MM, radius * np.sin(theta) * TO_MM, color='tab:red',
+            label=f'circle (10): $d^2 + l^2 = 4b^2(1+f^2)$, radius {radius * TO_MM:.2f} mm')
     for length, name in ((params.l_min, 'l_{min}'), (params.l_max, 'l_{max}')):
-        ax.axhline(length * MM, color='k', linewidth=1.0)
-        ax.annotate(f'${name}$ = {length * MM:.1f} mm', (d_top * MM, length * MM),
+        ax.axhline(length * TO_MM, color='k', linewidth=1.0)
+        ax.annotate(f'${name}$ = {length * TO_MM:.1f} mm', (d_top * TO_MM, length * TO_MM),
                     xytext=(-4, 3), textcoords='offset points', ha='right', fontsize=9)
     for length in (params.l_min, params.l_max):
         d_min = float(d_min_for_length(length, params))
-        ax.plot([d_min * MM], [length * MM], 'o', color='tab:red')
-        ax.annotate(f'd = {d_min * MM:.2f} mm', (d_min * MM, length * MM), xytext=(6, -12),
+        ax.plot([d_min * TO_MM], [length * TO_MM], 'o', color='tab:red')
+        ax.annotate(f'd = {d_min * TO_MM:.2f} mm', (d_min * TO_MM, length * TO_MM),
+                    xytext=(6, -12),
                     textcoords='offset points', fontsize=9)
-    ax.set_xlim(0.0, d_top * MM)
+    ax.set_xlim(0.0, d_top * TO_MM)
     margin = 0.6 * (params.l_max - params.l_min) + 0.002
-    ax.set_ylim((params.l_min - margin) * MM, (params.l_max + margin) * MM)
+    ax.set_ylim((params.l_min - margin) * TO_MM, (params.l_max + margin) * TO_MM)
     ax.set_xlabel('cross dimension of the part d = 2R (mm)')
     ax.set_ylabel('length of the part l (mm)')
     return _finish(fig, ax, path, f'Fig. 5: configuration space (l, d) of a cylinder\n'
-                   f'walls 2b = {2 * params.b * MM:.1f} mm, link width e = {params.e * MM:.1f} '
-                   f'mm, wall friction f = {params.f3:g}')
+                   f'walls 2b = {2 * params.b * TO_MM:.1f} mm, link width '
+                   f'e = {params.e * TO_MM:.1f} mm, wall friction f = {params.f3:g}')
 
 
 def plot_adaptivity_area(params: RigidJawParams, path: Path, model: str = 'paper') -> Path:
@@ -125,30 +128,32 @@ def plot_adaptivity_area(params: RigidJawParams, path: Path, model: str = 'paper
     for length, polygon, named, (color, hatch) in zip((params.l_min, params.l_max), polygons,
                                                       labels, styles):
         if len(polygon) == 0:
-            ax.plot([], [], ' ', label=f'l = {length * MM:.1f} mm: empty (no cylinder clamps)')
+            ax.plot([], [], ' ', label=f'l = {length * TO_MM:.1f} mm: empty (no cylinder clamps)')
             continue
         shape = {3: 'triangle', 4: 'quadrangle'}.get(len(polygon), 'polygon')
         letters = ''.join(letter for letter, _ in named)
-        ax.fill(polygon[:, 0] * MM, polygon[:, 1] * MM, facecolor=color, alpha=0.25, hatch=hatch,
+        ax.fill(polygon[:, 0] * TO_MM, polygon[:, 1] * TO_MM,
+                facecolor=color, alpha=0.25, hatch=hatch,
                 edgecolor=color, linewidth=1.5,
-                label=f'l = {length * MM:.1f} mm: {shape} {letters}')
+                label=f'l = {length * TO_MM:.1f} mm: {shape} {letters}')
         left_edge = float(polygon[:, 0].min())
         for letter, (radius, gap) in named:
-            ax.plot([radius * MM], [gap * MM], 'o', color=color)
+            ax.plot([radius * TO_MM], [gap * TO_MM], 'o', color=color)
             if letter in drawn:
                 continue
             drawn.add(letter)
             offset, align = _label_place(radius, gap, r_max, left_edge, params)
-            ax.annotate(f'{letter} ({radius * MM:.2f}, {gap * MM:.1f})', (radius * MM, gap * MM),
+            ax.annotate(f'{letter} ({radius * TO_MM:.2f}, {gap * TO_MM:.1f})',
+                        (radius * TO_MM, gap * TO_MM),
                         xytext=offset, textcoords='offset points', ha=align, fontsize=9,
                         fontweight='bold')
     if model != 'paper':
         for length, color in zip((params.l_min, params.l_max), ('tab:orange', 'tab:blue')):
             paper = adaptivity_polygon(length, params, 'paper')
             if len(paper):
-                ax.fill(paper[:, 0] * MM, paper[:, 1] * MM, facecolor='0.5', alpha=0.12,
+                ax.fill(paper[:, 0] * TO_MM, paper[:, 1] * TO_MM, facecolor='0.5', alpha=0.12,
                         edgecolor=color, linestyle='--', linewidth=1.0, zorder=0,
-                        label=f"l = {length * MM:.1f} mm: the paper's area (eq. 14)")
+                        label=f"l = {length * TO_MM:.1f} mm: the paper's area (eq. 14)")
     radii = np.array([0.0, r_right])
     lines = [('paper', '(16)', 'tab:green')]
     if model != 'paper':
@@ -158,19 +163,20 @@ def plot_adaptivity_area(params: RigidJawParams, path: Path, model: str = 'paper
         if line is None:
             continue
         intercept, slope = line
-        ax.plot(radii * MM, (intercept + slope * radii) * MM, '--', color=color,
+        ax.plot(radii * TO_MM, (intercept + slope * radii) * TO_MM, '--', color=color,
                 label=f'{name} at alpha_min = {math.degrees(lower_bound(params, shown)):.2f} '
-                      f'deg: a = {intercept * MM:.2f} - {-slope:.4f} R')
+                      f'deg: a = {intercept * TO_MM:.2f} - {-slope:.4f} R')
     edges = sorted(polygon[:, 0].min() for polygon in polygons if len(polygon))
     for index, left in enumerate(edges):
-        ax.axvline(left * MM, color='gray', linestyle=':', linewidth=1.0,
+        ax.axvline(left * TO_MM, color='gray', linestyle=':', linewidth=1.0,
                    label='left edges: R_min(l) from (10) with d = 2R' if index == 0 else None)
     ax.axhline(0.0, color='k', linewidth=1.0)
-    ax.axhline(params.a_max * MM, color='k', linewidth=1.0)
-    ax.annotate(f'$a_{{max}}$ = {params.a_max * MM:.0f} mm', (r_right * MM, params.a_max * MM),
+    ax.axhline(params.a_max * TO_MM, color='k', linewidth=1.0)
+    ax.annotate(f'$a_{{max}}$ = {params.a_max * TO_MM:.0f} mm',
+                (r_right * TO_MM, params.a_max * TO_MM),
                 xytext=(-4, 4), textcoords='offset points', ha='right', fontsize=9)
-    ax.set_xlim(0.0, r_right * MM)
-    ax.set_ylim(-0.12 * params.a_max * MM, 1.35 * params.a_max * MM)
+    ax.set_xlim(0.0, r_right * TO_MM)
+    ax.set_ylim(-0.12 * params.a_max * TO_MM, 1.35 * params.a_max * TO_MM)
     ax.set_xlabel('radius of the cylinder R (mm)')
     ax.set_ylabel('initial distance from the stop S, a (mm)')
     top = ax.secondary_xaxis('top', functions=(lambda r: 2.0 * r, lambda d: d / 2.0))

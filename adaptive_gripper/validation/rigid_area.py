@@ -35,7 +35,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 
-MM = 1000.0
+#: Metres to millimetres (the figures and reports are in mm, the code in SI units).
+TO_MM = 1000.0
 #: File name of the overlay figure.
 AGREEMENT_FILE = 'rigid_area_agreement.png'
 #: File name of the location-time figure.
@@ -268,7 +269,7 @@ class SweepResult:
             'near_steps': NEAR_STEPS,
             'inside_but_failed': len(false_fail), 'failures_inside': failures,
             'outside_but_located': len(false_success), 'conditions_broken': causes,
-            'max_distance_mm': max((abs(p.distance) * MM for p in disagree), default=0.0),
+            'max_distance_mm': max((abs(p.distance) * TO_MM for p in disagree), default=0.0),
             'max_grid_distance': max((abs(p.grid_distance) for p in disagree), default=0.0),
             'alpha_min_deg': math.degrees(alpha_bounds(self.params)[0]),
             'alpha_friction_deg': math.degrees(math.atan(self.params.f2)),
@@ -443,14 +444,14 @@ def check_grid(radii: NDArray[np.float64], gaps: NDArray[np.float64], length: fl
         raise ValueError(f'yaw {yaw} rad: parts are spawned with |psi| < pi/4')
     reach = gripper.reach
     if 2.0 * float(np.max(radii)) > reach.max_height:
-        raise ValueError(f'R up to {np.max(radii) * MM:.1f} mm: the open jaw clears cylinders '
-                         f'up to R = {reach.max_height / 2 * MM:.1f} mm')
+        raise ValueError(f'R up to {np.max(radii) * TO_MM:.1f} mm: the open jaw clears cylinders '
+                         f'up to R = {reach.max_height / 2 * TO_MM:.1f} mm')
     if float(np.max(gaps)) > reach.max_offset:
-        raise ValueError(f'a up to {np.max(gaps) * MM:.1f} mm: the guide takes gaps up to '
-                         f'{reach.max_offset * MM:.1f} mm')
+        raise ValueError(f'a up to {np.max(gaps) * TO_MM:.1f} mm: the guide takes gaps up to '
+                         f'{reach.max_offset * TO_MM:.1f} mm')
     if not (math.isfinite(length) and 0.0 < length <= reach.max_length):
-        raise ValueError(f'length {length * MM:.1f} mm: parts between the walls must be '
-                         f'in (0, {reach.max_length * MM:.1f}] mm')
+        raise ValueError(f'length {length * TO_MM:.1f} mm: parts between the walls must be '
+                         f'in (0, {reach.max_length * TO_MM:.1f}] mm')
 
 
 #: The validation's grid as a sweep specification (``adaptive-gripper sweep`` runs it too).
@@ -634,18 +635,18 @@ def plot_agreement(result: SweepResult, path: 'str | Path') -> Path:
     fig, ax = figures.subplots(figsize=(8.0, 6.4), dpi=110)
     polygon = adaptivity_polygon(result.length, params)
     if len(polygon):
-        ax.fill(*(polygon * MM).T, color='#cfe3f7', zorder=0,
-                label=f'analytic area, l = {result.length * MM:g} mm')
-        ax.plot(*(np.vstack([polygon, polygon[:1]]) * MM).T, color='#1f5fa8', lw=1.6)
+        ax.fill(*(polygon * TO_MM).T, color='#cfe3f7', zorder=0,
+                label=f'analytic area, l = {result.length * TO_MM:g} mm')
+        ax.plot(*(np.vstack([polygon, polygon[:1]]) * TO_MM).T, color='#1f5fa8', lw=1.6)
     for length, style in ((params.l_min, (0, (5, 3))), (params.l_max, (0, (2, 2)))):
         if abs(length - result.length) > 1e-9:
             other = adaptivity_polygon(length, params)
             if len(other):
-                ax.plot(*(np.vstack([other, other[:1]]) * MM).T, color='0.35', lw=1.0,
-                        linestyle=style, label=f'Fig. 6 area, l = {length * MM:g} mm')
+                ax.plot(*(np.vstack([other, other[:1]]) * TO_MM).T, color='0.35', lw=1.0,
+                        linestyle=style, label=f'Fig. 6 area, l = {length * TO_MM:g} mm')
     corrected = coulomb_polygon(result.length, params)
     if len(corrected):
-        ax.plot(*(np.vstack([corrected, corrected[:1]]) * MM).T, color='#c0392b', lw=1.6,
+        ax.plot(*(np.vstack([corrected, corrected[:1]]) * TO_MM).T, color='#c0392b', lw=1.6,
                 label=f"corrected area (line 16' at arctan f2 + arctan f7 = "
                       f'{math.degrees(coulomb_alpha_min(params)):.1f} deg)')
     groups = {(True, True): ('o', '#2a9d3a', 'located, agrees'),
@@ -657,19 +658,19 @@ def plot_agreement(result: SweepResult, path: 'str | Path') -> Path:
                   if p.success == success and p.agree_coulomb == agree]
         if not chosen:
             continue
-        xy = np.array([[p.R, p.a] for p in chosen]) * MM
+        xy = np.array([[p.R, p.a] for p in chosen]) * TO_MM
         ax.scatter(xy[:, 0], xy[:, 1], marker=marker, s=22, color=colour, linewidths=1.2,
                    zorder=3, label=f'{label} ({len(chosen)})')
-    span_r = (result.radii[-1] - result.radii[0]) * MM
-    span_a = (result.gaps[-1] - result.gaps[0]) * MM
-    ax.set_xlim(result.radii[0] * MM - 0.04 * span_r - 0.5, result.radii[-1] * MM
+    span_r = (result.radii[-1] - result.radii[0]) * TO_MM
+    span_a = (result.gaps[-1] - result.gaps[0]) * TO_MM
+    ax.set_xlim(result.radii[0] * TO_MM - 0.04 * span_r - 0.5, result.radii[-1] * TO_MM
                 + 0.04 * span_r + 0.5)
-    ax.set_ylim(result.gaps[0] * MM - 0.04 * span_a - 1.0, result.gaps[-1] * MM
+    ax.set_ylim(result.gaps[0] * TO_MM - 0.04 * span_a - 1.0, result.gaps[-1] * TO_MM
                 + 0.04 * span_a + 1.0)
     ax.set_xlabel('R, cylinder radius (mm)')
     ax.set_ylabel('a, initial gap to the stop S (mm)')
     ax.set_title(f'Rigid jaw: simulation vs analytic adaptivity area (l = '
-                 f'{result.length * MM:g} mm, psi = {math.degrees(result.yaw):g} deg, '
+                 f'{result.length * TO_MM:g} mm, psi = {math.degrees(result.yaw):g} deg, '
                  f'{result.solver_iterations} solver iterations)\n'
                  f'of {len(result.points)} points {summary["agreement_coulomb"] * 100:.1f} % '
                  f'agree with the corrected area (markers), {result.agreement * 100:.1f} % with '
@@ -702,7 +703,7 @@ def plot_location_times(result: SweepResult, path: 'str | Path') -> Path:
     if located:
         angles = np.degrees([p.alpha_start for p in located])
         times = np.array([p.location_time for p in located])
-        radii = np.array([p.R for p in located]) * MM
+        radii = np.array([p.R for p in located]) * TO_MM
         scatter = ax.scatter(angles, times, c=radii, cmap='viridis', s=16, zorder=3)
         fig.colorbar(scatter, ax=ax, label='R (mm)')
     ax.axvline(math.degrees(alpha_bounds(result.params)[0]), color='#1f5fa8', lw=1.2,
@@ -715,7 +716,7 @@ def plot_location_times(result: SweepResult, path: 'str | Path') -> Path:
                          '(cylinder self-locks below)')
     ax.set_xlabel('angle of link 7 at first contact, eq. 15 (deg)')
     ax.set_ylabel('simulated location time (s)')
-    ax.set_title(f'Rigid jaw, located points of the sweep (l = {result.length * MM:g} mm, '
+    ax.set_title(f'Rigid jaw, located points of the sweep (l = {result.length * TO_MM:g} mm, '
                  f'solver iterations {result.solver_iterations})', fontsize=10)
     ax.grid(True, color='0.9', lw=0.6)
     ax.legend(loc='upper right', fontsize=8)
