@@ -34,12 +34,12 @@ import sys
 import tempfile
 from typing import Iterator, Optional
 
+from adaptive_gripper.hardware.contacts import merge_contacts
 from adaptive_gripper.hardware.interface import (Capabilities, check_sim_fault, Contact,
                                                  DriveCommand, GripperHardware, HardwareError,
                                                  HardwareState, MotorReading,
                                                  SimulationControls, UnsupportedCommand)
 from adaptive_gripper.hardware.motor import DCMotor, load_motor_params, MotorParams
-from adaptive_gripper.locating.observer import merge_contacts
 from adaptive_gripper.parts import PartSpec, polygon_area, polygon_centroid, section_inertia
 from adaptive_gripper.sim.model import (build_model, description_urdf, GripperModel,
                                         load_config, Reach)

@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import math
 from typing import Any, Optional, Sequence
 
+from adaptive_gripper.hardware.contacts import cluster_contacts
 from adaptive_gripper.hardware.interface import Contact
-from adaptive_gripper.locating.observer import (cluster_contacts, ContactObserver, Observation,
-                                                ObserverConfig)
+from adaptive_gripper.locating.observer import ContactObserver, Observation, ObserverConfig
 from adaptive_gripper.locating.stages import stage_name, StageConfig, StageMachine
 from adaptive_gripper.parts import PartSpec, polygon_centroid
 import numpy as np

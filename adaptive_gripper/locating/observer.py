@@ -3,20 +3,26 @@ From the contacts on the part to its locating state (pure: no rclpy, no pybullet
 
 The part's contacts with the rigid jaw's surfaces (the guide, the wall and the basing stop S) are
 its supports (Section 2.2). Contacts that a physics engine or a sensor reports as near-duplicates
-(points a fraction of a millimetre apart with the same normal) are merged into one support, so
-the support matrix counts each physical support once. The contacts of the contact link (and of
-the rigid design's active link 7) are not supports: their forces add up to the clamping wrench
-that the supports' reactions must balance.
+(points a fraction of a millimetre apart with the same normal) are merged into one support
+(:func:`~adaptive_gripper.hardware.contacts.merge_contacts`), so the support matrix counts each
+physical support once. The contacts of the contact link (and of the rigid design's active
+link 7) are not supports: their forces add up to the clamping wrench that the supports'
+reactions must balance.
 """
 
 from dataclasses import dataclass, field
-import math
-from typing import Iterable, Optional, Sequence
+from typing import Optional, Sequence
 
+from adaptive_gripper.hardware.contacts import cluster_contacts, merge_contacts
 from adaptive_gripper.hardware.interface import Contact
 from adaptive_gripper.theory.supports import analyze_supports, DEFAULT_RTOL
 import numpy as np
 from numpy.typing import NDArray
+
+# The merging of near-duplicate contacts is the interface layer's (a backend merges what it
+# reports); it is importable from here too.
+__all__ = ['CLAMP_BODIES', 'cluster_contacts', 'ContactObserver', 'merge_contacts', 'Observation',
+           'ObserverConfig', 'SUPPORT_BODIES']
 
 #: Gripper surfaces that support the part (rigid jaw 1).
 SUPPORT_BODIES = ('guide', 'wall', 'stop')
@@ -117,90 +123,6 @@ class Observation:
         (a cylinder's turn about its axis, which leaves it where it is).
         """
         return self.rank == 6 or (self.on_stop and self.symmetric_free)
-
-
-def merge_contacts(contacts: Iterable[Contact], distance: float = 0.003,
-                   angle: float = 0.35) -> list[Contact]:
-    """
-    Merge near-duplicate contacts: same surface, points within ``distance``, normals alike.
-
-    Greedy clustering in input order: the first contact not yet taken seeds a cluster of every
-    later untaken contact on the same surface within ``distance`` of it and with a normal
-    within ``angle`` of its normal. A cluster's point is the force-weighted mean of its points
-    (the plain mean when all forces are zero), its normal the normalised force-weighted sum of
-    its unit normals, its force the sum of its forces.
-
-    :param contacts: contacts in the gripper frame
-    :param distance: merge radius in m
-    :param angle: largest angle between merged normals in rad
-    :return: the merged contacts, one per cluster, in the order of their seeds
-    """
-    return cluster_contacts(contacts, distance, angle)[0]
-
-
-def cluster_contacts(contacts: Iterable[Contact], distance: float = 0.003,
-                     angle: float = 0.35) -> tuple[list[Contact], list[int]]:
-    """
-    Merge near-duplicate contacts as :func:`merge_contacts` does; also return each cluster's seed.
-
-    :return: (merged contacts, index in ``contacts`` of each one's seed)
-    """
-    contacts = list(contacts)
-    count = len(contacts)
-    if count < 2:
-        return contacts, list(range(count))
-    # Plain floats: an instant has a few dozen contacts at most, where numpy's overhead per call
-    # (about 1 us) costs more than the arithmetic (this runs three times per control period).
-    points = np.array([c.position for c in contacts], dtype=float).tolist()
-    normals = np.array([c.normal for c in contacts], dtype=float).tolist()
-    forces = [float(c.normal_force) for c in contacts]
-    limit = distance * distance
-    cosine = math.cos(angle)
-    # Clusters never span two surfaces: the greedy pass runs on each surface's contacts alone,
-    # and the clusters are put back in the order of their seeds.
-    queues: dict[str, list[int]] = {}
-    for index, contact in enumerate(contacts):
-        queues.setdefault(contact.body, []).append(index)
-    clusters = []
-    for queue in queues.values():
-        while queue:
-            seed, members, rest = queue[0], [queue[0]], []
-            (px, py, pz), (nx, ny, nz) = points[seed], normals[seed]
-            for other in queue[1:]:
-                (qx, qy, qz), (mx, my, mz) = points[other], normals[other]
-                if ((qx - px) ** 2 + (qy - py) ** 2 + (qz - pz) ** 2 < limit
-                        and nx * mx + ny * my + nz * mz > cosine):
-                    members.append(other)
-                else:
-                    rest.append(other)
-            clusters.append((seed, members))
-            queue = rest
-    clusters.sort()
-    # Force-weighted means; the plain mean for a cluster without load.
-    sums, totals = [], []
-    for _, members in clusters:
-        total = sum(forces[index] for index in members)
-        row = [0.0] * 7
-        for index in members:
-            weight = forces[index] if total > 0 else 1.0
-            (px, py, pz), (nx, ny, nz) = points[index], normals[index]
-            row[0] += weight * px
-            row[1] += weight * py
-            row[2] += weight * pz
-            row[3] += weight * nx
-            row[4] += weight * ny
-            row[5] += weight * nz
-            row[6] += weight
-        sums.append(row)
-        totals.append(total)
-    # One array for all clusters; each contact gets a row of it (numpy per row costs more).
-    table = np.array(sums)
-    centres = table[:, :3] / table[:, 6:7]
-    directions = table[:, 3:6] / np.sqrt((table[:, 3:6] ** 2).sum(axis=1))[:, None]
-    seeds = [seed for seed, _ in clusters]
-    merged = [Contact(contacts[seed].body, centres[k], directions[k], totals[k])
-              for k, seed in enumerate(seeds)]
-    return merged, seeds
 
 
 class ContactObserver:
