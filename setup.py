@@ -40,7 +40,7 @@ setup(
         # Hardware backends by name (the driver's `backend` parameter); a third party adds its
         # own under the same group.
         'adaptive_gripper.backends': [
-            'simulation = adaptive_gripper.hardware.sim_backend:create_backend',
+            'simulation = adaptive_gripper.sim.backend:create_backend',
             'roboclaw = adaptive_gripper.hardware.roboclaw:create_backend',
             'fake = adaptive_gripper.hardware.fake:create_backend',
         ],

@@ -13,8 +13,8 @@ import argparse
 import os
 import statistics
 
-from adaptive_gripper.hardware.sim_backend import create_simulation
 from adaptive_gripper.parts import make_part, PartSpec, preset
+from adaptive_gripper.sim.backend import create_simulation
 from adaptive_gripper.sim.run import run_grasp
 
 TARGET = 20.0

@@ -17,8 +17,8 @@ import json
 import math
 import os
 
-from adaptive_gripper.hardware.sim_backend import create_simulation
 from adaptive_gripper.locating.model import ModelConfig
+from adaptive_gripper.sim.backend import create_simulation
 from adaptive_gripper.validation.sensorless import cases, compare, summary
 
 

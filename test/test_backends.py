@@ -10,12 +10,12 @@ from adaptive_gripper.grasp import (ERROR_CONTROL_STUCK, ERROR_ENCODER_LOST, ERR
 from adaptive_gripper.hardware.fake import FakeGripper
 from adaptive_gripper.hardware.interface import SIM_FAULTS, SimulationControls
 from adaptive_gripper.hardware.registry import backend_names, create_backend, find_backend
-from adaptive_gripper.hardware.sim_backend import create_simulation
 from adaptive_gripper.parts import preset
+from adaptive_gripper.sim.backend import create_simulation
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-CONCRETE = ('adaptive_gripper.hardware.sim_backend', 'adaptive_gripper.hardware.roboclaw',
+CONCRETE = ('adaptive_gripper.sim.backend', 'adaptive_gripper.hardware.roboclaw',
             'adaptive_gripper.hardware.fake', 'adaptive_gripper.sim', 'pybullet', 'basicmicro',
             'serial')
 # The decision makers and the driver node: they know the interface only.

@@ -6,9 +6,9 @@ from adaptive_gripper.control.loop import DriverLoop, DriverSettings, GraspGoal
 from adaptive_gripper.control.stall import StallDetector
 from adaptive_gripper.grasp import (ERROR_BUSY, ERROR_CANCELED, ERROR_HARDWARE, ERROR_NONE,
                                     ERROR_OUTSIDE_ADAPTIVITY_AREA, ERROR_STALLED)
-from adaptive_gripper.hardware.sim_backend import create_simulation
 from adaptive_gripper.locating.stages import FAILED, IDLE, LOCATED, RELEASING
 from adaptive_gripper.parts import make_part, preset
+from adaptive_gripper.sim.backend import create_simulation
 import pytest
 
 

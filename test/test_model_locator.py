@@ -18,7 +18,6 @@ from adaptive_gripper.files import config_path
 from adaptive_gripper.grasp import ERROR_INVALID_GOAL
 from adaptive_gripper.hardware.interface import (Capabilities, DriveCommand, GripperHardware,
                                                  HardwareState, MotorReading, SimulationControls)
-from adaptive_gripper.hardware.sim_backend import create_simulation
 from adaptive_gripper.locating.model import (check_part, LinkageGeometry, ModelConfig,
                                              ModelLocator, part_outline)
 from adaptive_gripper.locating.sources import (CompareLocator, factory, resolve_source,
@@ -26,6 +25,7 @@ from adaptive_gripper.locating.sources import (CompareLocator, factory, resolve_
 from adaptive_gripper.locating.stages import (ADAPTING, APPROACH, LOCATED, LOCATING,
                                               stage_name)
 from adaptive_gripper.parts import make_part, preset
+from adaptive_gripper.sim.backend import create_simulation
 from adaptive_gripper.sim.run import run_grasp
 import numpy as np
 import pytest

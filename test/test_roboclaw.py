@@ -263,7 +263,7 @@ def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulatio
     What differs is only the line: bytes, CRC, and the controller's units (encoder counts,
     10 mA of current, 1/32767 of duty); the bound for the backends, 10 %, applies.
     """
-    from adaptive_gripper.hardware.sim_backend import create_simulation
+    from adaptive_gripper.sim.backend import create_simulation
     from adaptive_gripper.locating.sources import factory
     from adaptive_gripper.sim.run import driver_settings, run_grasp
     settings = driver_settings()

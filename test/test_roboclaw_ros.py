@@ -115,7 +115,7 @@ def test_grasp_through_the_emulator_is_located_by_the_model_estimator(ros_domain
     # rate (the driver's estimator source 'auto' picks the model for a backend without contact
     # sensing).
     from dataclasses import replace
-    from adaptive_gripper.hardware.sim_backend import create_simulation
+    from adaptive_gripper.sim.backend import create_simulation
     from adaptive_gripper.parts import preset
     from adaptive_gripper.sim.run import driver_settings, run_grasp
     simulation = create_simulation()

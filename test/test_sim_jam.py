@@ -11,8 +11,8 @@ to the stop.
 import math
 
 from adaptive_gripper.hardware.interface import DriveCommand
-from adaptive_gripper.hardware.sim_backend import create_simulation
 from adaptive_gripper.parts import make_part
+from adaptive_gripper.sim.backend import create_simulation
 from adaptive_gripper.theory.rigid_jaw import alpha_cur
 import pytest
 

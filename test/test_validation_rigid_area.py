@@ -11,7 +11,7 @@ is not what the analysis is about (docs/sim/rigid_area.md).
 import math
 
 from adaptive_gripper.grasp import GraspConfig
-from adaptive_gripper.hardware.sim_backend import create_simulation
+from adaptive_gripper.sim.backend import create_simulation
 from adaptive_gripper.theory.rigid_jaw import adaptivity_polygon, inside, load_params
 from adaptive_gripper.validation.rigid_area import (coulomb_alpha_min, coulomb_inside,
                                                     coulomb_polygon, grid_axes, LEFT_EDGE,

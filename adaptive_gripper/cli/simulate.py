@@ -92,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
     if render_dir is not None:
         render_dir.mkdir(parents=True, exist_ok=True)
     # Imported here: the command line's other commands need no physics engine.
-    from adaptive_gripper.hardware.sim_backend import create_simulation
+    from adaptive_gripper.sim.backend import create_simulation
     from adaptive_gripper.sim.run import run_grasp
     gripper = create_simulation(design, config)
     try:

@@ -23,7 +23,7 @@ GROUP = 'adaptive_gripper.backends'
 
 #: The backends of this package (what setup.py declares), for an uninstalled source tree.
 BUILTIN = {
-    'simulation': 'adaptive_gripper.hardware.sim_backend:create_backend',
+    'simulation': 'adaptive_gripper.sim.backend:create_backend',
     'roboclaw': 'adaptive_gripper.hardware.roboclaw:create_backend',
     'fake': 'adaptive_gripper.hardware.fake:create_backend',
 }

@@ -30,6 +30,7 @@ from typing import Any, Callable
 from adaptive_gripper.documents import read_document
 from adaptive_gripper.files import config_path
 from adaptive_gripper.hardware import roboclaw_protocol as rc
+from adaptive_gripper.hardware.design import design_reach, load_config as load_design
 from adaptive_gripper.hardware.interface import (Capabilities, DriveCommand, GripperHardware,
                                                  HardwareState, LinkError, MotorReading,
                                                  UnsupportedCommand)
@@ -481,8 +482,7 @@ def create_backend(design: str, options: dict) -> RoboClawGripper:
 
     :param options: ``port`` and ``baud`` override the file's; ``config`` names another file
     """
-    from adaptive_gripper.sim.model import build_model, load_config as load_design
     config = load_config(options.get('config') or None, port=options.get('port'),
                          baud=options.get('baud'))
-    reach = build_model(load_design(None, design), design).reach
+    reach = design_reach(load_design(None, design))
     return RoboClawGripper(make_link(config), config, design=design, reach=reach)

@@ -11,12 +11,10 @@ pose, and a positive motor angle closes the jaw.
 
 from dataclasses import dataclass, field
 import math
-from pathlib import Path
 from typing import Any, Optional
 from xml.etree import ElementTree
 
-from adaptive_gripper.documents import read_document
-from adaptive_gripper.files import config_path
+from adaptive_gripper.hardware.design import config_number, design_reach, load_config
 from adaptive_gripper.hardware.interface import Reach
 from adaptive_gripper.theory.rigid_jaw import load_params, RigidJawParams
 import numpy as np
@@ -115,33 +113,21 @@ class GripperModel:
     extra: dict[str, Any] = field(default_factory=dict)
 
 
-def _number(section: dict, key: str, where: str) -> float:
-    try:
-        value = float(section[key])
-    except KeyError:
-        raise ValueError(f'{where}: missing key {key}') from None
-    except (TypeError, ValueError):
-        raise ValueError(f'{where}: {key} must be a number, got {section[key]!r}') from None
-    if not math.isfinite(value):
-        raise ValueError(f'{where}: {key} must be finite, got {value}')
-    return value
-
-
 def _settings(data: dict, where: str) -> SimSettings:
     sim = data.get('simulation')
     if not isinstance(sim, dict):
         raise ValueError(f'{where}: missing section simulation')
     size = sim.get('render_size', [640, 480])
     settings = SimSettings(
-        time_step=_number(sim, 'time_step', where),
-        solver_iterations=int(_number(sim, 'solver_iterations', where)),
-        solver_residual=_number(sim, 'solver_residual', where),
-        gravity=_number(sim, 'gravity', where), tilt=_number(sim, 'tilt', where),
-        settle_time=_number(sim, 'settle_time', where),
-        contact_tolerance=_number(sim, 'contact_tolerance', where),
-        merge_distance=_number(sim, 'merge_distance', where),
+        time_step=config_number(sim, 'time_step', where),
+        solver_iterations=int(config_number(sim, 'solver_iterations', where)),
+        solver_residual=config_number(sim, 'solver_residual', where),
+        gravity=config_number(sim, 'gravity', where), tilt=config_number(sim, 'tilt', where),
+        settle_time=config_number(sim, 'settle_time', where),
+        contact_tolerance=config_number(sim, 'contact_tolerance', where),
+        merge_distance=config_number(sim, 'merge_distance', where),
         render_size=(int(size[0]), int(size[1])),
-        cylinder_sides=int(_number(sim, 'cylinder_sides', where)) if 'cylinder_sides' in sim
+        cylinder_sides=int(config_number(sim, 'cylinder_sides', where)) if 'cylinder_sides' in sim
         else 12,
         friction_anchor=bool(sim.get('friction_anchor', True)),
         true_size=bool(sim.get('true_size', True)))
@@ -155,19 +141,6 @@ def _settings(data: dict, where: str) -> SimSettings:
         if getattr(settings, name) < 0:
             raise ValueError(f'{where}: {name} must not be negative')
     return settings
-
-
-def load_config(path: 'str | Path | None' = None, design: str = 'adaptive') -> dict:
-    """Read a simulation YAML file into a dict (None: the packaged config/sim_<design>.yaml)."""
-    if design not in ('adaptive', 'rigid'):
-        raise ValueError(f'unknown design {design!r}: expected adaptive or rigid')
-    file = Path(path) if path is not None else config_path(f'sim_{design}.yaml')
-    data = read_document(file)
-    if not isinstance(data, dict):
-        raise ValueError(f'{file}: expected a mapping')
-    data.setdefault('design', design)
-    data['_source'] = str(file)
-    return data
 
 
 def build_model(config: 'dict | None' = None, design: str = 'adaptive') -> GripperModel:
@@ -300,7 +273,7 @@ def _adaptive_model(data: dict) -> GripperModel:
     linkage = data['linkage']
     points = _points(linkage, where)
     bar = tuple(float(v) for v in linkage['bar'])
-    density = _number(linkage, 'density', where)
+    density = config_number(linkage, 'density', where)
     urdf = _Urdf('adaptive_gripper')
     length, width = jaw['guide_length'], jaw['guide_width']
     urdf.link('jaw_1', [], 0.0)
@@ -335,7 +308,7 @@ def _adaptive_model(data: dict) -> GripperModel:
             boxes.append(_bar(low + lift, high + lift, depth[name], (plate[0], plate[1]),
                               'rubber', collision=True))
             boxes.append(_bar(end, (low + high) / 2 + 2 * lift, depth[name], bar, colours[name]))
-        urdf.link(name, boxes, density, _number(linkage, 'link_6_mass', where)
+        urdf.link(name, boxes, density, config_number(linkage, 'link_6_mass', where)
                   if name == 'link_6' else None)
     springs_cfg = linkage['springs']
     free = tuple(float(v) for v in linkage['joint_range'])
@@ -351,10 +324,10 @@ def _adaptive_model(data: dict) -> GripperModel:
             limits = free
         urdf.joint(name, 'revolute', parent, child, np.array([origin[0], 0.0, origin[1]]),
                    limits)
-    end_stop = _number(linkage, 'end_stop_stiffness', where)
-    springs = {name: (_number(spec, 'stiffness', where), _number(spec, 'damping', where),
-                      float(spec.get('rest', 0.0)), float(spec['range'][0]),
-                      float(spec['range'][1]), end_stop)
+    end_stop = config_number(linkage, 'end_stop_stiffness', where)
+    springs = {name: (config_number(spec, 'stiffness', where),
+                      config_number(spec, 'damping', where), float(spec.get('rest', 0.0)),
+                      float(spec['range'][0]), float(spec['range'][1]), end_stop)
                for name, spec in springs_cfg.items()}
     closures = tuple((a, b, (float(points[p][0]), float(depth[a]), float(points[p][1])))
                      for a, b, p in ADAPTIVE_CLOSURES)
@@ -362,17 +335,14 @@ def _adaptive_model(data: dict) -> GripperModel:
     link_friction = {'guide': friction['guide'], 'wall': friction['wall'],
                      'stop': friction['stop'], 'link_6': friction['rubber'],
                      'part': friction['part']}
-    limits = data.get('reach', {})
-    reach = Reach(max_height=_number(limits, 'max_height', where),
-                  max_width=_number(limits, 'max_width', where),
-                  max_offset=_number(limits, 'max_offset', where), max_length=float(width))
+    reach = design_reach(data)
     del plate
     return GripperModel(
         design='adaptive', urdf=urdf.text(), settings=settings, friction=link_friction,
-        part_density=_number(data, 'part_density', where),
+        part_density=config_number(data, 'part_density', where),
         surfaces={'guide': 'guide', 'wall': 'wall', 'stop': 'stop', 'link_6': 'contact_link'},
         closures=closures, springs=springs, motor_joint='joint_o', lockable_joint='joint_b',
-        lock_force=_number(linkage, 'lock_force', where),
+        lock_force=config_number(linkage, 'lock_force', where),
         points={k: (float(v[0]), float(v[1])) for k, v in points.items()}, reach=reach,
         surface_boxes={name: _box_extent(box) for name, box in fixed.items()},
         carried_shapes=tuple(data.get('carried_shapes', ('link_6',))))
@@ -400,7 +370,7 @@ def _rigid_model(data: dict) -> GripperModel:
     params = load_params(data.get('design_file') or None)
     jaw = data['jaw1']
     link = data['link7']
-    alpha0 = _number(link, 'alpha_open', where)
+    alpha0 = config_number(link, 'alpha_open', where)
     urdf = _Urdf('rigid_gripper')
     length, height = float(jaw['guide_length']), float(jaw['wall_height'])
     b = params.b
@@ -414,29 +384,26 @@ def _rigid_model(data: dict) -> GripperModel:
         urdf.joint(f'{name}_mount', 'fixed', 'jaw_1', name, np.zeros(3))
     hinge = np.array([-params.b1, params.H])
     foot, along = rigid_face(params, alpha0)
-    thickness = _number(link, 'thickness', where)
-    face_length = _number(link, 'face_length', where)
+    thickness = config_number(link, 'thickness', where)
+    face_length = config_number(link, 'face_length', where)
     outward = -np.array([-math.sin(alpha0), -math.cos(alpha0)])  # away from the part
     blade = _bar(foot - hinge + outward * thickness / 2,
                  foot - hinge + face_length * along + outward * thickness / 2, 0.0,
                  (thickness, params.e), 'active', collision=True)
     bracket = _bar(np.zeros(2), foot - hinge + outward * thickness, 0.0,
                    (thickness, params.e), 'active')
-    urdf.link('link_7', [blade, bracket], _number(link, 'density', where))
-    alpha_max = _number(link, 'alpha_range', where)
+    urdf.link('link_7', [blade, bracket], config_number(link, 'density', where))
+    alpha_max = config_number(link, 'alpha_range', where)
     urdf.joint('joint_n', 'revolute', 'jaw_1', 'link_7', np.array([hinge[0], 0.0, hinge[1]]),
                (-0.02, alpha_max - alpha0))
     friction = {key: float(value) for key, value in data['friction'].items()}
     link_friction = {'guide': params.f2, 'wall_8': params.f3, 'wall_9': params.f3,
                      'stop': params.f1, 'link_7': friction['active_link'],
                      'part': friction['part']}
-    limits = data.get('reach', {})
-    reach = Reach(max_height=_number(limits, 'max_height', where),
-                  max_width=_number(limits, 'max_width', where),
-                  max_offset=_number(limits, 'max_offset', where), max_length=2 * b)
+    reach = design_reach(data)
     return GripperModel(
         design='rigid', urdf=urdf.text(), settings=settings, friction=link_friction,
-        part_density=_number(data, 'part_density', where),
+        part_density=config_number(data, 'part_density', where),
         surfaces={'guide': 'guide', 'wall_8': 'wall', 'wall_9': 'wall', 'stop': 'stop',
                   'link_7': 'active_link'},
         closures=(), springs={}, motor_joint='joint_n', lockable_joint='', lock_force=0.0,

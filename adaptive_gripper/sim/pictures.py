@@ -10,8 +10,8 @@ first contact, mid-location, on the stop).
 from pathlib import Path
 import sys
 
-from adaptive_gripper.hardware.sim_backend import create_simulation, SimulatedGripper
 from adaptive_gripper.parts import preset
+from adaptive_gripper.sim.backend import create_simulation, SimulatedGripper
 from adaptive_gripper.sim.model import ADAPTIVE_JOINTS
 from adaptive_gripper.sim.run import FRAME_NAMES, run_grasp
 import numpy as np

@@ -351,7 +351,7 @@ def create_emulator(part: str = 'T1', offset: float = 0.03, design: str = 'adapt
     :param link_path: the port's path ('' : /tmp/adaptive_gripper_roboclaw_<pid>)
     :param baud: the emulated line's bit/s (0: the config's)
     """
-    from adaptive_gripper.hardware.sim_backend import create_simulation
+    from adaptive_gripper.sim.backend import create_simulation
     from adaptive_gripper.parts import preset
     plant = create_simulation(design=design)
     if part:

@@ -19,11 +19,11 @@ from adaptive_gripper.control.loop import DriverLoop, DriverSettings, GraspGoal,
 from adaptive_gripper.files import config_path
 from adaptive_gripper.grasp import ERROR_STOPPED, GraspConfig, scheme_code, SCHEMES
 from adaptive_gripper.hardware.interface import HardwareState
-from adaptive_gripper.hardware.sim_backend import SimulatedGripper
 from adaptive_gripper.locating import sources
 from adaptive_gripper.locating.locator import ContactLocator, LocatingSnapshot
 from adaptive_gripper.locating.stages import ADAPTING, LOCATED, stage_name
 from adaptive_gripper.parts import PartSpec
+from adaptive_gripper.sim.backend import SimulatedGripper
 import numpy as np
 from numpy.typing import NDArray
 import yaml

@@ -390,7 +390,7 @@ _local = threading.local()
 
 def _simulation(design: str, sim: dict, motor: dict) -> Any:
     """Return this thread's simulation of (design, configuration, motor), building it once."""
-    from adaptive_gripper.hardware.sim_backend import create_simulation
+    from adaptive_gripper.sim.backend import create_simulation
     tag = point_key({'design': design, 'sim': sim, 'motor': motor})
     cached = getattr(_local, 'simulation', None)
     if cached is not None and cached[0] == tag:

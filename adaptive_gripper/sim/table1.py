@@ -10,8 +10,8 @@ a per-part or per-scheme constant.
 import sys
 
 from adaptive_gripper import paper
-from adaptive_gripper.hardware.sim_backend import create_simulation
 from adaptive_gripper.parts import preset
+from adaptive_gripper.sim.backend import create_simulation
 from adaptive_gripper.sim.run import GraspRun, run_grasp
 
 #: The paper's Table I, location time in s.

@@ -22,8 +22,8 @@ import time
 from typing import Callable, Optional, Sequence
 
 from adaptive_gripper.grasp import GraspConfig
-from adaptive_gripper.hardware.sim_backend import create_simulation, SimulatedGripper
 from adaptive_gripper.parts import make_part, PRESET_LENGTH
+from adaptive_gripper.sim.backend import create_simulation, SimulatedGripper
 from adaptive_gripper.sim.model import load_config
 from adaptive_gripper.sim.run import run_grasp
 from adaptive_gripper.sim.sweep import expand, load_spec, parse_row, run_sweep

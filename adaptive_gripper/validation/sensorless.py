@@ -13,11 +13,11 @@ from dataclasses import dataclass
 import math
 from typing import Any
 
-from adaptive_gripper.hardware.sim_backend import SimulatedGripper
 from adaptive_gripper.locating.linkage import LinkageGeometry
 from adaptive_gripper.locating.sources import CompareLocator, factory
 from adaptive_gripper.locating.stages import LOCATED, stage_name
 from adaptive_gripper.parts import make_part, PartSpec, same_part
+from adaptive_gripper.sim.backend import SimulatedGripper
 from adaptive_gripper.sim.run import driver_settings, run_grasp
 import numpy as np
 import pybullet
@@ -348,7 +348,7 @@ class _Recorder:
 def calibrate(path: str) -> dict:
     """Record the free-running current of both schemes and write ``path`` (YAML); return it."""
     import yaml
-    from adaptive_gripper.hardware.sim_backend import create_simulation
+    from adaptive_gripper.sim.backend import create_simulation
     gripper = create_simulation('adaptive')
     try:
         runs = {scheme: free_running_current(gripper, locked)

@@ -1,0 +1,401 @@
+"""
+The pybullet simulation backend of the gripper hardware interface.
+
+:class:`SimulatedGripper` takes a pybullet client connected with DIRECT (no display) and a
+:class:`~adaptive_gripper.sim.model.GripperModel`; :func:`create_simulation` makes both. The
+physics steps at a fixed time step (1 kHz by default) and is deterministic for a given
+configuration: same commands, same results. The gripper frame is pybullet's world frame; gravity
+is turned by the configured tilt about X.
+
+It implements :class:`~adaptive_gripper.hardware.interface.SimulationControls` (spawn a part,
+reset the scene, inject a fault that acts on the physics and that the simulated drive reports as
+a real drive's status word would). Sim-only extras: the part's pose, gap, weight and speed, the
+linkage's mobility, pictures. Limits of the model: the linkage is planar and only the contact
+link (and jaw 1's surfaces) collide with the part; the other links pass beside it.
+
+Its rooms: the scene (:mod:`~adaptive_gripper.sim.scene`), the actuation per physics step
+(:mod:`~adaptive_gripper.sim.drive`), the part (:mod:`~adaptive_gripper.sim.part`), the faults
+(:mod:`~adaptive_gripper.sim.faults`), the pictures (:mod:`~adaptive_gripper.sim.render`) and
+the silenced output (:mod:`~adaptive_gripper.sim.quiet`).
+"""
+
+import contextlib
+import math
+import os
+from typing import Optional
+
+from adaptive_gripper.hardware.interface import (Capabilities, check_sim_fault,
+                                                 DriveCommand, GripperHardware, HardwareError,
+                                                 HardwareState, MotorReading,
+                                                 SimulationControls)
+from adaptive_gripper.hardware.motor import DCMotor, load_motor_params, MotorParams
+from adaptive_gripper.parts import PartSpec
+from adaptive_gripper.sim import render
+from adaptive_gripper.sim.drive import Drive
+from adaptive_gripper.sim.faults import describe, FaultLog, InjectedFault
+from adaptive_gripper.sim.model import (build_model, description_urdf, GripperModel,
+                                        load_config, Reach)
+from adaptive_gripper.sim.part import check_placement, MAX_YAW, PlacedPart
+from adaptive_gripper.sim.quiet import pybullet
+from adaptive_gripper.sim.scene import Scene, write_urdf
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ['create_backend', 'create_simulation', 'InjectedFault', 'SimulatedGripper']
+
+
+class SimulatedGripper(GripperHardware, SimulationControls):
+    """A simulated gripper (adaptive or rigid design) with its DC motor, in one pybullet client."""
+
+    #: A part is spawned turned by less than this about Z, rad (exclusive).
+    max_yaw = MAX_YAW
+
+    def __init__(self, client: int, model: GripperModel,
+                 motor_params: 'MotorParams | None' = None) -> None:
+        """
+        Load the gripper into ``client`` (connected with ``pybullet.DIRECT``).
+
+        :param client: pybullet physics client id; this object steps it and owns its contents
+        :param model: the design (see :func:`adaptive_gripper.sim.model.build_model`)
+        :param motor_params: the DC motor (None: config/motor.yaml)
+        """
+        self._client = client
+        self._urdf_path: 'str | None' = None
+        self.model = model
+        self.motor = DCMotor(motor_params or load_motor_params())
+        self._steps = 0
+        self._build()
+
+    def _build(self) -> None:
+        """(Re)load everything into the client, in one fixed order (same ids, same results)."""
+        self._dt = self.model.settings.time_step
+        if self._urdf_path is None:
+            self._urdf_path = write_urdf(self.model.urdf)
+        self.scene = Scene(self._client, self.model, self._urdf_path)
+        self._drive = Drive(self._client, self.scene, self.motor)
+        self._faults = FaultLog()
+        self._part: Optional[PlacedPart] = None
+        self._state = self._read_state()
+
+    # --- the scene ----------------------------------------------------------------------------
+
+    @property
+    def body(self) -> int:
+        """Return the pybullet body id of the gripper's linkage."""
+        return self.scene.body
+
+    @property
+    def joints(self) -> dict[str, int]:
+        """Return the revolute joints' ids by name."""
+        return self.scene.joints
+
+    @property
+    def links(self) -> dict[str, int]:
+        """Return the links' ids by name (jaw 1 is the base, -1)."""
+        return self.scene.links
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Return the revolute joints' names, in the order of the state's joint arrays."""
+        return self.scene.joint_names
+
+    # --- GripperHardware ----------------------------------------------------------------------
+
+    @property
+    def design(self) -> str:
+        """Return 'adaptive' or 'rigid'."""
+        return self.model.design
+
+    @property
+    def time_step(self) -> float:
+        """Return the physics time step in s."""
+        return self._dt
+
+    @property
+    def reach(self) -> Reach:
+        """Return the workspace limits a part must satisfy (sim-only; see :class:`Reach`)."""
+        return self.model.reach
+
+    @property
+    def capabilities(self) -> Capabilities:
+        """Return what the simulation senses (everything, contacts included) and its limits."""
+        params = self.motor.params
+        return Capabilities(senses_contacts=True, joint_b_lock=bool(self.model.lockable_joint),
+                            stroke=tuple(self.scene.motor_range), min_current=1e-3,
+                            max_current=params.max_current,
+                            supply_voltage=params.supply_voltage, reach=self.model.reach)
+
+    @property
+    def client(self) -> int:
+        """Return the pybullet client id."""
+        return self._client
+
+    def write(self, command: DriveCommand) -> None:
+        """
+        Command the drive; every value is checked before any is applied.
+
+        Voltage in V (clipped to the supply; ends an :meth:`open_jaws`), current limit in A
+        (ValueError outside (0, max_current]), joint B.
+        """
+        if command.voltage is not None and not math.isfinite(command.voltage):
+            raise ValueError(f'voltage must be finite, got {command.voltage}')
+        if command.current_limit is not None:
+            self.motor.set_current_limit(command.current_limit)
+        if command.joint_b_locked is not None:
+            self._set_joint_b_locked(bool(command.joint_b_locked))
+        if command.voltage is not None:
+            self.motor.set_voltage(command.voltage)
+            self._drive.opening = False
+
+    def _set_joint_b_locked(self, locked: bool) -> None:
+        """Lock joint B at its present angle, or free it (see :meth:`Drive.set_joint_b_locked`)."""
+        self._drive.set_joint_b_locked(locked)
+        self._state = self._read_state()
+
+    @property
+    def joint_b_locked(self) -> bool:
+        """Return whether joint B is locked."""
+        return self._drive.lock is not None
+
+    def open_jaws(self) -> None:
+        """Drive the motor back to its open position (angle 0), then stop it."""
+        self._drive.opening = True
+
+    def clear_faults(self) -> None:
+        """Clear latched faults and end injected ones; the motor is left at 0 V."""
+        if 'part_slip' in self._faults.injected:
+            self.remove_part()
+        self._faults.clear()
+        self.motor.set_voltage(0.0)
+        self._drive.opening = False
+        self._state = self._read_state()
+
+    def inject_fault(self, kind: str, duration: float = 0.0) -> str:
+        """
+        Inject a fault from the next step on, until :meth:`clear_faults` (or :meth:`reset`).
+
+        - ``motor_stall``: the rotor is blocked (the motor joint holds); the drive flags it
+          once driven 20 ms without turning.
+        - ``encoder_loss``: the encoder reading freezes at its present value, velocity 0.
+        - ``power_loss``: the drive's supply drops to 0 V (no torque, supply reads 0).
+        - ``part_slip``: the part loses its friction and is pulled out along +Y.
+        - ``backend_exception``: the next step raises :class:`InjectedFault`.
+        - ``stuck_tick``: the next step lasts ``duration`` s (default 0.15) instead of one
+          control period: the motor runs on unsupervised, as behind a stuck control tick.
+
+        :return: what was injected, in words
+        :raises ValueError: an unknown kind, a bad duration, part_slip without a part
+        """
+        check_sim_fault(kind, duration)
+        if kind == 'part_slip' and self._part is None:
+            raise ValueError('part_slip needs a part in the gripper: spawn one first')
+        stamp = self._steps * self._dt
+        faults = self._faults
+        duration = faults.inject(kind, duration)
+        if kind == 'encoder_loss':
+            faults.frozen_position = self._state.motor.position
+            faults.flag('encoder_loss', 'encoder lost: the motor position reading is frozen at '
+                        f'{faults.frozen_position:.4f} rad')
+        elif kind == 'power_loss':
+            faults.flag('power_loss', 'power lost: the drive supply is at 0 V')
+        elif kind == 'part_slip':
+            self._part.pull_out()
+            faults.flag('part_slip', 'part slipped: it lost its grip and was pulled out of the '
+                        'jaws')
+        self._state = self._read_state()
+        return f'{kind} injected at t = {stamp:.3f} s: {describe(kind, duration)}'
+
+    def read(self) -> HardwareState:
+        """Return the latest state without advancing."""
+        return self._state
+
+    def step(self, duration: float) -> HardwareState:
+        """Advance by ``duration`` s, rounded to whole physics steps (at least one)."""
+        if not (math.isfinite(duration) and duration >= 0):
+            raise ValueError(f'duration must be a non-negative number of s, got {duration}')
+        injected = self._faults.injected
+        if injected.pop('backend_exception', None) is not None:
+            self._faults.flag('backend_exception', 'injected backend exception')
+            raise InjectedFault('injected backend exception in the simulation step')
+        stuck = injected.pop('stuck_tick', None)
+        steps = max(1, int(round((stuck or duration) / self._dt)))
+        self._drive.run(steps, blocked='motor_stall' in injected,
+                        unpowered='power_loss' in injected)
+        self._steps += steps
+        if 'motor_stall' in injected:
+            self._faults.watch_blocked(self._steps * self._dt, self.motor.voltage_command)
+        self._state = self._read_state()
+        return self._state
+
+    def close(self) -> None:
+        """Disconnect the pybullet client and remove its URDF file (idempotent)."""
+        if self._client is not None and pybullet.isConnected(self._client):
+            pybullet.disconnect(self._client)
+        if self._urdf_path is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(self._urdf_path)
+            self._urdf_path = None
+
+    # --- state --------------------------------------------------------------------------------
+
+    def _read_state(self) -> HardwareState:
+        if self._part is not None:
+            self._part.moved()
+        scene, faults = self.scene, self._faults
+        states = pybullet.getJointStates(scene.body, scene.joint_ids,
+                                         physicsClientId=self._client)
+        motor_state = states[scene.joint_names.index(self.model.motor_joint)]
+        motor = self.motor
+        position, velocity = motor_state[0], motor_state[1]
+        if 'encoder_loss' in faults.injected:
+            position, velocity = faults.frozen_position, 0.0
+        reading = MotorReading(voltage=motor.voltage, current=motor.current,
+                               velocity=velocity, position=position,
+                               current_limit=motor.current_limit, limiting=motor.limiting)
+        return HardwareState(
+            stamp=self._steps * self._dt, motor=reading, joint_names=scene.joint_names,
+            joint_positions=tuple(s[0] for s in states),
+            joint_velocities=tuple(s[1] for s in states),
+            joint_b_locked=self._drive.lock is not None, contacts=scene.contacts(self.part_body),
+            faults=faults.texts, fault_kinds=faults.kinds,
+            supply_voltage=0.0 if 'power_loss' in faults.injected
+            else motor.params.supply_voltage)
+
+    # --- sim-only extras ----------------------------------------------------------------------
+
+    def spawn_part(self, part: PartSpec, offset: float, yaw: float = 0.0) -> None:
+        """
+        Place a part on the guide and let it settle (sim-only).
+
+        The scene starts afresh (see :meth:`reset`: jaws open, joint B free, motor off, the
+        previous part gone), so a grasp of a spawned part gives the same result whatever ran
+        before. The part lies with its axis along +Y, its end face on the wall (y = 0; the rigid
+        design: wall 8 at y = -b), its nearest point at ``offset`` from the stop S, turned by
+        ``yaw`` (psi) about +Z; the physics then runs for the configured settle time.
+
+        :param part: the part (see :mod:`adaptive_gripper.parts`)
+        :param offset: a, the gap between the part and the stop S, m (>= 0)
+        :param yaw: psi in rad, |psi| < pi/4
+        :raises ValueError: a gap or yaw out of range, a part too large for the jaws
+        """
+        check_placement(self.reach, part, offset, yaw)
+        self.reset()
+        self._part = PlacedPart(self._client, self.model, part, offset, yaw)
+        if self.model.settings.settle_time > 0:
+            self.step(self.model.settings.settle_time)
+        self._state = self._read_state()
+
+    def reset(self) -> None:
+        """
+        Return to the state after construction: no part, joint B free, open, motor off (sim-only).
+
+        The clock keeps running (stamps stay monotonic); everything else is rebuilt as in a
+        new simulation (restoring a saved state is not enough: a new part body would get a new
+        id and so another place in the solver's order), so repeated grasps in one gripper give
+        the results of fresh ones.
+        """
+        self.motor.reset()
+        self._build()
+
+    def remove_part(self) -> None:
+        """Take the part out of the simulation (no-op without one)."""
+        if self._part is not None:
+            self._part.remove()
+        self._part = None
+        self._state = self._read_state()
+
+    def robot_description(self) -> str:
+        """Return the URDF of this design rooted at the gripper frame (see description_urdf)."""
+        return description_urdf(self.model)
+
+    @property
+    def part(self) -> Optional[PartSpec]:
+        """Return the part in the gripper, or None."""
+        return self._part.spec if self._part is not None else None
+
+    @property
+    def part_body(self) -> Optional[int]:
+        """Return the pybullet body id of the part in the gripper, or None."""
+        return self._part.body if self._part is not None else None
+
+    def _placed(self) -> PlacedPart:
+        if self._part is None:
+            raise HardwareError('no part in the gripper')
+        return self._part
+
+    def part_pose(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Return the part's centre of mass [x, y, z] (m) and its orientation [x, y, z, w]."""
+        return self._placed().pose()
+
+    def part_vertices(self) -> NDArray[np.float64]:
+        """Return the part's hull vertices in the gripper frame, m, shape (V, 3)."""
+        return self._placed().vertices()
+
+    def part_symmetry(self) -> 'tuple[NDArray[np.float64], NDArray[np.float64]] | None':
+        """Return a cylinder's axis (a point in m, a unit direction) in the gripper frame."""
+        return self._part.symmetry() if self._part is not None else None
+
+    def part_gap(self) -> float:
+        """Return a, the gap between the part's nearest point and the stop face x = 0, m."""
+        return self._placed().gap()
+
+    def part_weight_wrench(self) -> NDArray[np.float64]:
+        """Return the part's weight as a wrench [F, r x F] about S (N, N m), shape (6,)."""
+        return self._placed().weight_wrench(self.model.settings.gravity_vector)
+
+    def part_speed(self) -> float:
+        """Return the speed of the part's centre of mass, m/s."""
+        return self._part.speed() if self._part is not None else 0.0
+
+    def mechanism_dof(self) -> int:
+        """Return the mobility of the linkage in its present pose (see :meth:`Scene.mobility`)."""
+        return self.scene.mobility(self._drive.lock is not None)
+
+    def render(self, width: int = 0, height: int = 0,
+               distance: float = 0.0) -> NDArray[np.uint8]:
+        """
+        Render the scene with pybullet's TinyRenderer, seen from -Y (X right, Z up).
+
+        :param width: image width in pixels (0: the configured render size)
+        :param height: image height in pixels (0: the configured render size)
+        :param distance: camera distance from the target in m (0: the design's default)
+        :return: RGB image, shape (height, width, 3)
+        """
+        width = width or self.model.settings.render_size[0]
+        height = height or self.model.settings.render_size[1]
+        return render.render(self._client, self.scene, self.part_body, width, height, distance)
+
+    def camera(self, width: int, height: int, distance: float = 0.0) -> tuple[list, list]:
+        """
+        Return the view and projection matrices of :meth:`render` (pybullet's layout).
+
+        :param distance: camera distance from the target in m (0: the design's default)
+        """
+        return render.camera(self._client, self.scene, self.part_body, width, height, distance)
+
+
+def create_simulation(design: str = 'adaptive', config: 'dict | str | None' = None,
+                      motor_params: 'MotorParams | None' = None) -> SimulatedGripper:
+    """
+    Create a simulated gripper in a private pybullet DIRECT client.
+
+    :param design: 'adaptive' or 'rigid' (used when ``config`` does not name one)
+    :param config: a configuration dict (see config/sim_*.yaml), a path to one, or None for the
+        packaged config/sim_<design>.yaml
+    :param motor_params: the DC motor (None: config/motor.yaml)
+    :return: the gripper; call :meth:`SimulatedGripper.close` to free the client
+    """
+    if config is None or isinstance(config, (str, os.PathLike)):
+        config = load_config(config, design)
+    model = build_model(config, design)
+    client = pybullet.connect(pybullet.DIRECT)
+    try:
+        return SimulatedGripper(client, model, motor_params)
+    except Exception:
+        pybullet.disconnect(client)
+        raise
+
+
+def create_backend(design: str, options: dict) -> SimulatedGripper:
+    """Entry point ``simulation``: :func:`create_simulation` of ``design`` (options unused)."""
+    return create_simulation(design=design)
