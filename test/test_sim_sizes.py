@@ -13,7 +13,6 @@ from adaptive_gripper.sim.backend import create_simulation
 from adaptive_gripper.sim.model import load_config
 from adaptive_gripper.sim.part import _inset
 import numpy as np
-import pybullet
 import pytest
 
 #: The contact surfaces of a settled part lie this close to jaw 1's faces, m.
@@ -84,14 +83,12 @@ def _rolling_height(sides: int) -> float:
         radius = 0.02
         sim.spawn_part(make_part('C', radius=radius, length=0.038), 0.11)
         client = sim.client
-        body = pybullet.getBodyUniqueId(pybullet.getNumBodies(physicsClientId=client) - 1,
-                                        physicsClientId=client)
+        body = client.getBodyUniqueId(client.getNumBodies() - 1)
         # Rolling toward S at 0.25 rad/s (0.03 m/s at the centre) and kept at that rate.
         spin = -0.03 / radius
         heights = []
         for _ in range(int(math.pi / abs(spin) / 0.005)):
-            pybullet.resetBaseVelocity(body, (-0.03, 0.0, 0.0), (0.0, spin, 0.0),
-                                       physicsClientId=client)
+            client.resetBaseVelocity(body, (-0.03, 0.0, 0.0), (0.0, spin, 0.0))
             sim.step(0.005)
             heights.append(sim.part_pose()[0][2])
         return max(heights) - radius

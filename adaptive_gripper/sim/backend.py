@@ -1,11 +1,11 @@
 """
 The pybullet simulation backend of the gripper hardware interface.
 
-:class:`SimulatedGripper` takes a pybullet client connected with DIRECT (no display) and a
-:class:`~adaptive_gripper.sim.model.GripperModel`; :func:`create_simulation` makes both. The
-physics steps at a fixed time step (1 kHz by default) and is deterministic for a given
-configuration: same commands, same results. The gripper frame is pybullet's world frame; gravity
-is turned by the configured tilt about X.
+:class:`SimulatedGripper` takes a pybullet client (a ``BulletClient``) connected with DIRECT (no
+display) and a :class:`~adaptive_gripper.sim.model.GripperModel`; :func:`create_simulation`
+makes both. The physics steps at a fixed time step (1 kHz by default) and is deterministic for a
+given configuration: same commands, same results. The gripper frame is pybullet's world frame;
+gravity is turned by the configured tilt about X.
 
 It implements :class:`~adaptive_gripper.hardware.interface.SimulationControls` (spawn a part,
 reset the scene, inject a fault that acts on the physics and that the simulated drive reports as
@@ -36,7 +36,7 @@ from adaptive_gripper.sim.faults import describe, FaultLog, InjectedFault
 from adaptive_gripper.sim.model import (build_model, description_urdf, GripperModel,
                                         load_config, Reach)
 from adaptive_gripper.sim.part import check_placement, MAX_YAW, PlacedPart
-from adaptive_gripper.sim.quiet import pybullet
+from adaptive_gripper.sim.quiet import BulletClient, pybullet, quiet_output
 from adaptive_gripper.sim.scene import Scene, write_urdf
 import numpy as np
 from numpy.typing import NDArray
@@ -50,12 +50,13 @@ class SimulatedGripper(GripperHardware, SimulationControls):
     #: A part is spawned turned by less than this about Z, rad (exclusive).
     max_yaw = MAX_YAW
 
-    def __init__(self, client: int, model: GripperModel,
+    def __init__(self, client: BulletClient, model: GripperModel,
                  motor_params: 'MotorParams | None' = None) -> None:
         """
         Load the gripper into ``client`` (connected with ``pybullet.DIRECT``).
 
-        :param client: pybullet physics client id; this object steps it and owns its contents
+        :param client: the pybullet client (it carries its client id); this object steps it, owns
+            its contents and disconnects it in :meth:`close`
         :param model: the design (see :func:`adaptive_gripper.sim.model.build_model`)
         :param motor_params: the DC motor (None: config/motor.yaml)
         """
@@ -126,8 +127,8 @@ class SimulatedGripper(GripperHardware, SimulationControls):
                             supply_voltage=params.supply_voltage, reach=self.model.reach)
 
     @property
-    def client(self) -> int:
-        """Return the pybullet client id."""
+    def client(self) -> BulletClient:
+        """Return the pybullet client: a ``BulletClient``, whose calls carry the client id."""
         return self._client
 
     def write(self, command: DriveCommand) -> None:
@@ -229,8 +230,9 @@ class SimulatedGripper(GripperHardware, SimulationControls):
 
     def close(self) -> None:
         """Disconnect the pybullet client and remove its URDF file (idempotent)."""
-        if self._client is not None and pybullet.isConnected(self._client):
-            pybullet.disconnect(self._client)
+        # Once disconnected, a BulletClient holds no id (so its __del__ leaves it alone).
+        if self._client.isConnected():
+            self._client.disconnect()
         if self._urdf_path is not None:
             with contextlib.suppress(OSError):
                 os.unlink(self._urdf_path)
@@ -242,8 +244,7 @@ class SimulatedGripper(GripperHardware, SimulationControls):
         if self._part is not None:
             self._part.moved()
         scene, faults = self.scene, self._faults
-        states = pybullet.getJointStates(scene.body, scene.joint_ids,
-                                         physicsClientId=self._client)
+        states = self._client.getJointStates(scene.body, scene.joint_ids)
         motor_state = states[scene.joint_names.index(self.model.motor_joint)]
         motor = self.motor
         position, velocity = motor_state[0], motor_state[1]
@@ -388,11 +389,13 @@ def create_simulation(design: str = 'adaptive', config: 'dict | str | None' = No
     if config is None or isinstance(config, (str, os.PathLike)):
         config = load_config(config, design)
     model = build_model(config, design)
-    client = pybullet.connect(pybullet.DIRECT)
+    with quiet_output():
+        # BulletClient hands connect its (empty) options, which pybullet echoes as argv[0].
+        client = BulletClient(pybullet.DIRECT)
     try:
         return SimulatedGripper(client, model, motor_params)
     except Exception:
-        pybullet.disconnect(client)
+        client.disconnect()
         raise
 
 

@@ -10,7 +10,7 @@ from typing import Optional
 
 from adaptive_gripper.hardware.interface import UnsupportedCommand
 from adaptive_gripper.hardware.motor import DCMotor
-from adaptive_gripper.sim.quiet import pybullet
+from adaptive_gripper.sim.quiet import BulletClient, pybullet
 from adaptive_gripper.sim.scene import Scene
 
 # The engine may apply up to this multiple of the gearmotor's torque at its current limit to
@@ -28,11 +28,11 @@ _OPEN_TOLERANCE = 0.01
 class Drive:
     """The motor, the springs and joint B's lock of one scene."""
 
-    def __init__(self, client: int, scene: Scene, motor: DCMotor) -> None:
+    def __init__(self, client: BulletClient, scene: Scene, motor: DCMotor) -> None:
         """
         Drive the linkage of ``scene`` with ``motor`` (joint B free, not opening).
 
-        :param client: pybullet physics client id
+        :param client: the pybullet client (it carries its client id)
         :param scene: the gripper in ``client``
         :param motor: the DC-motor model (its state is the caller's)
         """
@@ -60,15 +60,15 @@ class Drive:
         joint = scene.joints[name]
         client = self._client
         if locked and self.lock is None:
-            self.lock = pybullet.getJointState(scene.body, joint, physicsClientId=client)[0]
-            pybullet.setJointMotorControl2(scene.body, joint, pybullet.POSITION_CONTROL,
-                                           targetPosition=self.lock, targetVelocity=0.0,
-                                           force=scene.model.lock_force, positionGain=0.2,
-                                           velocityGain=1.0, physicsClientId=client)
+            self.lock = client.getJointState(scene.body, joint)[0]
+            client.setJointMotorControl2(scene.body, joint, pybullet.POSITION_CONTROL,
+                                         targetPosition=self.lock, targetVelocity=0.0,
+                                         force=scene.model.lock_force, positionGain=0.2,
+                                         velocityGain=1.0)
         elif not locked and self.lock is not None:
             self.lock = None
-            pybullet.setJointMotorControl2(scene.body, joint, pybullet.VELOCITY_CONTROL,
-                                           force=0.0, physicsClientId=client)
+            client.setJointMotorControl2(scene.body, joint, pybullet.VELOCITY_CONTROL,
+                                         force=0.0)
 
     def run(self, steps: int, blocked: bool = False, unpowered: bool = False) -> None:
         """
@@ -92,7 +92,7 @@ class Drive:
         upper, lower = (scene.motor_range[1] - _END_STOP_BAND,
                         scene.motor_range[0] + _END_STOP_BAND)
         for _ in range(steps):
-            states = pybullet.getJointStates(body, ids, physicsClientId=client)
+            states = client.getJointStates(body, ids)
             if self.opening:
                 remaining = states[0][0]
                 if remaining <= _OPEN_TOLERANCE:
@@ -118,16 +118,14 @@ class Drive:
             # The jaw's end stops are rigid: the rotor stops there (its momentum is lost).
             if (angle >= upper and speed > 0) or (angle <= lower and speed < 0):
                 speed = motor.velocity = 0.0
-            pybullet.setJointMotorControl2(body, motor_id, pybullet.VELOCITY_CONTROL,
-                                           targetVelocity=speed,
-                                           force=drive_force * (100.0 if blocked else 1.0),
-                                           physicsClientId=client)
-            pybullet.setJointMotorControlArray(
+            client.setJointMotorControl2(body, motor_id, pybullet.VELOCITY_CONTROL,
+                                         targetVelocity=speed,
+                                         force=drive_force * (100.0 if blocked else 1.0))
+            client.setJointMotorControlArray(
                 body, free_ids, pybullet.TORQUE_CONTROL,
                 forces=[spring_torque(spring, state[0], state[1])
-                        for state, spring in zip(states[1:], free_gains)],
-                physicsClientId=client)
-            pybullet.stepSimulation(physicsClientId=client)
+                        for state, spring in zip(states[1:], free_gains)])
+            client.stepSimulation()
 
 
 def spring_torque(spring: tuple[float, ...], angle: float, velocity: float) -> float:

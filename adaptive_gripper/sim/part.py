@@ -11,7 +11,7 @@ import math
 from adaptive_gripper.hardware.interface import Reach
 from adaptive_gripper.parts import PartSpec, polygon_area, polygon_centroid, section_inertia
 from adaptive_gripper.sim.model import GripperModel
-from adaptive_gripper.sim.quiet import pybullet
+from adaptive_gripper.sim.quiet import BulletClient, pybullet
 from adaptive_gripper.sim.scene import CLAMP_GROUP, PART_GROUP, SURFACE_GROUP
 import numpy as np
 from numpy.typing import NDArray
@@ -49,7 +49,7 @@ def check_placement(reach: Reach, part: PartSpec, offset: float, yaw: float) -> 
 class PlacedPart:
     """A part's rigid body in a pybullet client, with its nominal outline."""
 
-    def __init__(self, client: int, model: GripperModel, part: PartSpec, offset: float,
+    def __init__(self, client: BulletClient, model: GripperModel, part: PartSpec, offset: float,
                  yaw: float) -> None:
         """
         Create the part's body on the guide (see :meth:`SimulatedGripper.spawn_part`).
@@ -58,7 +58,7 @@ class PlacedPart:
         design: wall 8 at y = -b), its nearest point at ``offset`` from the stop S, turned by
         ``yaw`` (psi) about +Z.
 
-        :param client: pybullet physics client id
+        :param client: the pybullet client (it carries its client id)
         :param model: the gripper's design
         :param part: the part (checked with :func:`check_placement`)
         :param offset: a, m
@@ -86,31 +86,27 @@ class PlacedPart:
         # prism (a cylinder's many-sided prism with edges rounded by the margin); without it the
         # part collides as its outline grown by the margin.
         margin = HULL_MARGIN if model.settings.true_size else 0.0
-        shape = pybullet.createCollisionShape(
+        shape = client.createCollisionShape(
             pybullet.GEOM_MESH,
-            vertices=_extrude(_inset(section, margin), half - margin).tolist(),
-            physicsClientId=client)
-        visual = pybullet.createVisualShape(pybullet.GEOM_MESH, vertices=vertices.tolist(),
-                                            indices=_hull_indices(len(section)),
-                                            rgbaColor=(0.95, 0.75, 0.1, 1),
-                                            physicsClientId=client)
+            vertices=_extrude(_inset(section, margin), half - margin).tolist())
+        visual = client.createVisualShape(pybullet.GEOM_MESH, vertices=vertices.tolist(),
+                                          indices=_hull_indices(len(section)),
+                                          rgbaColor=(0.95, 0.75, 0.1, 1))
         base_orientation = pybullet.getQuaternionFromEuler((0, 0, yaw))
         self._inertial_offset = ((0.0, 0.0, 0.0), orientation)
         #: The pybullet body id.
-        self.body = pybullet.createMultiBody(
+        self.body = client.createMultiBody(
             mass, shape, visual, basePosition=centre.tolist(),
             baseOrientation=base_orientation, baseInertialFramePosition=(0, 0, 0),
-            baseInertialFrameOrientation=orientation, physicsClientId=client)
-        pybullet.setCollisionFilterGroupMask(self.body, -1, PART_GROUP,
-                                             SURFACE_GROUP | CLAMP_GROUP,
-                                             physicsClientId=client)
+            baseInertialFrameOrientation=orientation)
+        client.setCollisionFilterGroupMask(self.body, -1, PART_GROUP,
+                                           SURFACE_GROUP | CLAMP_GROUP)
         # With friction anchors a contact holds the point where it started sticking and its
         # friction corrects the drift from it (Bullet's positional friction correction); without
         # them the iterative solver lets a part wedged within its friction cone creep.
-        pybullet.changeDynamics(self.body, -1, lateralFriction=model.friction['part'],
-                                localInertiaDiagonal=inertia.tolist(),
-                                frictionAnchor=int(model.settings.friction_anchor),
-                                physicsClientId=client)
+        client.changeDynamics(self.body, -1, lateralFriction=model.friction['part'],
+                              localInertiaDiagonal=inertia.tolist(),
+                              frictionAnchor=int(model.settings.friction_anchor))
         self.mass = mass
         self._vertices = vertices
         self._frame: 'tuple[tuple, tuple, NDArray[np.float64]] | None' = None
@@ -127,8 +123,8 @@ class PlacedPart:
         one pose.
         """
         if self._frame is None:
-            position, orientation = pybullet.getBasePositionAndOrientation(
-                self.body, physicsClientId=self._client)
+            position, orientation = self._client.getBasePositionAndOrientation(
+                self.body)
             # pybullet reports the inertial frame; undo its rotation to get the part's frame.
             inverse = pybullet.invertTransform(*self._inertial_offset)
             position, orientation = pybullet.multiplyTransforms(position, orientation, *inverse)
@@ -167,23 +163,22 @@ class PlacedPart:
 
     def speed(self) -> float:
         """Return the speed of the centre of mass, m/s."""
-        velocity, _ = pybullet.getBaseVelocity(self.body, physicsClientId=self._client)
+        velocity, _ = self._client.getBaseVelocity(self.body)
         return float(np.linalg.norm(velocity))
 
     def pull_out(self) -> None:
         """Take the part's friction away and pull it out of the jaws along +Y (a slip)."""
         client = self._client
-        pybullet.changeDynamics(self.body, -1, lateralFriction=0.0, physicsClientId=client)
-        position, orientation = pybullet.getBasePositionAndOrientation(
-            self.body, physicsClientId=client)
+        client.changeDynamics(self.body, -1, lateralFriction=0.0)
+        position, orientation = client.getBasePositionAndOrientation(
+            self.body)
         pulled = (position[0], position[1] + 0.5, position[2])
-        pybullet.resetBasePositionAndOrientation(self.body, pulled, orientation,
-                                                 physicsClientId=client)
-        pybullet.resetBaseVelocity(self.body, (0, 0, 0), (0, 0, 0), physicsClientId=client)
+        client.resetBasePositionAndOrientation(self.body, pulled, orientation)
+        client.resetBaseVelocity(self.body, (0, 0, 0), (0, 0, 0))
 
     def remove(self) -> None:
         """Remove the body from the client."""
-        pybullet.removeBody(self.body, physicsClientId=self._client)
+        self._client.removeBody(self.body)
 
 
 def _part_inertia(polygon: NDArray[np.float64], length: float,

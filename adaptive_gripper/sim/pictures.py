@@ -39,11 +39,9 @@ def joint_points(gripper: SimulatedGripper) -> dict[str, NDArray[np.float64]]:
     model = gripper.model
     points = {}
     for _, _, child, name in ADAPTIVE_JOINTS:
-        state = pybullet.getLinkState(gripper.body, gripper.links[child],
-                                      physicsClientId=gripper.client)
+        state = gripper.client.getLinkState(gripper.body, gripper.links[child])
         points.setdefault(name, np.array(state[4]) + [0.0, BAR_DEPTH, 0.0])
-    state = pybullet.getLinkState(gripper.body, gripper.links['link_7'],
-                                  physicsClientId=gripper.client)
+    state = gripper.client.getLinkState(gripper.body, gripper.links['link_7'])
     local = np.array(model.points['H']) - np.array(model.points['F'])
     points['H'] = np.array(pybullet.multiplyTransforms(
         state[4], state[5], (local[0], BAR_DEPTH, local[1]), (0, 0, 0, 1))[0])

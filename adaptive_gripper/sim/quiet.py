@@ -1,5 +1,5 @@
 """
-Silence what the C libraries print, and load pybullet silently.
+Silence what the C libraries print, and load pybullet (and its BulletClient) silently.
 
 pybullet prints its build time on import and importer warnings when it reads a URDF, which would
 spoil the JSON that commands write on stdout and their one-line errors on stderr. Every module
@@ -36,5 +36,6 @@ def quiet_output() -> Iterator[None]:
 
 with quiet_output():
     import pybullet
+    from pybullet_utils.bullet_client import BulletClient
 
-__all__ = ['pybullet', 'quiet_output']
+__all__ = ['BulletClient', 'pybullet', 'quiet_output']

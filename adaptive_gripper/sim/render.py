@@ -2,7 +2,7 @@
 
 import math
 
-from adaptive_gripper.sim.quiet import pybullet
+from adaptive_gripper.sim.quiet import BulletClient, pybullet
 from adaptive_gripper.sim.scene import Scene
 import numpy as np
 from numpy.typing import NDArray
@@ -11,12 +11,12 @@ from numpy.typing import NDArray
 FIELD_OF_VIEW = 40.0
 
 
-def render(client: int, scene: Scene, part_body: 'int | None', width: int, height: int,
+def render(client: BulletClient, scene: Scene, part_body: 'int | None', width: int, height: int,
            distance: float = 0.0) -> NDArray[np.uint8]:
     """
     Render the gripper and the part.
 
-    :param client: pybullet physics client id
+    :param client: the pybullet client (it carries its client id)
     :param scene: the gripper in ``client``
     :param part_body: the part's body id, or None
     :param width: image width in pixels
@@ -28,15 +28,13 @@ def render(client: int, scene: Scene, part_body: 'int | None', width: int, heigh
     # The camera looks through the wall in front of the linkage (at y < 0).
     for link in ('wall', 'wall_8'):
         if link in scene.links:
-            pybullet.changeVisualShape(scene.body, scene.links[link], rgbaColor=(1, 1, 1, 0),
-                                       physicsClientId=client)
-    image = pybullet.getCameraImage(width, height, view, projection,
-                                    renderer=pybullet.ER_TINY_RENDERER,
-                                    physicsClientId=client)
+            client.changeVisualShape(scene.body, scene.links[link], rgbaColor=(1, 1, 1, 0))
+    image = client.getCameraImage(width, height, view, projection,
+                                  renderer=pybullet.ER_TINY_RENDERER)
     return np.reshape(np.asarray(image[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
 
 
-def camera(client: int, scene: Scene, part_body: 'int | None', width: int, height: int,
+def camera(client: BulletClient, scene: Scene, part_body: 'int | None', width: int, height: int,
            distance: float = 0.0) -> tuple[list, list]:
     """
     Return the view and projection matrices of :func:`render` (pybullet's layout).
@@ -57,12 +55,12 @@ def camera(client: int, scene: Scene, part_body: 'int | None', width: int, heigh
     return view, projection
 
 
-def _scene_box(client: int, scene: Scene,
+def _scene_box(client: BulletClient, scene: Scene,
                part_body: 'int | None') -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Return the corners (m) of the box around every link of the gripper and the part."""
-    boxes = [pybullet.getAABB(scene.body, link, physicsClientId=client)
-             for link in range(-1, pybullet.getNumJoints(scene.body, physicsClientId=client))]
+    boxes = [client.getAABB(scene.body, link)
+             for link in range(-1, client.getNumJoints(scene.body))]
     if part_body is not None:
-        boxes.append(pybullet.getAABB(part_body, physicsClientId=client))
+        boxes.append(client.getAABB(part_body))
     corners = np.array([corner for box in boxes for corner in box])
     return corners.min(axis=0), corners.max(axis=0)

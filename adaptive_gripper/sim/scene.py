@@ -14,7 +14,7 @@ import tempfile
 from adaptive_gripper.hardware.contacts import merge_contacts
 from adaptive_gripper.hardware.interface import Contact
 from adaptive_gripper.sim.model import GripperModel
-from adaptive_gripper.sim.quiet import pybullet, quiet_output
+from adaptive_gripper.sim.quiet import BulletClient, pybullet, quiet_output
 import numpy as np
 from numpy.typing import NDArray
 
@@ -39,73 +39,66 @@ def write_urdf(text: str) -> str:
 class Scene:
     """The gripper loaded into a freshly reset pybullet client (no part)."""
 
-    def __init__(self, client: int, model: GripperModel, urdf_path: str) -> None:
+    def __init__(self, client: BulletClient, model: GripperModel, urdf_path: str) -> None:
         """
         Reset ``client`` and load the gripper of ``model`` from ``urdf_path`` (its URDF).
 
-        :param client: pybullet physics client id
+        :param client: the pybullet client (it carries its client id)
         :param model: the design (see :func:`adaptive_gripper.sim.model.build_model`)
         :param urdf_path: a file with ``model.urdf`` (see :func:`write_urdf`)
         """
         self._client = client
         self.model = model
         settings = model.settings
-        pybullet.resetSimulation(physicsClientId=client)
-        pybullet.setPhysicsEngineParameter(
+        client.resetSimulation()
+        client.setPhysicsEngineParameter(
             fixedTimeStep=settings.time_step, numSolverIterations=settings.solver_iterations,
             solverResidualThreshold=settings.solver_residual,
-            numSubSteps=0, deterministicOverlappingPairs=1, physicsClientId=client)
-        pybullet.setGravity(*settings.gravity_vector, physicsClientId=client)
+            numSubSteps=0, deterministicOverlappingPairs=1)
+        client.setGravity(*settings.gravity_vector)
         with quiet_output():
-            self.body = pybullet.loadURDF(urdf_path, useFixedBase=True,
-                                          flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
-                                          physicsClientId=client)
+            self.body = client.loadURDF(urdf_path, useFixedBase=True,
+                                        flags=pybullet.URDF_USE_INERTIA_FROM_FILE)
         #: Revolute joints and links by name (jaw 1 is the base, -1).
         self.joints: dict[str, int] = {}
         self.links: dict[str, int] = {'jaw_1': -1}
-        for index in range(pybullet.getNumJoints(self.body, physicsClientId=client)):
-            info = pybullet.getJointInfo(self.body, index, physicsClientId=client)
+        for index in range(client.getNumJoints(self.body)):
+            info = client.getJointInfo(self.body, index)
             self.links[info[12].decode()] = index
             if info[2] == pybullet.JOINT_REVOLUTE:
                 self.joints[info[1].decode()] = index
         self.joint_names = tuple(self.joints)
         self.joint_ids = [self.joints[name] for name in self.joint_names]
-        pybullet.setJointMotorControlArray(
+        client.setJointMotorControlArray(
             self.body, self.joint_ids, pybullet.VELOCITY_CONTROL,
-            forces=[0.0] * len(self.joint_ids), physicsClientId=client)
+            forces=[0.0] * len(self.joint_ids))
         #: The gripper surface of each (body, link) the part may touch.
         self.surface_of = {(self.body, self.links[link]): name
                            for link, name in model.surfaces.items()
                            if link not in model.surface_boxes}
         for link, friction in model.friction.items():
             if link in self.links:
-                pybullet.changeDynamics(self.body, self.links[link], lateralFriction=friction,
-                                        physicsClientId=client)
+                client.changeDynamics(self.body, self.links[link], lateralFriction=friction)
         # Jaw 1's surfaces collide as static bodies of their own: a contact with a link of the
         # linkage's multibody costs the solver several times more than one with a static body.
         for link, (centre, half) in model.surface_boxes.items():
-            pybullet.setCollisionFilterGroupMask(self.body, self.links[link], 0, 0,
-                                                 physicsClientId=client)
-            shape = pybullet.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half,
-                                                  physicsClientId=client)
+            client.setCollisionFilterGroupMask(self.body, self.links[link], 0, 0)
+            shape = client.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half)
             # A speck as its visual: the URDF's link draws the surface (or leaves it out).
-            speck = pybullet.createVisualShape(pybullet.GEOM_SPHERE, radius=1e-6,
-                                               physicsClientId=client)
-            static = pybullet.createMultiBody(0.0, shape, speck, centre, physicsClientId=client)
-            pybullet.setCollisionFilterGroupMask(static, -1, SURFACE_GROUP, PART_GROUP,
-                                                 physicsClientId=client)
-            pybullet.changeDynamics(static, -1, lateralFriction=model.friction[link],
-                                    physicsClientId=client)
+            speck = client.createVisualShape(pybullet.GEOM_SPHERE, radius=1e-6)
+            static = client.createMultiBody(0.0, shape, speck, centre)
+            client.setCollisionFilterGroupMask(static, -1, SURFACE_GROUP, PART_GROUP)
+            client.changeDynamics(static, -1, lateralFriction=model.friction[link])
             self.surface_of[(static, -1)] = model.surfaces[link]
         self.carried = [self._carry(link) for link in model.carried_shapes]
         for link, surface in model.surfaces.items():
             if link not in model.surface_boxes and link not in model.carried_shapes:
                 # A clamping link of the multibody itself (the rigid design's link 7).
-                pybullet.setCollisionFilterGroupMask(self.body, self.links[link], CLAMP_GROUP,
-                                                     PART_GROUP, physicsClientId=client)
+                client.setCollisionFilterGroupMask(self.body, self.links[link], CLAMP_GROUP,
+                                                   PART_GROUP)
         self.closures = [self._pin(a, b, point) for a, b, point in model.closures]
         self.motor_id = self.joints[model.motor_joint]
-        info = pybullet.getJointInfo(self.body, self.motor_id, physicsClientId=client)
+        info = client.getJointInfo(self.body, self.motor_id)
         #: The motor joint's range, rad: (open, closed).
         self.motor_range = (info[8], info[9])
         #: Spring-damper gains by joint id (see the drive's spring_torque).
@@ -117,7 +110,7 @@ class Scene:
             return ()
         settings = self.model.settings
         raw = []
-        for point in pybullet.getContactPoints(bodyA=part_body, physicsClientId=self._client):
+        for point in self._client.getContactPoints(bodyA=part_body):
             surface = self.surface_of.get((point[2], point[4]))
             if surface is None or point[8] > settings.contact_tolerance:
                 continue
@@ -128,7 +121,7 @@ class Scene:
 
     def com_frame(self, link: int) -> tuple:
         """Return a link's centre-of-mass frame: position (m), quaternion [x, y, z, w]."""
-        state = pybullet.getLinkState(self.body, link, physicsClientId=self._client)
+        state = self._client.getLinkState(self.body, link)
         return state[0], state[1]
 
     def _local(self, link: int, point: 'tuple | NDArray[np.float64]') -> tuple:
@@ -147,38 +140,33 @@ class Scene:
         whatever the number of contact points.
         """
         client, link = self._client, self.links[link_name]
-        shape = pybullet.getCollisionShapeData(self.body, link, physicsClientId=client)[0]
-        pybullet.setCollisionFilterGroupMask(self.body, link, 0, 0, physicsClientId=client)
+        shape = client.getCollisionShapeData(self.body, link)[0]
+        client.setCollisionFilterGroupMask(self.body, link, 0, 0)
         com = self.com_frame(link)
         world = pybullet.multiplyTransforms(com[0], com[1], shape[5], shape[6])
-        box = pybullet.createCollisionShape(pybullet.GEOM_BOX,
-                                            halfExtents=[v / 2 for v in shape[3]],
-                                            physicsClientId=client)
+        box = client.createCollisionShape(pybullet.GEOM_BOX,
+                                          halfExtents=[v / 2 for v in shape[3]])
         mass = self.model.part_density * float(np.prod(shape[3]))
-        speck = pybullet.createVisualShape(pybullet.GEOM_SPHERE, radius=1e-6,
-                                           physicsClientId=client)
-        carrier = pybullet.createMultiBody(mass, box, speck, world[0], world[1],
-                                           physicsClientId=client)
-        pybullet.setCollisionFilterGroupMask(carrier, -1, CLAMP_GROUP, PART_GROUP,
-                                             physicsClientId=client)
-        pybullet.changeDynamics(carrier, -1, lateralFriction=self.model.friction[link_name],
-                                physicsClientId=client)
+        speck = client.createVisualShape(pybullet.GEOM_SPHERE, radius=1e-6)
+        carrier = client.createMultiBody(mass, box, speck, world[0], world[1])
+        client.setCollisionFilterGroupMask(carrier, -1, CLAMP_GROUP, PART_GROUP)
+        client.changeDynamics(carrier, -1, lateralFriction=self.model.friction[link_name])
         inverse = pybullet.invertTransform(*com)
         relative = pybullet.multiplyTransforms(inverse[0], inverse[1], *world)
-        constraint = pybullet.createConstraint(
+        constraint = client.createConstraint(
             self.body, link, carrier, -1, pybullet.JOINT_FIXED, (0, 0, 0), relative[0],
-            (0, 0, 0), relative[1], (0, 0, 0, 1), physicsClientId=client)
-        pybullet.changeConstraint(constraint, maxForce=1e4, physicsClientId=client)
+            (0, 0, 0), relative[1], (0, 0, 0, 1))
+        client.changeConstraint(constraint, maxForce=1e4)
         self.surface_of[(carrier, -1)] = self.model.surfaces[link_name]
         return carrier
 
     def _pin(self, link_a: str, link_b: str, point: tuple[float, float, float]) -> int:
         """Close a loop: a pin joint (point-to-point constraint) at a world point."""
         a, b = self.links[link_a], self.links[link_b]
-        constraint = pybullet.createConstraint(
+        constraint = self._client.createConstraint(
             self.body, a, self.body, b, pybullet.JOINT_POINT2POINT, (0, 1, 0),
-            self._local(a, point), self._local(b, point), physicsClientId=self._client)
-        pybullet.changeConstraint(constraint, maxForce=1e4, physicsClientId=self._client)
+            self._local(a, point), self._local(b, point))
+        self._client.changeConstraint(constraint, maxForce=1e4)
         return constraint
 
     def mobility(self, joint_b_locked: bool) -> int:
@@ -192,16 +180,15 @@ class Scene:
         :param joint_b_locked: joint B is locked (its angle is held)
         """
         client, body = self._client, self.body
-        saved = pybullet.saveState(physicsClientId=client)
-        angles = np.array([s[0] for s in pybullet.getJointStates(body, self.joint_ids,
-                                                                 physicsClientId=client)])
+        saved = client.saveState()
+        angles = np.array([s[0] for s in client.getJointStates(body, self.joint_ids)])
 
         def residual(values: NDArray[np.float64]) -> NDArray[np.float64]:
             for joint, value in zip(self.joint_ids, values):
-                pybullet.resetJointState(body, joint, value, physicsClientId=client)
+                client.resetJointState(body, joint, value)
             errors = []
             for constraint in self.closures:
-                info = pybullet.getConstraintInfo(constraint, physicsClientId=client)
+                info = client.getConstraintInfo(constraint)
                 points = []
                 for link, pivot in ((info[1], info[6]), (info[3], info[7])):
                     position, orientation = self.com_frame(link)
@@ -219,7 +206,7 @@ class Scene:
             shifted = angles.copy()
             shifted[column] += step
             jacobian[:, column] = (residual(shifted) - base) / step
-        pybullet.restoreState(saved, physicsClientId=client)
-        pybullet.removeState(saved, physicsClientId=client)
+        client.restoreState(saved)
+        client.removeState(saved)
         rank = np.linalg.matrix_rank(jacobian, tol=1e-6) if len(base) else 0
         return len(angles) - int(rank)

@@ -114,12 +114,10 @@ def pin_part(gripper: SimulatedGripper) -> None:
     if body is None:
         raise ValueError('pin_part needs a part in the gripper: spawn one first')
     client = gripper.client
-    position, orientation = pybullet.getBasePositionAndOrientation(body,
-                                                                   physicsClientId=client)
-    constraint = pybullet.createConstraint(body, -1, -1, -1, pybullet.JOINT_FIXED, (0, 0, 0),
-                                           (0, 0, 0), position, (0, 0, 0, 1), orientation,
-                                           physicsClientId=client)
-    pybullet.changeConstraint(constraint, maxForce=1e4, physicsClientId=client)
+    position, orientation = client.getBasePositionAndOrientation(body)
+    constraint = client.createConstraint(body, -1, -1, -1, pybullet.JOINT_FIXED, (0, 0, 0),
+                                         (0, 0, 0), position, (0, 0, 0, 1), orientation)
+    client.changeConstraint(constraint, maxForce=1e4)
 
 
 def _grasp(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
