@@ -1,9 +1,10 @@
 """
-The pybullet simulation: Table I's effect, determinism, contacts, mobility, failures, CLI.
+The pybullet simulation: Table I's effect, determinism, contacts, mobility, failures, clients, CLI.
 
 The eight preset grasps run once per test session (about 8 s of simulated time).
 """
 
+import gc
 import json
 import math
 
@@ -16,6 +17,7 @@ from adaptive_gripper.sim.backend import create_simulation
 from adaptive_gripper.sim.model import build_model
 from adaptive_gripper.sim.run import run_grasp
 import numpy as np
+import pybullet
 import pytest
 
 PARTS = ('T1', 'T2', 'C', 'P')
@@ -144,6 +146,31 @@ def test_rigid_design_has_no_joint_b_and_locates_a_small_cylinder() -> None:
         assert run.success, run.message
     finally:
         sim.close()
+
+
+def _connected() -> set[int]:
+    """Return the ids of the pybullet clients connected in this process."""
+    return {client for client in range(64) if pybullet.isConnected(client)}
+
+
+def test_closed_and_dropped_simulations_leave_no_client_behind() -> None:
+    before = _connected()
+    for _ in range(20):
+        create_simulation().close()
+    assert _connected() == before
+    first = create_simulation()
+    first.close()
+    # The next client may take the id the first had: a second close must leave it connected.
+    second = create_simulation()
+    first.close()
+    assert second.client.isConnected()
+    second.close()
+    assert _connected() == before
+    dropped = create_simulation()
+    assert len(_connected()) == len(before) + 1
+    del dropped
+    gc.collect()
+    assert _connected() == before
 
 
 @pytest.mark.parametrize('design', ('adaptive', 'rigid'))
