@@ -104,6 +104,7 @@ CLEARLY_INSIDE = [(10.0, 20.0), (12.0, 10.0), (11.0, 25.0)]
 CLEARLY_ABOVE_LINE = [(10.0, 115.0), (19.0, 60.0), (15.0, 100.0)]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('radius, gap', CLEARLY_INSIDE + CLEARLY_ABOVE_LINE)
 def test_simulated_outcome_matches_prediction_far_from_the_boundary(
         rigid, params, radius, gap) -> None:
@@ -147,6 +148,7 @@ def test_regions(params, radius, gap, expected) -> None:
 BETWEEN_LINES = [(12.0, 45.0), (10.0, 60.0)]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('radius, gap', BETWEEN_LINES)
 def test_between_the_lines_the_part_stays_wedged(rigid, params, radius, gap) -> None:
     point = simulate_point(rigid, radius * MM, gap * MM, LENGTH, params,
@@ -157,6 +159,7 @@ def test_between_the_lines_the_part_stays_wedged(rigid, params, radius, gap) -> 
     assert not point.success and point.agree_coulomb, point.error
 
 
+@pytest.mark.slow
 def test_sweep_summary_and_figure(rigid, tmp_path) -> None:
     result = sweep([10 * MM, 19 * MM], [30 * MM, 110 * MM], LENGTH, gripper=rigid)
     assert [(p.R, p.a) for p in result.points] == [
