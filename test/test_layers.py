@@ -6,9 +6,9 @@ The layers, lowest first (a module may import its own layer and the ones below):
 0. utilities: where the package's files are, how documents are read, figures without pyplot
 1. theory: the paper's formulas (numpy only)
 2. the hardware interface and the neutral data types every layer shares (parts, the paper's
-   numbers, the DC-motor model, the backend registry)
-3. backends: the pybullet simulation (its scene and design model), the RoboClaw and its
-   emulator, the fake
+   numbers, the contact records and their merging, the DC-motor model, the backend registry)
+3. backends: the pybullet simulation (sim.backend with its scene, drive, part, faults, render and
+   design model), the designs' configuration and reach, the RoboClaw and its emulator, the fake
 4. locating: contacts or the motor model -> supports -> locating state, the stage machine
 5. control: the grasp executor, the driver loop, the stall rule, the grasp timeline
 6. in-process runs on a backend: simulated grasps, Table I, sweeps, pictures, validations
@@ -31,9 +31,11 @@ PACKAGE = TOP / 'adaptive_gripper'
 LAYERS = {
     'files': 0, 'documents': 0, 'figures': 0,
     'theory': 1,
-    'hardware.interface': 2, 'hardware.registry': 2, 'hardware.motor': 2, 'parts': 2,
-    'paper': 2,
+    'hardware.interface': 2, 'hardware.contacts': 2, 'hardware.registry': 2, 'hardware.motor': 2,
+    'parts': 2, 'paper': 2,
     'hardware': 3, 'sim.model': 3, 'sim.roboclaw_device': 3, 'sim.roboclaw_emulator': 3,
+    'sim.backend': 3, 'sim.scene': 3, 'sim.drive': 3, 'sim.part': 3, 'sim.faults': 3,
+    'sim.render': 3, 'sim.quiet': 3,
     'locating': 4,
     'control': 5, 'grasp': 5, 'timeline': 5,
     'sim': 6, 'validation': 6,
@@ -45,18 +47,12 @@ ROS_IMPORTS = ('rclpy', 'adaptive_gripper_interfaces', 'rcl_interfaces', 'std_ms
                'geometry_msgs', 'sensor_msgs', 'diagnostic_msgs', 'visualization_msgs',
                'rosgraph_msgs', 'std_srvs', 'builtin_interfaces', 'action_msgs')
 
-# Known violations, each a (module, imported module) pair. They go when the simulation backend
-# moves into the sim package with the locating observation it uses.
-ALLOWED = {
-    # The simulation backend builds its contact records with the locating observation.
-    ('hardware.sim_backend', 'locating.observer'),
-}
-# Subpackages that import each other (a cycle between two folders). The same move ends both:
-# hardware.sim_backend and hardware.roboclaw take the design model from sim.model, while the sim
-# package's runs and emulator take the backend from hardware.sim_backend; and the locating
-# package takes the interface's data types from hardware.interface while hardware.sim_backend
-# takes locating.observer (the violation above).
-ALLOWED_CYCLES = {frozenset({'hardware', 'sim'}), frozenset({'hardware', 'locating'})}
+# Known violations, each a (module, imported module) pair.
+ALLOWED: set = set()
+# Subpackages that import each other (a cycle between two folders): hardware.sim_backend
+# re-exports the names of sim.backend (the one import from hardware into sim), while the sim
+# package takes the interface from hardware.
+ALLOWED_CYCLES = {frozenset({'hardware', 'sim'})}
 
 
 def module_name(path: Path) -> str:

@@ -13,11 +13,11 @@ from dataclasses import dataclass
 import math
 from typing import Any
 
-from adaptive_gripper.hardware.sim_backend import SimulatedGripper
 from adaptive_gripper.locating.linkage import LinkageGeometry
 from adaptive_gripper.locating.sources import CompareLocator, factory
 from adaptive_gripper.locating.stages import LOCATED, stage_name
 from adaptive_gripper.parts import make_part, PartSpec, same_part
+from adaptive_gripper.sim.backend import SimulatedGripper
 from adaptive_gripper.sim.run import driver_settings, run_grasp
 import numpy as np
 import pybullet
@@ -114,12 +114,10 @@ def pin_part(gripper: SimulatedGripper) -> None:
     if body is None:
         raise ValueError('pin_part needs a part in the gripper: spawn one first')
     client = gripper.client
-    position, orientation = pybullet.getBasePositionAndOrientation(body,
-                                                                   physicsClientId=client)
-    constraint = pybullet.createConstraint(body, -1, -1, -1, pybullet.JOINT_FIXED, (0, 0, 0),
-                                           (0, 0, 0), position, (0, 0, 0, 1), orientation,
-                                           physicsClientId=client)
-    pybullet.changeConstraint(constraint, maxForce=1e4, physicsClientId=client)
+    position, orientation = client.getBasePositionAndOrientation(body)
+    constraint = client.createConstraint(body, -1, -1, -1, pybullet.JOINT_FIXED, (0, 0, 0),
+                                         (0, 0, 0), position, (0, 0, 0, 1), orientation)
+    client.changeConstraint(constraint, maxForce=1e4)
 
 
 def _grasp(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
@@ -348,7 +346,7 @@ class _Recorder:
 def calibrate(path: str) -> dict:
     """Record the free-running current of both schemes and write ``path`` (YAML); return it."""
     import yaml
-    from adaptive_gripper.hardware.sim_backend import create_simulation
+    from adaptive_gripper.sim.backend import create_simulation
     gripper = create_simulation('adaptive')
     try:
         runs = {scheme: free_running_current(gripper, locked)
