@@ -49,10 +49,8 @@ ROS_IMPORTS = ('rclpy', 'adaptive_gripper_interfaces', 'rcl_interfaces', 'std_ms
 
 # Known violations, each a (module, imported module) pair.
 ALLOWED: set = set()
-# Subpackages that import each other (a cycle between two folders): hardware.sim_backend
-# re-exports the names of sim.backend (the one import from hardware into sim), while the sim
-# package takes the interface from hardware.
-ALLOWED_CYCLES = {frozenset({'hardware', 'sim'})}
+# Subpackages that import each other (a cycle between two folders).
+ALLOWED_CYCLES: set = set()
 
 
 def module_name(path: Path) -> str:
