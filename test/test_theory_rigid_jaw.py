@@ -4,6 +4,7 @@ from dataclasses import replace
 import math
 
 from adaptive_gripper.theory import rigid_jaw
+from adaptive_gripper.theory.jaw_regions import signed_distance
 from adaptive_gripper.theory.rigid_jaw import (a_line, adaptivity_polygon, alpha_bounds,
                                                alpha_cur, alpha_cur_prism, analyze,
                                                d_min_for_length, force_components, inside, k_ex,
@@ -138,27 +139,22 @@ def test_polygon_vertices_are_inside_and_points_beyond_edges_are_not(
 
 
 @pytest.mark.parametrize('model', ['paper', 'coulomb'])
-def test_inside_agrees_with_the_conditions_point_by_point(paper: RigidJawParams,
-                                                          model: str) -> None:
+def test_inside_is_the_area_polygon_point_by_point(paper: RigidJawParams, model: str) -> None:
+    # inside() tests the paper's conditions; adaptivity_polygon() intersects its lines: two
+    # constructions of one area that must agree everywhere but on the boundary itself.
     rng = np.random.default_rng(12)
     count = 20000
     radii = rng.uniform(-1 * MM, 25 * MM, count)
     gaps = rng.uniform(-5 * MM, 90 * MM, count)
-    lengths = rng.uniform(34 * MM, 41 * MM, count)
-    alpha_min, alpha_max = alpha_bounds(paper, model)
-    with np.errstate(invalid='ignore'):
-        expected = (long_position_ok(lengths, paper) & (radii > 0)
-                    & no_self_braking(2 * radii, lengths, paper.b, paper.f3)
-                    & (gaps >= 0) & (gaps <= paper.a_max)
-                    & (alpha_cur(gaps, radii, paper) >= alpha_min)
-                    & (alpha_cur(0.0, radii, paper) <= alpha_max))
-    got = inside(radii, gaps, lengths, paper, model)
-    assert got.shape == (count,)
-    assert 0.02 * count < got.sum() < 0.5 * count
-    np.testing.assert_array_equal(got, expected)
-    for length in (35 * MM, 38 * MM, 40 * MM):  # a scalar l gives the same as an array
-        scalar = inside(radii, gaps, length, paper, model)
-        assert np.array_equal(scalar, inside(radii, gaps, np.full(count, length), paper, model))
+    for length in (35 * MM, 38 * MM, 40 * MM):
+        got = inside(radii, gaps, length, paper, model)
+        assert got.shape == (count,)
+        assert 0.02 * count < got.sum() < 0.5 * count
+        distance = signed_distance(radii, gaps, adaptivity_polygon(length, paper, model))
+        clear = np.abs(distance) > 1e-9
+        np.testing.assert_array_equal(got[clear], distance[clear] > 0)
+        # an array of lengths gives the same as the scalar one
+        assert np.array_equal(got, inside(radii, gaps, np.full(count, length), paper, model))
 
 
 def test_inside_broadcasts_and_rejects_lengths_outside_9(paper: RigidJawParams) -> None:
