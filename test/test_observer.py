@@ -1,8 +1,12 @@
 """The contact observer: supports from contacts, merging, rank and free motions, reactions."""
 
+import math
+
 from adaptive_gripper.hardware.interface import Contact
+from adaptive_gripper.locating.locator import contact_gap, guide_base
 from adaptive_gripper.locating.observer import (cluster_contacts, ContactObserver,
                                                 merge_contacts, ObserverConfig)
+from adaptive_gripper.parts import preset
 import numpy as np
 import pytest
 
@@ -121,3 +125,26 @@ def test_a_cylinder_turning_about_its_axis_still_counts_as_located() -> None:
 def test_bad_observer_configuration_is_refused(kwargs: dict) -> None:
     with pytest.raises(ValueError):
         ObserverConfig(**kwargs)
+
+
+def _guide(*xs: float) -> list:
+    return [Contact('guide', np.array([x, 0.01, 0.0]), np.array([0.0, 0.0, 1.0]), 1.0)
+            for x in xs]
+
+
+def test_the_gap_comes_from_the_near_end_of_the_face_on_the_guide() -> None:
+    t2 = preset('T2')
+    base = guide_base(t2)
+    assert base == pytest.approx(float(np.ptp(t2.section[:, 0])))
+    assert guide_base(preset('C')) == 0.0
+    # the whole face on the guide: its near end
+    assert contact_gap(_guide(0.027, 0.077), base=base, previous=0.028) == pytest.approx(0.027)
+    # the near end lifted for an instant: the far end alone, 50 mm further, is not the gap
+    assert contact_gap(_guide(0.0770, 0.0774), base=base,
+                       previous=0.0281) == pytest.approx(0.0274)
+    # without the shape or a previous estimate the contacts are taken as the near end
+    assert contact_gap(_guide(0.0770, 0.0774)) == pytest.approx(0.077)
+    assert contact_gap(_guide(0.0770, 0.0774), base=base) == pytest.approx(0.077)
+    # on the stop the gap is 0, with no contact on the guide it is unknown
+    assert contact_gap([Contact('stop', np.zeros(3), np.array([1.0, 0.0, 0.0]), 1.0)]) == 0.0
+    assert math.isnan(contact_gap([]))

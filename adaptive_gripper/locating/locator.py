@@ -88,7 +88,8 @@ ROUND_TOLERANCE = 0.02
 
 
 def contact_gap(contacts: Sequence[Contact], setback: float = 0.0,
-                centred: bool = False) -> float:
+                centred: bool = False, base: float = 0.0,
+                previous: float = math.nan) -> float:
     """
     Estimate a, the part's gap to the stop S, from its contacts (m; nan without a guide contact).
 
@@ -98,6 +99,11 @@ def contact_gap(contacts: Sequence[Contact], setback: float = 0.0,
     flat), less ``setback``: how far behind the part's nearest point that is (from the goal's
     shape, see :func:`guide_setback`). Contacts with the wall are not used: they lie anywhere
     on the part's end face.
+
+    A prism rocking as it is dragged lifts one end of its face on the guide for an instant:
+    contacts at one end only cannot say which end they are. Given the face's width ``base``
+    (from the goal's shape, :func:`guide_base`) and the ``previous`` estimate, the contacts are
+    taken as the far end when that puts the part nearer to where it was.
     """
     low, high = math.inf, -math.inf
     for contact in contacts:
@@ -108,7 +114,28 @@ def contact_gap(contacts: Sequence[Contact], setback: float = 0.0,
             low, high = min(low, x), max(high, x)
     if not math.isfinite(low):
         return math.nan
-    return max(0.0, (0.5 * (low + high) if centred else low) - setback)
+    if centred:
+        return max(0.0, 0.5 * (low + high) - setback)
+    near = max(0.0, low - setback)
+    if base > 0.0 and math.isfinite(previous):
+        far = max(0.0, high - base - setback)
+        if abs(far - previous) < abs(near - previous):
+            return far
+    return near
+
+
+def guide_base(part: 'PartSpec | None') -> float:
+    """
+    Return the width along X of the face a prism rests on the guide with, m (0: not a prism).
+
+    The part's lowest edge of its section as spawned; 0 for a round part (it touches the guide
+    on a line) or an unknown one.
+    """
+    if part is None or part_symmetry(part) is not None:
+        return 0.0
+    section = np.asarray(part.section, dtype=float)
+    lowest = section[:, 1] <= section[:, 1].min() + 1e-6
+    return float(section[lowest, 0].max() - section[lowest, 0].min())
 
 
 def guide_setback(part: 'PartSpec | None') -> float:
@@ -179,6 +206,8 @@ class ContactLocator:
         self._recent: list[tuple[float, Contact]] = []
         self._symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
         self._setback = 0.0
+        self._base = 0.0
+        self._gap = math.nan
 
     def start(self, stamp: float, part: 'PartSpec | None' = None) -> None:
         """
@@ -191,6 +220,8 @@ class ContactLocator:
         self._recent = []
         self._symmetry = part_symmetry(part)
         self._setback = guide_setback(part)
+        self._base = guide_base(part)
+        self._gap = math.nan
 
     def part_lost(self, state: Any) -> bool:
         """Whether a held part is gone: no contact with it any more."""
@@ -262,7 +293,10 @@ class ContactLocator:
             none, as no contact)
         """
         contacts = contacts or ()
-        gap = contact_gap(contacts, self._setback, self._symmetry is not None)
+        gap = contact_gap(contacts, self._setback, self._symmetry is not None, self._base,
+                          self._gap)
+        if math.isfinite(gap):
+            self._gap = gap
         remembered = self._remembered(stamp, contacts)
         observation = self.observer.observe(stamp, remembered, gap, symmetry=self._symmetry)
         stage = self.machine.update(stamp, observation)
