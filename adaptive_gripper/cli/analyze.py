@@ -5,6 +5,7 @@ from pathlib import Path
 from typing import Optional
 
 from adaptive_gripper.cli.common import CliError, print_json
+from adaptive_gripper.theory.jaw_design import TO_MM
 from adaptive_gripper.theory.rigid_jaw import (analyze, default_params_path, load_params, MODELS,
                                                RigidJawAnalysis)
 
@@ -18,8 +19,6 @@ MODEL_HELP = (
     'arctan(min(f2, f7)) (22.62 deg), a part that cannot roll needs alpha > arctan f2 + '
     "arctan f7; no safety factor; printed and plotted beside the paper's model")
 
-#: Metres to millimetres (the figures and reports are in mm, the code in SI units).
-TO_MM = 1000.0
 
 # The values the paper prints for its numerical example (mm, deg), shown beside ours when the
 # default design is analysed.

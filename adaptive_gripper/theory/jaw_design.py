@@ -19,6 +19,8 @@ import numpy as np
 
 #: Name of the packaged design file with the paper's numerical example.
 EXAMPLE_FILE = 'rigid_jaw_example.yaml'
+#: Metres to millimetres: the designs are in SI units, the reports and figures in mm.
+TO_MM = 1000.0
 
 #: Largest length or height of a design parameter in m: the theory holds for any size, but a
 #: gripper beyond this is a typing error (and 1e300 m overflows the analysis).

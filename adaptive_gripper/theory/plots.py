@@ -12,7 +12,7 @@ from pathlib import Path
 
 from adaptive_gripper import figures
 from adaptive_gripper.theory.jaw_area import adaptivity_polygon, radius_min, top_line
-from adaptive_gripper.theory.jaw_design import RigidJawParams
+from adaptive_gripper.theory.jaw_design import RigidJawParams, TO_MM
 from adaptive_gripper.theory.jaw_equations import (alpha_bounds, check_model, d_min_for_length,
                                                    lower_bound, radius_at_stop)
 from matplotlib.axes import Axes
@@ -20,8 +20,6 @@ from matplotlib.figure import Figure
 import numpy as np
 
 
-#: Metres to millimetres (the figures and reports are in mm, the code in SI units).
-TO_MM = 1000.0
 FIG5_FILE = 'fig5_configuration_space.png'
 FIG6_FILE = 'fig6_adaptivity_area.png'
 #: Fig. 6 of the two-face friction model beside the paper's.

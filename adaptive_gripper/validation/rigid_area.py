@@ -27,6 +27,7 @@ from adaptive_gripper.sim.backend import create_simulation, SimulatedGripper
 from adaptive_gripper.sim.model import load_config
 from adaptive_gripper.sim.run import run_grasp
 from adaptive_gripper.sim.sweep import expand, load_spec, parse_row, run_sweep
+from adaptive_gripper.theory.jaw_design import TO_MM
 from adaptive_gripper.theory.jaw_regions import (coulomb_alpha_min, coulomb_inside,
                                                  coulomb_polygon, LEFT_EDGE, LENGTH,
                                                  NEGATIVE_GAP, region, REGIONS, signed_distance,
@@ -35,8 +36,7 @@ from adaptive_gripper.theory.rigid_jaw import adaptivity_polygon, alpha_cur, ins
 from adaptive_gripper.validation.rigid_area_plots import (AGREEMENT_FILE, plot_agreement,
                                                           plot_location_times, TIMES_FILE)
 from adaptive_gripper.validation.rigid_area_results import (NEAR_STEPS, PointResult,
-                                                            simulated_alpha_min, SweepResult,
-                                                            TO_MM)
+                                                            simulated_alpha_min, SweepResult)
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 

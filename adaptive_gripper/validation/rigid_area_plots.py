@@ -5,6 +5,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from adaptive_gripper import figures
+from adaptive_gripper.theory.jaw_design import TO_MM
 from adaptive_gripper.theory.jaw_regions import coulomb_alpha_min, coulomb_polygon
 from adaptive_gripper.theory.rigid_jaw import adaptivity_polygon, alpha_bounds
 import numpy as np
@@ -12,8 +13,6 @@ import numpy as np
 if TYPE_CHECKING:
     from adaptive_gripper.validation.rigid_area_results import SweepResult
 
-#: Metres to millimetres (the figures are in mm, the data in SI units).
-TO_MM = 1000.0
 #: File name of the overlay figure.
 AGREEMENT_FILE = 'rigid_area_agreement.png'
 #: File name of the location-time figure.

@@ -4,13 +4,12 @@ from dataclasses import dataclass, field
 import math
 from typing import Optional
 
+from adaptive_gripper.theory.jaw_design import TO_MM
 from adaptive_gripper.theory.jaw_regions import coulomb_alpha_min, REGIONS
 from adaptive_gripper.theory.rigid_jaw import alpha_bounds, alpha_cur, RigidJawParams
 import numpy as np
 from numpy.typing import NDArray
 
-#: Metres to millimetres (the summaries are in mm, the data in SI units).
-TO_MM = 1000.0
 #: A disagreement this many grid steps or fewer from the boundary counts as near it.
 NEAR_STEPS = 1.5
 
