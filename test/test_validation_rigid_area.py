@@ -12,10 +12,10 @@ import math
 
 from adaptive_gripper.grasp import GraspConfig
 from adaptive_gripper.sim.backend import create_simulation
-from adaptive_gripper.theory.rigid_jaw import adaptivity_polygon, inside, load_params
-from adaptive_gripper.validation.rigid_area import (coulomb_alpha_min, coulomb_inside,
-                                                    coulomb_polygon, grid_axes, LEFT_EDGE,
-                                                    NEGATIVE_GAP, plot_agreement,
+from adaptive_gripper.theory.rigid_jaw import (adaptivity_polygon, alpha_bounds, inside,
+                                               load_params)
+from adaptive_gripper.validation.rigid_area import (grid_axes, LEFT_EDGE, NEGATIVE_GAP,
+                                                    plot_agreement,
                                                     plot_location_times, region,
                                                     signed_distance, simulate_point, STROKE,
                                                     sweep, TOP_LINE, violated_conditions)
@@ -123,15 +123,15 @@ def test_simulated_outcome_matches_prediction_far_from_the_boundary(
 
 def test_the_corrected_bound_and_area(params) -> None:
     # arctan 0.2 + arctan 0.2 (f7 = f1 by default).
-    assert math.degrees(coulomb_alpha_min(params)) == pytest.approx(22.620, abs=1e-3)
-    corners = coulomb_polygon(LENGTH, params) / MM
+    assert math.degrees(alpha_bounds(params, 'coulomb')[0]) == pytest.approx(22.620, abs=1e-3)
+    corners = adaptivity_polygon(LENGTH, params, model='coulomb') / MM
     np.testing.assert_allclose(corners, [[7.416, 0.0], [16.167, 0.0], [7.416, 52.503]],
                                atol=1e-3)
     r, a = np.meshgrid(np.linspace(1, 24, 47) * MM, np.linspace(0, 120, 61) * MM)
-    corrected = coulomb_inside(r, a, LENGTH, params)
+    corrected = inside(r, a, LENGTH, params, model='coulomb')
     # A part of the paper's area, and the same as its polygon away from the boundary.
     assert not np.any(corrected & ~inside(r, a, LENGTH, params))
-    distance = signed_distance(r, a, coulomb_polygon(LENGTH, params))
+    distance = signed_distance(r, a, adaptivity_polygon(LENGTH, params, model='coulomb'))
     clear = np.abs(distance) > 1e-9
     np.testing.assert_array_equal((distance > 0)[clear], corrected[clear])
 
@@ -154,7 +154,7 @@ def test_between_the_lines_the_part_stays_wedged(rigid, params, radius, gap) -> 
     point = simulate_point(rigid, radius * MM, gap * MM, LENGTH, params,
                            scale=(1 * MM, 5 * MM), config=GraspConfig(timeout=1.5))
     assert point.region == 'between_lines' and point.grid_distance > 1.5
-    assert math.degrees(point.alpha_start) < math.degrees(coulomb_alpha_min(params)) - 3.0
+    assert math.degrees(point.alpha_start) < math.degrees(alpha_bounds(params, 'coulomb')[0]) - 3.0
     assert point.predicted and not point.predicted_coulomb
     assert not point.success and point.agree_coulomb, point.error
 

@@ -7,8 +7,8 @@ a sweep is predicted to do by the paper's area and by the area corrected for fri
 which of the paper's conditions it breaks.
 """
 
-from adaptive_gripper.theory.rigid_jaw import (a_line, adaptivity_polygon, alpha_bounds, inside,
-                                               long_position_ok, radius_min, RigidJawParams)
+from adaptive_gripper.theory.rigid_jaw import (a_line, alpha_bounds, inside, long_position_ok,
+                                               radius_min, RigidJawParams)
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -18,29 +18,6 @@ LEFT_EDGE = 'R_min'
 TOP_LINE = 'eq16_alpha_min'
 STROKE = 'a_max'
 NEGATIVE_GAP = 'a<0'
-
-
-def coulomb_alpha_min(params: RigidJawParams) -> float:
-    """
-    Return the least angle of link 7 that slides a cylinder toward S, friction on both faces.
-
-    Eqs. (11)-(14) balance link 7's push against the base friction only; with friction f7 on
-    link 7's face as well (``params.f7``, f1 by default) the cylinder self-locks below the
-    theory's ``'coulomb'`` lower bound (22.62 deg for the paper's example), which replaces
-    ``arctan(k_f f2)`` as the top edge of the area (line 16').
-    """
-    return alpha_bounds(params, 'coulomb')[0]
-
-
-def coulomb_inside(R: ArrayLike, a: ArrayLike, length: float,
-                   params: RigidJawParams) -> NDArray[np.bool_]:
-    """Test whether a cylinder (R, l) at the gap a lies in the corrected adaptivity area."""
-    return inside(R, a, length, params, model='coulomb')
-
-
-def coulomb_polygon(length: float, params: RigidJawParams) -> NDArray[np.float64]:
-    """Return the corrected area at length l as a polygon ``[[R, a], ...]`` in m (K = 0: none)."""
-    return adaptivity_polygon(length, params, model='coulomb')
 
 
 #: Regions of the (R, a) plane at psi = 0, for the agreement per region (see :func:`region`).
@@ -58,7 +35,7 @@ def region(R: float, a: float, length: float, params: RigidJawParams) -> str:
         return 'left_of_R_min'
     if a > params.a_max + 1e-12:
         return 'beyond_a_max'
-    if bool(coulomb_inside(R, a, length, params)):
+    if bool(inside(R, a, length, params, model='coulomb')):
         return 'inside_both'
     return 'between_lines' if bool(inside(R, a, length, params)) else 'above_lines'
 

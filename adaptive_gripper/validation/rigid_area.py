@@ -6,7 +6,7 @@ grasped one by one by the simulated rigid jaw of Section 3.1 (``create_simulatio
 and :func:`~adaptive_gripper.sim.run.run_grasp`: link 7 driven by the DC motor until the grasp
 controller says located or names a failure). Each outcome is compared with the analytic
 prediction :func:`~adaptive_gripper.theory.rigid_jaw.inside` and with the area corrected for
-friction on link 7's face (:func:`coulomb_inside`), and each point gets its signed
+friction on link 7's face (its ``'coulomb'`` model), and each point gets its signed
 distance to the boundary of :func:`~adaptive_gripper.theory.rigid_jaw.adaptivity_polygon` and
 the list of analytic conditions it breaks, so that disagreements far from the boundary can be
 traced to the condition (and the mechanics behind it) that the simulation does not reproduce.
@@ -28,8 +28,7 @@ from adaptive_gripper.sim.model import load_config
 from adaptive_gripper.sim.run import run_grasp
 from adaptive_gripper.sim.sweep import expand, load_spec, parse_row, run_sweep
 from adaptive_gripper.theory.jaw_design import TO_MM
-from adaptive_gripper.theory.jaw_regions import (coulomb_alpha_min, coulomb_inside,
-                                                 coulomb_polygon, LEFT_EDGE, LENGTH,
+from adaptive_gripper.theory.jaw_regions import (LEFT_EDGE, LENGTH,
                                                  NEGATIVE_GAP, region, REGIONS, signed_distance,
                                                  STROKE, TOP_LINE, violated_conditions)
 from adaptive_gripper.theory.rigid_jaw import adaptivity_polygon, alpha_cur, inside, RigidJawParams
@@ -119,7 +118,7 @@ def _point_result(R: float, a: float, length: float, params: RigidJawParams,
         distance=float(signed_distance(R, a, polygon)),
         grid_distance=float(signed_distance(R, a, polygon, scale)),
         violated=violated_conditions(R, a, length, params),
-        predicted_coulomb=bool(coulomb_inside(R, a, length, params)),
+        predicted_coulomb=bool(inside(R, a, length, params, model='coulomb')),
         region=region(R, a, length, params), **outcome)
 
 
@@ -281,9 +280,8 @@ def _spacing(values: NDArray[np.float64]) -> float:
     return float(np.min(np.diff(values))) if len(values) > 1 else 1e-3
 
 
-__all__ = ['AGREEMENT_FILE', 'check_grid', 'coulomb_alpha_min', 'coulomb_inside',
-           'coulomb_polygon', 'grid_axes', 'grid_spec', 'LEFT_EDGE', 'LENGTH', 'NEAR_STEPS',
-           'NEGATIVE_GAP', 'plot_agreement', 'plot_location_times', 'PointResult', 'region',
+__all__ = ['AGREEMENT_FILE', 'check_grid', 'grid_axes', 'grid_spec', 'LEFT_EDGE', 'LENGTH',
+           'NEAR_STEPS', 'NEGATIVE_GAP', 'plot_agreement', 'plot_location_times', 'PointResult', 'region',
            'REGIONS', 'run_spec', 'signed_distance', 'simulate_point', 'simulated_alpha_min',
            'spec_grid', 'STROKE', 'sweep', 'SweepResult', 'TIMES_FILE', 'TO_MM', 'TOP_LINE',
            'violated_conditions']

@@ -6,7 +6,6 @@ from typing import TYPE_CHECKING
 
 from adaptive_gripper import figures
 from adaptive_gripper.theory.jaw_design import TO_MM
-from adaptive_gripper.theory.jaw_regions import coulomb_alpha_min, coulomb_polygon
 from adaptive_gripper.theory.rigid_jaw import adaptivity_polygon, alpha_bounds
 import numpy as np
 
@@ -24,8 +23,8 @@ def plot_agreement(result: 'SweepResult', path: 'str | Path') -> Path:
     Draw the simulated outcomes over the analytic adaptivity polygons; write a PNG.
 
     The paper's area at the sweep's length is filled; the Fig. 6 polygons at l_min and l_max are
-    drawn dashed when they differ from it; the corrected area (:func:`coulomb_polygon`) is
-    outlined in red. Circles: located in simulation; crosses: failed. Green: agrees with the
+    drawn dashed when they differ from it; the corrected area (the theory's ``'coulomb'``
+    model) is outlined in red. Circles: located in simulation; crosses: failed. Green: agrees with the
     corrected area's prediction; red: disagrees. Axes in mm.
 
     :param result: the sweep
@@ -46,11 +45,11 @@ def plot_agreement(result: 'SweepResult', path: 'str | Path') -> Path:
             if len(other):
                 ax.plot(*(np.vstack([other, other[:1]]) * TO_MM).T, color='0.35', lw=1.0,
                         linestyle=style, label=f'Fig. 6 area, l = {length * TO_MM:g} mm')
-    corrected = coulomb_polygon(result.length, params)
+    corrected = adaptivity_polygon(result.length, params, model='coulomb')
     if len(corrected):
+        edge = math.degrees(alpha_bounds(params, 'coulomb')[0])
         ax.plot(*(np.vstack([corrected, corrected[:1]]) * TO_MM).T, color='#c0392b', lw=1.6,
-                label=f"corrected area (line 16' at arctan f2 + arctan f7 = "
-                      f'{math.degrees(coulomb_alpha_min(params)):.1f} deg)')
+                label=f"corrected area (line 16' at arctan f2 + arctan f7 = {edge:.1f} deg)")
     groups = {(True, True): ('o', '#2a9d3a', 'located, agrees'),
               (False, True): ('x', '#2a9d3a', 'failed, agrees'),
               (True, False): ('o', '#d62728', 'located, predicted outside'),

@@ -5,7 +5,7 @@ import math
 from typing import Optional
 
 from adaptive_gripper.theory.jaw_design import TO_MM
-from adaptive_gripper.theory.jaw_regions import coulomb_alpha_min, REGIONS
+from adaptive_gripper.theory.jaw_regions import REGIONS
 from adaptive_gripper.theory.rigid_jaw import alpha_bounds, alpha_cur, RigidJawParams
 import numpy as np
 from numpy.typing import NDArray
@@ -33,7 +33,7 @@ class PointResult:
     :param grid_distance: the same distance measured in grid steps (R and a scaled by their
         grid spacing), dimensionless
     :param violated: the analytic conditions the point breaks (empty inside the area)
-    :param predicted_coulomb: the corrected area (:func:`coulomb_inside`) contains the point
+    :param predicted_coulomb: the corrected area (the theory's ``'coulomb'`` model) contains it
     :param region: the point's region (:data:`REGIONS`)
     """
 
@@ -168,7 +168,7 @@ class SweepResult:
                              'agree_coulomb': sum(p.agree_coulomb for p in chosen)}
         return {
             'length': self.length, 'yaw': self.yaw, 'points': len(points),
-            'coulomb_alpha_min_deg': math.degrees(coulomb_alpha_min(self.params)),
+            'coulomb_alpha_min_deg': math.degrees(alpha_bounds(self.params, 'coulomb')[0]),
             'predicted_inside_coulomb': sum(p.predicted_coulomb for p in points),
             'agreement_coulomb': (sum(p.agree_coulomb for p in points) / len(points)
                                   if points else math.nan),
