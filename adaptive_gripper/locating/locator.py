@@ -124,6 +124,13 @@ def contact_gap(contacts: Sequence[Contact], setback: float = 0.0,
     return near
 
 
+def resting_face(section: NDArray[np.float64]) -> tuple[float, float]:
+    """Return where along X the lowest face of a section begins and ends, m (u of its ends)."""
+    section = np.asarray(section, dtype=float)
+    lowest = section[section[:, 1] <= section[:, 1].min() + 1e-6, 0]
+    return float(lowest.min()), float(lowest.max())
+
+
 def guide_base(part: 'PartSpec | None') -> float:
     """
     Return the width along X of the face a prism rests on the guide with, m (0: not a prism).
@@ -133,9 +140,8 @@ def guide_base(part: 'PartSpec | None') -> float:
     """
     if part is None or part_symmetry(part) is not None:
         return 0.0
-    section = np.asarray(part.section, dtype=float)
-    lowest = section[:, 1] <= section[:, 1].min() + 1e-6
-    return float(section[lowest, 0].max() - section[lowest, 0].min())
+    start, end = resting_face(part.section)
+    return end - start
 
 
 def guide_setback(part: 'PartSpec | None') -> float:
@@ -151,9 +157,7 @@ def guide_setback(part: 'PartSpec | None') -> float:
     symmetry = part_symmetry(part)
     if symmetry is not None:
         return float(symmetry[0][0])
-    section = np.asarray(part.section, dtype=float)
-    lowest = section[:, 1] <= section[:, 1].min() + 1e-6
-    return float(section[lowest, 0].min() - section[:, 0].min())
+    return resting_face(part.section)[0] - float(np.min(np.asarray(part.section)[:, 0]))
 
 
 def part_symmetry(part: 'PartSpec | None'

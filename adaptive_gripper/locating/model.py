@@ -46,7 +46,8 @@ from adaptive_gripper.files import config_path
 from adaptive_gripper.hardware.interface import Contact
 from adaptive_gripper.locating.linkage import (check_part, CYLINDER_SIDES, LinkageGeometry,
                                                part_outline)
-from adaptive_gripper.locating.locator import LocatingSnapshot, part_symmetry, snapshot_of
+from adaptive_gripper.locating.locator import (LocatingSnapshot, part_symmetry, resting_face,
+                                               snapshot_of)
 from adaptive_gripper.locating.observer import ContactObserver, Observation, ObserverConfig
 from adaptive_gripper.locating.stages import StageConfig, StageMachine
 from adaptive_gripper.parts import PartSpec
@@ -179,10 +180,9 @@ def placed_supports(outline: NDArray[np.float64], length: float, gap: float, on_
     the end face (two points across it), the stop S at the part's nearest point when
     ``on_stop``, and the contact link's push ``clamp`` (point [x, z], unit direction [x, z]).
     """
-    bottom = outline[outline[:, 1] <= outline[:, 1].min() + 1e-6]
     height = float(outline[:, 1].max())
     contacts = []
-    for u in sorted({float(bottom[:, 0].min()), float(bottom[:, 0].max())}):
+    for u in sorted(set(resting_face(outline))):
         for y in (0.0, length):
             contacts.append(Contact('guide', np.array([gap + u, y, 0.0]),
                                     np.array([0.0, 0.0, 1.0]), 1.0))
