@@ -281,7 +281,7 @@ def _spacing(values: NDArray[np.float64]) -> float:
 
 
 __all__ = ['AGREEMENT_FILE', 'check_grid', 'grid_axes', 'grid_spec', 'LEFT_EDGE', 'LENGTH',
-           'NEAR_STEPS', 'NEGATIVE_GAP', 'plot_agreement', 'plot_location_times', 'PointResult', 'region',
-           'REGIONS', 'run_spec', 'signed_distance', 'simulate_point', 'simulated_alpha_min',
-           'spec_grid', 'STROKE', 'sweep', 'SweepResult', 'TIMES_FILE', 'TO_MM', 'TOP_LINE',
-           'violated_conditions']
+           'NEAR_STEPS', 'NEGATIVE_GAP', 'plot_agreement', 'plot_location_times', 'PointResult',
+           'region', 'REGIONS', 'run_spec', 'signed_distance', 'simulate_point',
+           'simulated_alpha_min', 'spec_grid', 'STROKE', 'sweep', 'SweepResult', 'TIMES_FILE',
+           'TO_MM', 'TOP_LINE', 'violated_conditions']

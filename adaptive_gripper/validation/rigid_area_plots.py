@@ -24,8 +24,8 @@ def plot_agreement(result: 'SweepResult', path: 'str | Path') -> Path:
 
     The paper's area at the sweep's length is filled; the Fig. 6 polygons at l_min and l_max are
     drawn dashed when they differ from it; the corrected area (the theory's ``'coulomb'``
-    model) is outlined in red. Circles: located in simulation; crosses: failed. Green: agrees with the
-    corrected area's prediction; red: disagrees. Axes in mm.
+    model) is outlined in red. Circles: located in simulation; crosses: failed. Green: agrees
+    with the corrected area's prediction; red: disagrees. Axes in mm.
 
     :param result: the sweep
     :param path: PNG file to write (its folder must exist)
