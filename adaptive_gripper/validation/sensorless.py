@@ -128,13 +128,18 @@ def _grasp(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme:
     build = factory(source, compare=True, model_config=model_config)
 
     def tracked() -> CompareLocator:
-        # Built once with the loop, before the spawn, and again as the grasp starts, after
-        # it: the part is pinned then.
-        if pinned and len(made) == 1:
-            pin_part(gripper)
         made.append(build())
         return made[-1]
+
+    pins: list[bool] = []
+
+    def pin_once(*_sample: Any) -> None:
+        # After the grasp's first control period: the part still lies where it was spawned.
+        if not pins:
+            pin_part(gripper)
+            pins.append(True)
     run = run_grasp(gripper, spawned, scheme, offset, timeout=timeout, locator_factory=tracked,
+                    on_progress=pin_once if pinned else None,
                     goal_part=None if same_part(goal, spawned) else goal)
     return run, made[-1]
 
