@@ -72,9 +72,13 @@ def stamp_key(message):
     return message.header.stamp.sec * 10**9 + message.header.stamp.nanosec
 
 
-def assert_motor_cut(client, before):
+def assert_motor_cut(client, before, result):
     """
-    Check that the motor command went to 0 V one control tick after ``before`` (a stamp key).
+    Check that the motor command went to 0 V one control tick after the grasp ended.
+
+    ``before`` is the newest motor state received when the request was sent (a stamp key);
+    under load the received samples lag the driver by a few ticks, so the reference is the later
+    of it and the tick the driver ended the grasp on (the result's final state).
 
     The tick in flight when the request came may still show the old voltage. From the next tick
     on, the applied voltage falls: with 0 V commanded, the driver's current limiter only lets
@@ -82,6 +86,7 @@ def assert_motor_cut(client, before):
     it decays to 0 V and stays there; with any voltage still commanded it would not fall.
     """
     recorder = client.recorder
+    before = max(before, stamp_key(result.final_state))
 
     def after_request():
         return [message.voltage for message in sorted(recorder.motor, key=stamp_key)
@@ -237,7 +242,7 @@ def test_busy_then_cancel_cuts_the_motor(gripper):
     result = gripper.grasp_result(first, timeout=10.0)
     assert result.error_code == RESULT.ERROR_CANCELED and not result.success
     assert first.status == 5  # GoalStatus.STATUS_CANCELED
-    assert_motor_cut(gripper, before)
+    assert_motor_cut(gripper, before, result)
 
 
 def test_stop_ends_the_grasp_and_cuts_the_motor(gripper):
@@ -253,7 +258,7 @@ def test_stop_ends_the_grasp_and_cuts_the_motor(gripper):
     assert stopped.success and 'grasp aborted' in stopped.message
     result = gripper.grasp_result(handle, timeout=10.0)
     assert result.error_code == RESULT.ERROR_STOPPED and not result.success
-    assert_motor_cut(gripper, before)
+    assert_motor_cut(gripper, before, result)
 
 
 def parameter(name, value):
