@@ -49,7 +49,7 @@ class Recorder:
 
 
 @pytest.fixture(scope='module')
-def gripper(module_ros_domain_id):
+def shared_gripper(module_ros_domain_id):
     """
     Yield a client of the module's bring-up; check that the bring-up stops cleanly after.
 
@@ -66,6 +66,13 @@ def gripper(module_ros_domain_id):
         code = bringup.stop()
     assert code == 0, f'bring-up exited with {code}:\n{bringup.log()}'
     assert not bringup.alive()
+
+
+@pytest.fixture
+def gripper(shared_gripper):
+    """The shared client; after the test, a stop, so a test that failed mid-grasp leaves none."""
+    yield shared_gripper
+    assert shared_gripper.trigger('stop').success
 
 
 def stamp_key(message):
@@ -252,7 +259,8 @@ def test_stop_ends_the_grasp_and_cuts_the_motor(gripper):
     assert gripper.spawn(preset_part('P'), 0.04).success
     handle = grasp_until_stage(gripper, make_goal(preset_part('P'), timeout=60.0),
                                STAGE.STAGE_APPROACH)
-    assert recorder.motor[-1].voltage > 0.0
+    # the feedback can overtake the motor topic: wait for a sample of the drive running
+    assert gripper.spin_until(lambda: recorder.motor and recorder.motor[-1].voltage > 0.0, 10.0)
     before = max(stamp_key(message) for message in recorder.motor)
     stopped = gripper.trigger('stop')
     assert stopped.success and 'grasp aborted' in stopped.message
