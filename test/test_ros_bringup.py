@@ -243,7 +243,7 @@ def test_busy_then_cancel_cuts_the_motor(gripper):
                               STAGE.STAGE_APPROACH)
     second = gripper.grasp(make_goal(preset_part('T1')), timeout=10.0)
     assert second.error_code == RESULT.ERROR_BUSY and 'already running' in second.message
-    assert recorder.motor[-1].voltage > 0.0
+    assert gripper.spin_until(lambda: recorder.motor and recorder.motor[-1].voltage > 0.0, 10.0)
     before = max(stamp_key(message) for message in recorder.motor)
     assert gripper.cancel(first).return_code == 0
     result = gripper.grasp_result(first, timeout=10.0)
