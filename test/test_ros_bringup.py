@@ -70,7 +70,7 @@ def shared_gripper(module_ros_domain_id):
 
 @pytest.fixture
 def gripper(shared_gripper):
-    """The shared client; after the test, a stop, so a test that failed mid-grasp leaves none."""
+    """Yield the shared client; after the test, stop, so a test failed mid-grasp leaves none."""
     yield shared_gripper
     assert shared_gripper.trigger('stop').success
 
