@@ -19,6 +19,7 @@ always the present ones (their forces make the clamping wrench).
 
 from dataclasses import dataclass
 import math
+import statistics
 from typing import Any, Optional, Sequence
 
 from adaptive_gripper.hardware.contacts import cluster_contacts
@@ -264,20 +265,23 @@ class ContactLocator:
         """
         if not supports:
             return None
-        now = np.array([c.position for c in supports], dtype=float)
-        then = np.array([c.position for _, c in kept], dtype=float)
-        same = (np.array([c.body for c in supports])[:, None]
-                == np.array([c.body for _, c in kept])[None, :])
-        delta = now[:, None, :] - then[None, :, :]
-        near = (same & (np.abs(delta[:, :, 1]) < self.match_distance)
-                & (np.abs(delta[:, :, 2]) < self.match_distance)
-                & (np.abs(delta[:, :, 0]) <= self.memory_distance))
-        moves = np.where(near, np.abs(delta[:, :, 0]), np.inf)
-        best = moves.argmin(axis=1)
-        paired = np.isfinite(moves[np.arange(len(supports)), best])
-        if not paired.any():
-            return None
-        return float(np.median(delta[np.arange(len(supports)), best, 0][paired]))
+        match, reach = self.match_distance, self.memory_distance
+        # Plain floats: a few dozen points, where numpy's overhead per call would dominate.
+        then: dict[str, list[list[float]]] = {}
+        for _, contact in kept:
+            then.setdefault(contact.body, []).append(contact.position.tolist())
+        moves = []
+        for contact in supports:
+            x, y, z = contact.position.tolist()
+            nearest, move = math.inf, 0.0
+            for old_x, old_y, old_z in then.get(contact.body, ()):
+                dx = x - old_x
+                if (abs(y - old_y) < match and abs(z - old_z) < match and abs(dx) <= reach
+                        and abs(dx) < nearest):
+                    nearest, move = abs(dx), dx
+            if nearest < math.inf:
+                moves.append(move)
+        return float(statistics.median(moves)) if moves else None
 
     def step(self, state: Any) -> LocatingSnapshot:
         """
