@@ -1,10 +1,14 @@
 """Recording a grasp to MCAP: every topic with its schema, the counts match the grasp's samples."""
 
+import io
 import signal
+import time
 
+from adaptive_gripper.cli.record import drain
 from adaptive_gripper.ros.client import client_session, make_goal, preset_part
 from adaptive_gripper.ros.process import BringupProcess
-from adaptive_gripper.ros.recording import full_topic, schema_text, TOPICS
+from adaptive_gripper.ros.recording import (full_topic, McapRecorder, schema_text,
+                                            subscribe_all, TOPICS)
 from adaptive_gripper_interfaces.msg import LocatingState
 from diagnostic_msgs.msg import DiagnosticArray
 from mcap.reader import make_reader
@@ -47,11 +51,10 @@ def test_a_recorded_grasp_has_every_topic_and_every_sample(bringup, tmp_path):
         result = client.grasp(make_goal(preset_part('T1'), timeout=10.0), timeout=60.0)
         assert result.success
         # the recorder gets what this client gets: a held state after the result and the next
-        # diagnostics (published once a second). Two of them: when this client has the second,
-        # the recorder has had a whole second to take the first (it stops at once on SIGINT).
+        # diagnostics (published once a second); stopped then, it still takes what had arrived
         end = result.final_state.header.stamp
         seen = len(diagnostics)
-        assert client.spin_until(lambda: len(diagnostics) > seen + 1 and any(
+        assert client.spin_until(lambda: len(diagnostics) > seen and any(
             (state.header.stamp.sec, state.header.stamp.nanosec) > (end.sec, end.nanosec)
             for state in states), 10.0)
         recorder.send_signal(signal.SIGINT)
@@ -77,3 +80,24 @@ def test_a_recorded_grasp_has_every_topic_and_every_sample(bringup, tmp_path):
     assert counts['/gripper/robot_description'] == 1
     # every control sample of the grasp: as many locating states as ticks
     assert len(stages) == round(result.total_time / 0.004)
+
+
+def test_stopping_writes_the_messages_that_had_arrived(ros_domain_id):
+    with client_session('drain_recorder') as recording, \
+            client_session('drain_probe') as probe:
+        recorder = McapRecorder(io.BytesIO())
+        subscribe_all(recording.node, recorder.write, '/gripper')
+        topic = '/gripper/locating_state'
+        received: list = []
+        probe.node.create_subscription(LocatingState, topic, received.append, 100)
+        publisher = probe.node.create_publisher(LocatingState, topic, 100)
+        assert probe.spin_until(lambda: publisher.get_subscription_count() >= 2, 20.0)
+        for stage in range(20):
+            publisher.publish(LocatingState(stage=stage % 8))
+        # the same samples reach the probe: they wait in the recorder's queue, not yet taken
+        assert probe.spin_until(lambda: len(received) == 20, 10.0)
+        assert recorder.counts[topic] == 0
+        deadline = time.monotonic() + 10.0
+        while recorder.counts[topic] < 20 and time.monotonic() < deadline:
+            drain(recording, recorder)
+        assert recorder.counts[topic] == 20

@@ -6,10 +6,14 @@ from pathlib import Path
 import time
 
 from adaptive_gripper.cli.common import CliError
-from adaptive_gripper.ros.client import client_session
+from adaptive_gripper.ros.client import client_session, GripperClient
 from adaptive_gripper.ros.recording import McapRecorder, subscribe_all, TOPICS
 
 HELP = 'record every topic of a running gripper into an MCAP file (opens in Foxglove)'
+
+# On stopping, the messages already received but not yet taken are still written: the recorder
+# takes them until none is waiting, for at most this long (s).
+DRAIN_LIMIT = 2.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -40,7 +44,24 @@ def run(args: argparse.Namespace) -> int:
             client.spin_until(lambda: False, max(0.0, deadline - time.monotonic()))
         except KeyboardInterrupt:
             pass
-        recorder.finish()
+        try:
+            drain(client, recorder)
+        except KeyboardInterrupt:
+            pass
+        finally:
+            recorder.finish()
     written = ', '.join(f'{topic} {count}' for topic, count in recorder.counts.items() if count)
     print(f'wrote {sum(recorder.counts.values())} messages to {path}: {written or "none"}')
     return 0
+
+
+def drain(client: GripperClient, recorder: McapRecorder, limit: float = DRAIN_LIMIT) -> None:
+    """Take the messages that wait in the subscriptions' queues, for at most ``limit`` s."""
+    deadline = time.monotonic() + limit
+    idle = 0
+    # Two spins in a row that write nothing: no message was waiting (one may have served an
+    # event of the client's own, such as a discovery).
+    while idle < 2 and time.monotonic() < deadline:
+        before = sum(recorder.counts.values())
+        client.executor.spin_once(timeout_sec=0.0)
+        idle = idle + 1 if sum(recorder.counts.values()) == before else 0
