@@ -46,8 +46,8 @@ def cluster_contacts(contacts: Iterable[Contact], distance: float = 0.003,
         return contacts, list(range(count))
     # Plain floats: an instant has a few dozen contacts at most, where numpy's overhead per call
     # (about 1 us) costs more than the arithmetic (this runs three times per control period).
-    points = np.array([c.position for c in contacts], dtype=float).tolist()
-    normals = np.array([c.normal for c in contacts], dtype=float).tolist()
+    rows = np.hstack([np.array([c.position for c in contacts], dtype=float),
+                      np.array([c.normal for c in contacts], dtype=float)]).tolist()
     forces = [float(c.normal_force) for c in contacts]
     limit = distance * distance
     cosine = math.cos(angle)
@@ -60,9 +60,9 @@ def cluster_contacts(contacts: Iterable[Contact], distance: float = 0.003,
     for queue in queues.values():
         while queue:
             seed, members, rest = queue[0], [queue[0]], []
-            (px, py, pz), (nx, ny, nz) = points[seed], normals[seed]
+            px, py, pz, nx, ny, nz = rows[seed]
             for other in queue[1:]:
-                (qx, qy, qz), (mx, my, mz) = points[other], normals[other]
+                qx, qy, qz, mx, my, mz = rows[other]
                 if ((qx - px) ** 2 + (qy - py) ** 2 + (qz - pz) ** 2 < limit
                         and nx * mx + ny * my + nz * mz > cosine):
                     members.append(other)
@@ -75,18 +75,18 @@ def cluster_contacts(contacts: Iterable[Contact], distance: float = 0.003,
     sums, totals = [], []
     for _, members in clusters:
         total = sum(forces[index] for index in members)
-        row = [0.0] * 7
+        sx = sy = sz = tx = ty = tz = sw = 0.0
         for index in members:
             weight = forces[index] if total > 0 else 1.0
-            (px, py, pz), (nx, ny, nz) = points[index], normals[index]
-            row[0] += weight * px
-            row[1] += weight * py
-            row[2] += weight * pz
-            row[3] += weight * nx
-            row[4] += weight * ny
-            row[5] += weight * nz
-            row[6] += weight
-        sums.append(row)
+            px, py, pz, nx, ny, nz = rows[index]
+            sx += weight * px
+            sy += weight * py
+            sz += weight * pz
+            tx += weight * nx
+            ty += weight * ny
+            tz += weight * nz
+            sw += weight
+        sums.append((sx, sy, sz, tx, ty, tz, sw))
         totals.append(total)
     # One array for all clusters; each contact gets a row of it (numpy per row costs more).
     table = np.array(sums)

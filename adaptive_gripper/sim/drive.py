@@ -91,8 +91,11 @@ class Drive:
         drive_force = _DRIVE_MARGIN * motor.params.output_torque(motor.current_limit)
         upper, lower = (scene.motor_range[1] - _END_STOP_BAND,
                         scene.motor_range[0] + _END_STOP_BAND)
+        # The client's calls looked up once (each lookup binds its id anew).
+        read_joints, set_motor = client.getJointStates, client.setJointMotorControl2
+        set_torques, step = client.setJointMotorControlArray, client.stepSimulation
         for _ in range(steps):
-            states = client.getJointStates(body, ids)
+            states = read_joints(body, ids)
             if self.opening:
                 remaining = states[0][0]
                 if remaining <= _OPEN_TOLERANCE:
@@ -118,14 +121,12 @@ class Drive:
             # The jaw's end stops are rigid: the rotor stops there (its momentum is lost).
             if (angle >= upper and speed > 0) or (angle <= lower and speed < 0):
                 speed = motor.velocity = 0.0
-            client.setJointMotorControl2(body, motor_id, pybullet.VELOCITY_CONTROL,
-                                         targetVelocity=speed,
-                                         force=drive_force * (100.0 if blocked else 1.0))
-            client.setJointMotorControlArray(
-                body, free_ids, pybullet.TORQUE_CONTROL,
-                forces=[spring_torque(spring, state[0], state[1])
-                        for state, spring in zip(states[1:], free_gains)])
-            client.stepSimulation()
+            set_motor(body, motor_id, pybullet.VELOCITY_CONTROL, targetVelocity=speed,
+                      force=drive_force * (100.0 if blocked else 1.0))
+            set_torques(body, free_ids, pybullet.TORQUE_CONTROL,
+                        forces=[spring_torque(spring, state[0], state[1])
+                                for state, spring in zip(states[1:], free_gains)])
+            step()
 
 
 def spring_torque(spring: tuple[float, ...], angle: float, velocity: float) -> float:
