@@ -241,8 +241,8 @@ class ContactLocator:
         shift = self._part_motion(supports, kept) if kept else None
         if shift is None:
             kept = []
-        old = [(t, Contact(c.body, c.position + np.array([shift, 0.0, 0.0]), c.normal,
-                           c.normal_force))
+        moved = np.array([shift or 0.0, 0.0, 0.0])
+        old = [(t, Contact(c.body, c.position + moved, c.normal, c.normal_force))
                for t, c in kept if t >= stamp - self.memory and c.body in present]
         # The newest first: a cluster takes the time of its newest member, its seed.
         old.sort(key=lambda entry: -entry[0])
