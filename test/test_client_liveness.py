@@ -1,5 +1,7 @@
 """
-The clients notice a driver killed during a grasp, and ``experiment`` keeps the user's domain.
+The clients notice a lost driver or reply, and ``experiment`` keeps the user's domain.
+
+A client resends a first idempotent call whose reply is lost.
 
 The driver is ``driver_double.py`` in a child process on the test's own ROS_DOMAIN_ID: it accepts a
 grasp and never ends it, and is killed with SIGKILL (no goodbye on the ROS graph) mid-grasp.
@@ -9,10 +11,19 @@ import os
 from pathlib import Path
 import subprocess
 import sys
+import threading
+import time
 
 from adaptive_gripper.cli.common import CliError
 from adaptive_gripper.cli.experiment import user_domain_id
+from adaptive_gripper.ros.client import client_session, FIRST_REPLY_WAIT
 import pytest
+import rclpy
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.context import Context
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
+from std_srvs.srv import Trigger
 
 TOP = Path(__file__).resolve().parents[1]
 DOUBLE = Path(__file__).with_name('driver_double.py')
@@ -95,3 +106,43 @@ def test_the_users_domain_is_read(value: 'str | None', expected: 'int | None') -
 def test_a_bad_domain_is_refused(value: str) -> None:
     with pytest.raises(CliError, match='ROS_DOMAIN_ID must be an integer'):
         user_domain_id({'ROS_DOMAIN_ID': value})
+
+
+def test_an_idempotent_first_call_whose_reply_is_lost_is_sent_again(ros_domain_id):
+    # A release server that holds its first request's answer until a second request has come
+    # (as when the first reply is lost to discovery): the client's first trigger gets the second
+    # answer, and the held one, sent later, is dropped.
+    context = Context()
+    rclpy.init(args=[], context=context, signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node('release_double', namespace='/gripper', context=context)
+    second_came, requests = threading.Event(), []
+
+    def on_release(_request, response):
+        requests.append(len(requests) + 1)
+        number = len(requests)
+        if number == 1:
+            second_came.wait(30.0)
+        else:
+            second_came.set()
+        response.success, response.message = True, f'answer to request {number}'
+        return response
+    node.create_service(Trigger, 'release', on_release, callback_group=ReentrantCallbackGroup())
+    executor = MultiThreadedExecutor(context=context)
+    executor.add_node(node)
+    server = threading.Thread(target=executor.spin, daemon=True)
+    server.start()
+    try:
+        with client_session('resend_client', alive_timeout=30.0) as client:
+            started = time.monotonic()
+            answer = client.trigger('release', timeout=10.0)
+            assert answer.success and answer.message == 'answer to request 2'
+            assert FIRST_REPLY_WAIT <= time.monotonic() - started < 10.0
+            # later calls are not sent twice: their replies are not raced by discovery
+            assert client.trigger('release', timeout=10.0).message == 'answer to request 3'
+            assert len(requests) == 3
+    finally:
+        second_came.set()
+        executor.shutdown(timeout_sec=5.0)
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+        server.join(10.0)

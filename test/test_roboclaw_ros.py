@@ -152,12 +152,8 @@ def test_grasp_through_the_emulator_is_located_by_the_model_estimator(ros_domain
         with client_session('roboclaw_client') as client:
             assert client.wait_for_driver(30.0), bringup.log()
             # The unpowered linkage creeps closed while the rig starts: open it first, as the
-            # simulation's grasp starts open. The first call's reply can be lost while discovery
-            # matches the reply topic (GripperClient.call); release is idempotent: ask again.
-            try:
-                opened = client.trigger('release', timeout=10.0)
-            except TimeoutError:
-                opened = client.trigger('release', timeout=10.0)
+            # simulation's grasp starts open.
+            opened = client.trigger('release', timeout=20.0)
             assert opened.success, opened.message
             result = client.grasp(make_goal(preset_part(part), scheme), timeout=60.0)
     finally:

@@ -40,6 +40,9 @@ SCHEME_NAMES = {value: name for name, value in SCHEMES.items()}
 # Wall time given to discovery before a service client's first request, s.
 FIRST_CALL_SETTLE = 0.2
 
+# Wall time after which an idempotent first request without a reply is sent again, s.
+FIRST_REPLY_WAIT = 2.0
+
 # Grasp result error codes by value, for messages: {1: 'ERROR_INVALID_GOAL', ...}
 ERROR_NAMES = {getattr(Grasp.Result, name): name for name in dir(Grasp.Result)
                if name.startswith('ERROR_')}
@@ -168,23 +171,43 @@ class GripperClient:
             self._heard = now
         return now - self._heard > self.alive_timeout
 
-    def call(self, client: Any, request: Any, timeout: float = 10.0) -> Any:
-        """Call a service and wait for its response (TimeoutError past ``timeout`` s)."""
+    def call(self, client: Any, request: Any, timeout: float = 10.0,
+             idempotent: bool = False) -> Any:
+        """
+        Call a service and wait for its response (TimeoutError past ``timeout`` s).
+
+        :param idempotent: the request may be carried out twice: on the first call of
+            ``client``, when no reply has come within FIRST_REPLY_WAIT s, it is sent once more
+            (a reply sent while discovery still matches the reply topic is lost)
+        """
         if not self.spin_until(client.service_is_ready, timeout):
             raise TimeoutError(f'service {client.srv_name} not available within {timeout:g} s')
-        if client not in self._called:
+        first = client not in self._called
+        if first:
             # Ready means the server reads requests; its replies reach this client once the
             # reply topic is matched too, which discovery may finish a moment later (a reply
             # sent before that is lost). Give it that moment before the first request.
             self._called.add(client)
             self.spin_until(lambda: False, FIRST_CALL_SETTLE)
-        return self.wait_future(client.call_async(request), timeout, client.srv_name)
+        deadline = time.monotonic() + timeout
+        future = client.call_async(request)
+        if first and idempotent and timeout > FIRST_REPLY_WAIT:
+            try:
+                return self.wait_future(future, FIRST_REPLY_WAIT, client.srv_name)
+            except TimeoutError:
+                client.remove_pending_request(future)
+                future = client.call_async(request)
+        try:
+            return self.wait_future(future, max(0.0, deadline - time.monotonic()),
+                                    client.srv_name)
+        except TimeoutError:
+            raise TimeoutError(f'no reply to {client.srv_name} within {timeout:g} s') from None
 
     def trigger(self, name: str, timeout: float = 10.0) -> Trigger.Response:
-        """Call one of the Trigger services: 'stop', 'release' or 'reset'."""
+        """Call one of the Trigger services: 'stop', 'release' or 'reset' (each idempotent)."""
         clients = {'stop': self.stop_client, 'release': self.release_client,
                    'reset': self.reset_client}
-        return self.call(clients[name], Trigger.Request(), timeout)
+        return self.call(clients[name], Trigger.Request(), timeout, idempotent=True)
 
     def spawn(self, part: Part, offset: float, yaw: float = 0.0,
               timeout: float = 10.0) -> SpawnPart.Response:
