@@ -18,6 +18,9 @@ and nothing moves). In ``idle`` the loop reads the backend without stepping it: 
 gripper then holds still, so a part spawned and grasped later starts from the same state
 however long it waited.
 
+The per-tick steps of ``holding``, ``opening`` and ``settling`` and the switches between the
+modes are in ``control/modes.py``.
+
 Requests from other threads (``control/requests.py``: :meth:`submit`, :meth:`submit_grasp`,
 :meth:`stop_active`, ...) are queued under a lock and carried out at the start of the next tick,
 in order. No exception leaves
@@ -39,45 +42,27 @@ from typing import Any, Callable
 
 from adaptive_gripper.control.jobs import (DriverSettings, FeedbackCallback, GraspGoal, GraspJob,
                                            GraspOutcome, idle_snapshot, TickOutput)
+from adaptive_gripper.control.modes import (jaws_open, LoopModes, MODES, OPEN_ANGLE,
+                                            OPEN_BLOCKED_SPEED, OPEN_BLOCKED_TIME, OPEN_SPEED,
+                                            REST_SPEED, REST_TIME, SETTLE_LIMIT)
 from adaptive_gripper.control.requests import LoopRequests
 from adaptive_gripper.control.stall import StallDetector
 from adaptive_gripper.grasp import (ERROR_HARDWARE, ERROR_INVALID_GOAL, ERROR_NONE, GraspConfig,
                                     GraspController)
 from adaptive_gripper.hardware.interface import GripperHardware, HardwareState, SimulationControls
 from adaptive_gripper.locating.locator import ContactLocator
-from adaptive_gripper.locating.stages import APPROACH, FAILED, IDLE, stage_name
+from adaptive_gripper.locating.stages import APPROACH, FAILED, stage_name
 from adaptive_gripper.parts import PartSpec
 
-# The loop's records, importable from here as from control.jobs.
+# The loop's records and its modes' thresholds, importable from here as from control.jobs and
+# control.modes.
 __all__ = ['DriverLoop', 'DriverSettings', 'FeedbackCallback', 'GraspGoal', 'GraspJob',
            'GraspOutcome', 'idle_snapshot', 'jaws_open', 'TickOutput', 'MODES', 'OPEN_ANGLE',
            'OPEN_BLOCKED_SPEED', 'OPEN_BLOCKED_TIME', 'OPEN_SPEED', 'REST_SPEED', 'REST_TIME',
            'SETTLE_LIMIT']
 
-#: Motor angle (rad) within which the jaws count as open (0 is the open pose; 0.1 rad ~ 6 deg of
-#: a ~1.2 rad stroke: the simulated drive creeps the last tenth of a radian in against friction).
-OPEN_ANGLE = 0.1
-#: ... while the motor is no faster than this, rad/s.
-OPEN_SPEED = 0.5
-#: An opening motor slower than this (rad/s) for OPEN_BLOCKED_TIME (s) short of open is blocked.
-OPEN_BLOCKED_SPEED = 0.01
-OPEN_BLOCKED_TIME = 1.5
-#: The mechanism is at rest when no joint moves faster than this, rad/s (m/s) ...
-REST_SPEED = 1e-3
-#: ... for this long, s; settling gives up waiting for rest after SETTLE_LIMIT s.
-REST_TIME = 0.05
-SETTLE_LIMIT = 2.0
 
-MODES = ('idle', 'grasping', 'holding', 'opening', 'settling')
-
-
-def jaws_open(state: HardwareState) -> bool:
-    """Return whether the jaws are back at their open pose (motor near angle 0, at rest)."""
-    motor = state.motor
-    return motor.position <= OPEN_ANGLE and abs(motor.velocity) < OPEN_SPEED
-
-
-class DriverLoop(LoopRequests):
+class DriverLoop(LoopRequests, LoopModes):
     """Runs the gripper one control tick at a time; see the module docstring."""
 
     def __init__(self, hardware: GripperHardware, settings: 'DriverSettings | None' = None,
@@ -332,70 +317,6 @@ class DriverLoop(LoopRequests):
             job.future.set_result(outcome)
         else:
             finished.append((job.future, outcome))
-
-    def _hold_tick(self, state: HardwareState) -> None:
-        """Keep the located state while the part is held; a part pulled out ends the hold."""
-        # The grasp's source judges: contacts where they are sensed, the motor for a model.
-        judge = getattr(self.locator, 'part_lost', None)
-        if not (judge(state) if judge is not None else not state.contacts):
-            self._held_contactless_since = None
-            return
-        if self._held_contactless_since is None:
-            self._held_contactless_since = state.stamp
-        if state.stamp - self._held_contactless_since >= self.controller.config.lost_time:
-            self._cut_motor()
-            self.last_error = 'part lost while held: no contact with the part any more'
-            self._locating = replace(self._locating, stage=FAILED, stage_name=stage_name(FAILED),
-                                     contact_count=0)
-
-    def _open_tick(self, state: HardwareState) -> None:
-        """End an opening when the jaws are open, or when the motor has stopped short of it."""
-        blocked = abs(state.motor.velocity) < OPEN_BLOCKED_SPEED
-        if not blocked:
-            self._open_blocked_since = None
-        elif self._open_blocked_since is None:
-            self._open_blocked_since = state.stamp
-        if jaws_open(state):
-            result = 'jaws open'
-            self._locating = replace(self._locating, stage=IDLE, stage_name=stage_name(IDLE))
-        elif blocked and state.stamp - self._open_blocked_since >= OPEN_BLOCKED_TIME:
-            result = (f'the jaws stopped {state.motor.position:.3f} rad short of open: '
-                      'something blocks them; call release again or reset')
-        else:
-            return
-        # Stop driving the motor (it would creep on against its friction, or push on).
-        self._end_opening(result)
-        self._cut_motor()
-
-    def _settle_tick(self, state: HardwareState) -> None:
-        """Step on after the motor was cut until the mechanism is at rest."""
-        moving = any(abs(speed) > REST_SPEED for speed in state.joint_velocities)
-        if moving:
-            self._rest_since = None
-        elif self._rest_since is None:
-            self._rest_since = state.stamp
-        if ((self._rest_since is not None and state.stamp - self._rest_since >= REST_TIME)
-                or state.stamp - self._settle_start >= SETTLE_LIMIT):
-            self._set_mode('idle')
-
-    def _cut_motor(self) -> None:
-        self.hardware.set_voltage(0.0)
-        if self.mode in ('holding', 'opening', 'grasping'):
-            self._set_mode('settling')
-        self._end_opening('the opening was interrupted by stop, reset or a grasp')
-
-    def _end_opening(self, result: str) -> None:
-        opening, self._opening = self._opening, None
-        if opening is not None and not opening.done():
-            opening.set_result(result)
-
-    def _set_mode(self, mode: str) -> None:
-        if mode == 'settling':
-            self._settle_start = self._state.stamp
-            self._rest_since = None
-        if mode != self.mode:
-            self._stall.reset()
-        self.mode = mode
 
     def _fault(self, message: str, finished: list) -> TickOutput:
         """Latch a fault raised inside the tick: end the grasp, cut the motor."""
