@@ -1,0 +1,192 @@
+"""
+The ``gripper_driver`` node's requests: the grasp action, ``locate``, the triggers, ``sim/*``.
+
+:class:`DriverRequests` is the request half of the node
+:class:`~adaptive_gripper.nodes.driver.GripperDriver` (its wiring, its control thread and its
+publishing are in ``nodes/driver.py``). Its callbacks run in the node's reentrant callback
+group: they check the request, hand it to the :class:`~adaptive_gripper.control.loop.DriverLoop`
+and wait on the loop's :class:`concurrent.futures.Future` at most a bounded wall time (cancel
+only queues its stop), then answer from what the loop returned. They are apart from the node
+because they only translate between the interfaces' messages and the loop's requests; they
+create no ROS entity.
+"""
+
+from concurrent.futures import Future, TimeoutError as FutureTimeout
+import math
+from typing import Any
+
+from adaptive_gripper.control.jobs import GraspOutcome
+from adaptive_gripper.grasp import ERROR_CANCELED, ERROR_HARDWARE
+from adaptive_gripper.hardware.interface import HardwareState, SIM_FAULTS
+from adaptive_gripper.locating.locator import LocatingSnapshot
+from adaptive_gripper.ros import conversions
+from adaptive_gripper.ros.backend import goal_limits, max_offset
+from adaptive_gripper.ros.goals import (check_adaptivity_area, GoalRefused, validate_goal,
+                                        ValidGoal)
+from adaptive_gripper_interfaces.action import Grasp
+from adaptive_gripper_interfaces.srv import InjectFault, Locate, SpawnPart
+from rclpy.action import CancelResponse
+from std_srvs.srv import Trigger
+
+# Wall time a request waits for the control loop to take it (a stuck loop answers with this).
+COMMAND_TIMEOUT = 5.0
+RELEASE_TIMEOUT = 20.0
+
+
+class DriverRequests:
+    """The request callbacks of :class:`~adaptive_gripper.nodes.driver.GripperDriver`."""
+
+    def _wait(self, future: Future, timeout: float, what: str) -> Any:
+        """Wake the loop and wait for ``future`` at most ``timeout`` s of wall time."""
+        self._wake.set()
+        try:
+            return future.result(timeout)
+        except FutureTimeout:
+            raise RuntimeError(f'the control loop did not {what} within {timeout:g} s') from None
+
+    def _validate(self, message: Any) -> ValidGoal:
+        loop = self.loop
+        limits = goal_limits(loop.hardware, loop.settings.max_current,
+                             loop.settings.default_current, loop.settings.default_timeout)
+        goal = validate_goal(message, limits)
+        if self._rigid_params is not None:
+            # the gap a: the part's spawn offset, or the default offset it would be spawned at
+            offset = (loop.spawned[1] if loop.in_gripper(goal.part)
+                      else loop.settings.default_offset)
+            check_adaptivity_area(goal, offset, self._rigid_params)
+        return goal
+
+    def _run_goal(self, message: Any, feedback: Any = None) -> Grasp.Result:
+        """Run a goal; an unexpected error is the goal's answer (ERROR_HARDWARE), not a crash."""
+        try:
+            return self._run_valid_goal(message, feedback)
+        except Exception as error:  # noqa: B902 (no exception may leave a callback)
+            self.get_logger().error(f'goal failed inside the driver: {error!r}')
+            return Grasp.Result(success=False, error_code=ERROR_HARDWARE,
+                                message=f'internal error in the driver: {error}; call reset')
+
+    def _run_valid_goal(self, message: Any, feedback: Any) -> Grasp.Result:
+        """Validate a goal, hand it to the loop and wait (bounded) until the loop ends it."""
+        future: Future = Future()
+        try:
+            goal = self._validate(message)
+        except GoalRefused as refused:
+            self.loop.refuse(future, refused.code, refused.message)
+            self.get_logger().warning(f'goal refused: {refused.message}')
+            return self._result(future.result())
+        future = self.loop.submit_grasp(goal, feedback)
+        # The grasp's own timeout runs in backend time: allow for a slow simulation.
+        limit = goal.timeout / min(1.0, self.real_time_factor or 1.0) * 2.0 + 30.0
+        try:
+            outcome = self._wait(future, limit, 'end the grasp')
+        except RuntimeError as error:
+            self.loop.stop_active(ERROR_HARDWARE, str(error))
+            try:
+                outcome = self._wait(future, COMMAND_TIMEOUT, 'end the grasp')
+            except RuntimeError:
+                return Grasp.Result(success=False, error_code=ERROR_HARDWARE,
+                                    message=f'{error}: call reset')
+        if not outcome.success:
+            self.get_logger().warning(f'grasp ended: {outcome.message}')
+        return self._result(outcome)
+
+    def _result(self, outcome: GraspOutcome) -> Grasp.Result:
+        header = next((header for snapshot, header in reversed(self._published)
+                       if snapshot is outcome.final), None) or self._header(self.loop.state)
+        return Grasp.Result(success=outcome.success, error_code=outcome.error_code,
+                            message=outcome.message, location_time=outcome.location_time,
+                            total_time=outcome.total_time,
+                            final_state=self.estimator.message(outcome.final, header))
+
+    def _execute(self, goal_handle: Any) -> Grasp.Result:
+        def feedback(snapshot: LocatingSnapshot, state: HardwareState, elapsed: float) -> None:
+            header = self._header(state)
+            goal_handle.publish_feedback(Grasp.Feedback(
+                state=self.estimator.message(snapshot, header),
+                motor=conversions.motor_to_msg(state.motor, header), elapsed=elapsed))
+        result = self._run_goal(goal_handle.request, feedback)
+        if result.success:
+            goal_handle.succeed()
+        elif goal_handle.is_cancel_requested:
+            goal_handle.canceled()
+        else:
+            goal_handle.abort()
+        return result
+
+    def _on_cancel(self, goal_handle: Any) -> CancelResponse:
+        # Cut the motor at the next tick, not when the execute callback next wakes up.
+        self.loop.stop_active(ERROR_CANCELED, 'canceled by the client')
+        self._wake.set()
+        return CancelResponse.ACCEPT
+
+    def _on_locate(self, request: Locate.Request, response: Locate.Response) -> Locate.Response:
+        result = self._run_goal(request)
+        for name in ('success', 'error_code', 'message', 'location_time', 'total_time',
+                     'final_state'):
+            setattr(response, name, getattr(result, name))
+        return response
+
+    def _trigger(self, response: Trigger.Response, future: Future, timeout: float,
+                 what: str) -> Trigger.Response:
+        try:
+            response.message = str(self._wait(future, timeout, what))
+            response.success = True
+        except Exception as error:  # noqa: B902 (any failure is the answer, in words)
+            response.success, response.message = False, str(error)
+        return response
+
+    def _on_stop(self, request: Trigger.Request, response: Trigger.Response) -> Any:
+        return self._trigger(response, self.loop.stop(), COMMAND_TIMEOUT, 'stop the motor')
+
+    def _on_reset(self, request: Trigger.Request, response: Trigger.Response) -> Any:
+        return self._trigger(response, self.loop.reset(), COMMAND_TIMEOUT, 'reset')
+
+    def _on_release(self, request: Trigger.Request, response: Trigger.Response) -> Any:
+        self._trigger(response, self.loop.release(), RELEASE_TIMEOUT, 'open the jaws')
+        response.success = response.success and response.message == 'jaws open'
+        return response
+
+    def _on_spawn(self, request: SpawnPart.Request,
+                  response: SpawnPart.Response) -> SpawnPart.Response:
+        loop = self.loop
+        try:
+            part = conversions.part_from_msg(request.part)
+            reach = max_offset(loop.hardware)
+            if not (math.isfinite(request.offset) and 0.0 <= request.offset <= reach):
+                raise ValueError(f'offset must be within [0, {reach:g}] m, got {request.offset}')
+            if not math.isfinite(request.yaw):
+                raise ValueError(f'yaw must be finite, got {request.yaw}')
+        except Exception as error:  # noqa: B902 (any bad request is answered, in words)
+            response.success, response.message = False, str(error)
+            return response
+        if loop.busy:
+            response.success = False
+            response.message = 'a grasp is running: stop or release it first'
+            return response
+
+        def spawn() -> str:
+            loop.spawn(part, request.offset, request.yaw)
+            return (f'spawned {part.preset or part.shape} at a = {request.offset * 1e3:.1f} mm, '
+                    f'yaw {request.yaw:.3f} rad')
+        self._trigger(response, loop.submit(spawn), COMMAND_TIMEOUT, 'spawn the part')
+        if not response.success:
+            response.message = f'cannot spawn: {response.message}'
+        return response
+
+    def _on_inject(self, request: InjectFault.Request,
+                   response: InjectFault.Response) -> InjectFault.Response:
+        if request.fault not in SIM_FAULTS:
+            response.success = False
+            response.message = (f"unknown fault '{request.fault}': use one of "
+                                f"{', '.join(SIM_FAULTS)}")
+            return response
+        try:
+            what, stamp = self._wait(self.loop.inject_fault(request.fault, request.duration,
+                                                            request.after),
+                                     COMMAND_TIMEOUT, 'inject the fault')
+        except Exception as error:  # noqa: B902 (a refused request is answered in words)
+            response.success, response.message = False, f'cannot inject: {error}'
+            return response
+        response.success, response.message, response.stamp = True, what, float(stamp)
+        self.get_logger().warning(f'fault injected: {what}')
+        return response
