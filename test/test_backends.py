@@ -19,8 +19,9 @@ CONCRETE = ('adaptive_gripper.sim.backend', 'adaptive_gripper.hardware.roboclaw'
             'adaptive_gripper.hardware.fake', 'adaptive_gripper.sim', 'pybullet', 'basicmicro',
             'serial')
 # The decision makers and the driver node: they know the interface only.
-GENERIC = ['adaptive_gripper/control/loop.py', 'adaptive_gripper/control/stall.py',
-           'adaptive_gripper/grasp.py', 'adaptive_gripper/nodes/driver.py',
+GENERIC = ['adaptive_gripper/control/loop.py', 'adaptive_gripper/control/modes.py',
+           'adaptive_gripper/control/stall.py', 'adaptive_gripper/grasp.py',
+           'adaptive_gripper/nodes/driver.py', 'adaptive_gripper/nodes/driver_requests.py',
            'adaptive_gripper/nodes/estimator.py', 'adaptive_gripper/ros/backend.py',
            *sorted(str(path.relative_to(ROOT))
                    for path in (ROOT / 'adaptive_gripper/locating').glob('*.py'))]
