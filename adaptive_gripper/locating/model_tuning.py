@@ -1,0 +1,110 @@
+"""
+The tuning and calibration of the sensorless model source: :class:`ModelConfig` and its file.
+
+The thresholds by which :class:`~adaptive_gripper.locating.model.ModelLocator` reads the motor
+(first contact, the stop S, the travel ratios of the schemes) and the drive's free-running
+current it compares against, validated on construction and read from ``config/sensorless.yaml``
+(or the file the ``model_config`` parameter of ``locating_estimator`` names). They are apart
+from the locator's reading of the motor: the estimator node and the sensorless validation load
+and check a tuning before any grasp is followed.
+"""
+
+from dataclasses import dataclass, field
+import math
+from typing import Any
+
+from adaptive_gripper.documents import read_document
+from adaptive_gripper.files import config_path
+
+#: The drive's schemes, by the joint-B lock state the drive reports.
+SCHEME_OF_LOCK = {False: 'basic', True: 'joint_b_fixed'}
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    """
+    Tuning of the model source (the ``model_*`` parameters of ``locating_estimator``), SI units.
+
+    :param contact_current: first contact: the current exceeds the free-running current by
+        this, A, keyed by scheme ...
+    :param contact_time: ... for this long, s
+    :param blank_time: the start of the stroke (the drive accelerating at its current limit)
+        is not read for contact, s
+    :param stop_current: on the stop: the current steps this far above its recent level, A,
+        keyed by scheme (inf: only the drive reaching its current limit)
+    :param level_time: time constant of that recent level, s
+    :param travel_ratios: part travel per travel of pin E along the guide, (least, nominal,
+        most), keyed by scheme
+    :param gap_tolerance: the stop is accepted within this of the predicted gap range, m
+    :param residual_window: ... and when the measured minus the predicted (nominal ratio) stop
+        angle lies in (low, high), rad, keyed by scheme
+    :param free_current: the drive's free-running current: scheme -> ((angle rad, current A),
+        ...) in increasing angle
+    :param free_start: ... and during its start transient: scheme -> ((time since the start
+        s, current A), ...)
+    :param end_margin: a load this close to the motor's end stop is the end stop, rad
+    :param knee: where the free-running current exceeds this times its median (the empty
+        linkage reaching its joints' ranges), a load is not taken as a contact
+    :param require_step: the stop S counts only on a step of the current; the drive merely
+        stalling at its limit is then not taken as the part on the stop. With joint B free the
+        motor shows no step at S (docs/sim/sensorless.md): such a grasp then ends unlocated
+        ("stalled") instead of located on the mechanism's word
+    """
+
+    contact_current: dict = field(default_factory=lambda: {'basic': 0.004,
+                                                           'joint_b_fixed': 0.006})
+    contact_time: float = 0.012
+    blank_time: float = 0.03
+    stop_current: dict = field(default_factory=lambda: {'basic': math.inf,
+                                                        'joint_b_fixed': 0.12})
+    level_time: float = 0.1
+    travel_ratios: dict = field(default_factory=lambda: {'basic': (0.4, 0.6, 0.9),
+                                                         'joint_b_fixed': (1.0, 1.2, 1.45)})
+    gap_tolerance: float = 0.004
+    residual_window: dict = field(default_factory=lambda: {
+        'basic': (-math.inf, math.inf), 'joint_b_fixed': (-0.06, 0.04)})
+    free_current: dict = field(default_factory=dict)
+    free_start: dict = field(default_factory=dict)
+    end_margin: float = 0.05
+    knee: float = 1.5
+    require_step: bool = False
+
+    def __post_init__(self) -> None:
+        """Validate: positive times and currents, ordered ratios, a table per scheme."""
+        for name in ('contact_time', 'blank_time', 'level_time',
+                     'gap_tolerance', 'end_margin', 'knee'):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f'{name} must be a non-negative number, got {value}')
+        for scheme in SCHEME_OF_LOCK.values():
+            least, nominal, most = self.travel_ratios[scheme]
+            if not 0 < least <= nominal <= most:
+                raise ValueError(f'travel_ratios[{scheme}] must be 0 < least <= nominal <= '
+                                 f'most, got {self.travel_ratios[scheme]}')
+            if not self.contact_current[scheme] > 0:
+                raise ValueError(f'contact_current[{scheme}] must be positive')
+            if not self.stop_current[scheme] > 0:
+                raise ValueError(f'stop_current[{scheme}] must be positive (inf: the limit)')
+
+    @classmethod
+    def from_file(cls, path: 'str | None' = None, **overrides: Any) -> 'ModelConfig':
+        """Return the packaged tuning and calibration (``config/sensorless.yaml``)."""
+        document = read_document(path or config_path('sensorless.yaml'))
+        section = dict(document['sensorless'])
+        values: dict = {}
+        for name in ('free_current', 'free_start'):
+            table = section.pop(name, None) or {}
+            values[name] = {scheme: tuple((float(a), float(i)) for a, i in rows)
+                            for scheme, rows in table.items()}
+        for name in ('contact_current', 'stop_current', 'travel_ratios', 'residual_window'):
+            if name in section:
+                values[name] = {k: (tuple(float(x) for x in v) if isinstance(v, list)
+                                    else float(v)) for k, v in section.pop(name).items()}
+        if 'require_step' in section:
+            value = section.pop('require_step')
+            if not isinstance(value, bool):
+                raise ValueError(f'require_step must be true or false, got {value!r}')
+            values['require_step'] = value
+        values.update({k: float(v) for k, v in section.items()})
+        values.update(overrides)
+        return cls(**values)
