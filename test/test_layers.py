@@ -7,8 +7,9 @@ The layers, lowest first (a module may import its own layer and the ones below):
 1. theory: the paper's formulas (numpy only)
 2. the hardware interface and the neutral data types every layer shares (parts, the paper's
    numbers, the contact records and their merging, the DC-motor model, the backend registry)
-3. backends: the pybullet simulation (sim.backend with its scene, drive, part, faults, render and
-   design model), the designs' configuration and reach, the RoboClaw and its emulator, the fake
+3. backends: the pybullet simulation (sim.backend with its scene, drive, part and its readings,
+   faults, render and design model with its URDF), the designs' configuration and reach, the
+   RoboClaw and its emulator, the fake
 4. locating: contacts or the motor model -> supports -> locating state, the stage machine
 5. control: the grasp executor, the driver loop, the stall rule, the grasp timeline
 6. in-process runs on a backend: simulated grasps, Table I, sweeps, pictures, validations
@@ -35,7 +36,7 @@ LAYERS = {
     'parts': 2, 'paper': 2,
     'hardware': 3, 'sim.model': 3, 'sim.roboclaw_device': 3, 'sim.roboclaw_emulator': 3,
     'sim.backend': 3, 'sim.scene': 3, 'sim.drive': 3, 'sim.part': 3, 'sim.faults': 3,
-    'sim.render': 3, 'sim.quiet': 3,
+    'sim.render': 3, 'sim.quiet': 3, 'sim.urdf': 3, 'sim.part_readings': 3,
     'locating': 4,
     'control': 5, 'grasp': 5, 'timeline': 5,
     'sim': 6, 'validation': 6,

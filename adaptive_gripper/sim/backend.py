@@ -14,7 +14,8 @@ linkage's mobility, pictures. Limits of the model: the linkage is planar and onl
 link (and jaw 1's surfaces) collide with the part; the other links pass beside it.
 
 Its rooms: the scene (:mod:`~adaptive_gripper.sim.scene`), the actuation per physics step
-(:mod:`~adaptive_gripper.sim.drive`), the part (:mod:`~adaptive_gripper.sim.part`), the faults
+(:mod:`~adaptive_gripper.sim.drive`), the part (:mod:`~adaptive_gripper.sim.part`) and what it
+tells of the part (:mod:`~adaptive_gripper.sim.part_readings`), the faults
 (:mod:`~adaptive_gripper.sim.faults`), the pictures (:mod:`~adaptive_gripper.sim.render`) and
 the silenced output (:mod:`~adaptive_gripper.sim.quiet`).
 """
@@ -25,9 +26,8 @@ import os
 from typing import Optional
 
 from adaptive_gripper.hardware.interface import (Capabilities, check_sim_fault,
-                                                 DriveCommand, GripperHardware, HardwareError,
-                                                 HardwareState, MotorReading,
-                                                 SimulationControls)
+                                                 DriveCommand, GripperHardware, HardwareState,
+                                                 MotorReading, SimulationControls)
 from adaptive_gripper.hardware.motor import DCMotor, load_motor_params, MotorParams
 from adaptive_gripper.parts import PartSpec
 from adaptive_gripper.sim import render
@@ -36,6 +36,7 @@ from adaptive_gripper.sim.faults import describe, FaultLog, InjectedFault
 from adaptive_gripper.sim.model import (build_model, description_urdf, GripperModel,
                                         load_config, Reach)
 from adaptive_gripper.sim.part import check_placement, MAX_YAW, PlacedPart
+from adaptive_gripper.sim.part_readings import PartReadings
 from adaptive_gripper.sim.quiet import BulletClient, pybullet, quiet_output
 from adaptive_gripper.sim.scene import Scene, write_urdf
 import numpy as np
@@ -44,7 +45,7 @@ from numpy.typing import NDArray
 __all__ = ['create_backend', 'create_simulation', 'InjectedFault', 'SimulatedGripper']
 
 
-class SimulatedGripper(GripperHardware, SimulationControls):
+class SimulatedGripper(PartReadings, GripperHardware, SimulationControls):
     """A simulated gripper (adaptive or rigid design) with its DC motor, in one pybullet client."""
 
     #: A part is spawned turned by less than this about Z, rad (exclusive).
@@ -308,45 +309,6 @@ class SimulatedGripper(GripperHardware, SimulationControls):
     def robot_description(self) -> str:
         """Return the URDF of this design rooted at the gripper frame (see description_urdf)."""
         return description_urdf(self.model)
-
-    @property
-    def part(self) -> Optional[PartSpec]:
-        """Return the part in the gripper, or None."""
-        return self._part.spec if self._part is not None else None
-
-    @property
-    def part_body(self) -> Optional[int]:
-        """Return the pybullet body id of the part in the gripper, or None."""
-        return self._part.body if self._part is not None else None
-
-    def _placed(self) -> PlacedPart:
-        if self._part is None:
-            raise HardwareError('no part in the gripper')
-        return self._part
-
-    def part_pose(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Return the part's centre of mass [x, y, z] (m) and its orientation [x, y, z, w]."""
-        return self._placed().pose()
-
-    def part_vertices(self) -> NDArray[np.float64]:
-        """Return the part's hull vertices in the gripper frame, m, shape (V, 3)."""
-        return self._placed().vertices()
-
-    def part_symmetry(self) -> 'tuple[NDArray[np.float64], NDArray[np.float64]] | None':
-        """Return a cylinder's axis (a point in m, a unit direction) in the gripper frame."""
-        return self._part.symmetry() if self._part is not None else None
-
-    def part_gap(self) -> float:
-        """Return a, the gap between the part's nearest point and the stop face x = 0, m."""
-        return self._placed().gap()
-
-    def part_weight_wrench(self) -> NDArray[np.float64]:
-        """Return the part's weight as a wrench [F, r x F] about S (N, N m), shape (6,)."""
-        return self._placed().weight_wrench(self.model.settings.gravity_vector)
-
-    def part_speed(self) -> float:
-        """Return the speed of the part's centre of mass, m/s."""
-        return self._part.speed() if self._part is not None else 0.0
 
     def mechanism_dof(self) -> int:
         """Return the mobility of the linkage in its present pose (see :meth:`Scene.mobility`)."""
