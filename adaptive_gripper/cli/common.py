@@ -1,23 +1,13 @@
 """Shared plumbing of the subcommands: one-line errors, JSON output, file loading."""
 
-import argparse
 import json
 import math
 import sys
-from typing import Any, NoReturn
+from typing import Any
 
 
 class CliError(Exception):
     """Bad input to a command: printed as one line on stderr, exit status 2."""
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """An ArgumentParser whose errors are a single line on stderr and exit status 2."""
-
-    def error(self, message: str) -> NoReturn:
-        """Print ``prog: error: message`` on one line and exit with status 2."""
-        sys.stderr.write(f'{self.prog}: error: {message}\n')
-        sys.exit(2)
 
 
 def _finite(value: Any) -> Any:

@@ -8,7 +8,8 @@ Each subcommand lives in its own module ``adaptive_gripper.cli.<name>`` that def
 import importlib
 import sys
 
-from adaptive_gripper.cli.common import CliError, OneLineParser
+from adaptive_gripper.arguments import OneLineParser
+from adaptive_gripper.cli.common import CliError
 
 # name -> one-line help (listed without importing the module)
 SUBCOMMANDS = {

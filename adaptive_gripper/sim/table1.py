@@ -5,14 +5,23 @@ Run ``python -m adaptive_gripper.sim.table1``: one grasp per part and scheme (ea
 of a new simulation), printed beside the paper's measured times. The simulated times come from
 the physics (motor, linkage, springs, friction) and the contact-based stages; nothing in them is
 a per-part or per-scheme constant.
+
+The paper does not give its prototype's drive speed. ``--close-voltage`` and ``--gear-ratio``
+run the table with a slower (or faster) drive, to compare the times themselves rather than only
+their ratio; ``--help`` lists the options.
 """
 
+import argparse
+from dataclasses import replace
 import sys
 
 from adaptive_gripper import paper
+from adaptive_gripper.arguments import OneLineParser
+from adaptive_gripper.grasp import GraspConfig
+from adaptive_gripper.hardware.motor import load_motor_params, MotorParams
 from adaptive_gripper.parts import preset
 from adaptive_gripper.sim.backend import create_simulation
-from adaptive_gripper.sim.run import GraspRun, run_grasp
+from adaptive_gripper.sim.run import driver_settings, GraspRun, run_grasp
 
 #: The paper's Table I, location time in s.
 PAPER = paper.TABLE_I
@@ -25,19 +34,60 @@ def reduction(basic: dict, fixed: dict) -> float:
     return 1.0 - sum(fixed.values()) / sum(basic.values())
 
 
-def run_table(offset: float = 0.03) -> dict[tuple[str, str], GraspRun]:
-    """Grasp every preset in both schemes; return the runs keyed by (part, scheme)."""
-    gripper = create_simulation('adaptive')
+def run_table(offset: float = 0.03, motor_params: 'MotorParams | None' = None,
+              config: 'GraspConfig | None' = None) -> dict[tuple[str, str], GraspRun]:
+    """
+    Grasp every preset in both schemes; return the runs keyed by (part, scheme).
+
+    :param motor_params: the DC gearmotor (None: config/motor.yaml)
+    :param config: the grasp configuration (None: the driver's, config/gripper_driver.yaml)
+    """
+    gripper = create_simulation('adaptive', motor_params=motor_params)
     try:
-        return {(part, scheme): run_grasp(gripper, preset(part), scheme, offset)
+        return {(part, scheme): run_grasp(gripper, preset(part), scheme, offset, config=config)
                 for part in PARTS for scheme in SCHEMES}
     finally:
         gripper.close()
 
 
-def main() -> int:
+def parse_arguments(argv: 'list[str] | None' = None) -> argparse.Namespace:
+    """Parse the command line (exit 2 with one line on stderr for a bad value)."""
+    parser = OneLineParser(
+        prog='python -m adaptive_gripper.sim.table1',
+        description="Table I of the paper in simulation, beside the paper's times.")
+    parser.add_argument('--close-voltage', type=float, default=None, metavar='V',
+                        help="motor voltage while closing, V (default: the driver's)")
+    parser.add_argument('--gear-ratio', type=float, default=None, metavar='N',
+                        help='gearbox ratio (default: config/motor.yaml, 750)')
+    parser.add_argument('--timeout', type=float, default=None, metavar='S',
+                        help="time limit of each grasp, s (default: the driver's)")
+    args = parser.parse_args(argv)
+    checks = (('--close-voltage', args.close_voltage, 0.0, 12.0),
+              ('--gear-ratio', args.gear_ratio, 1.0, 1e6),
+              ('--timeout', args.timeout, 0.0, 3600.0))
+    for name, value, low, high in checks:
+        if value is not None and not low < value <= high:
+            parser.error(f'{name} must be in ({low:g}, {high:g}], got {value:g}')
+    return args
+
+
+def main(argv: 'list[str] | None' = None) -> int:
     """Print the simulated Table I beside the paper's; exit 1 if a grasp failed."""
-    runs = run_table()
+    args = parse_arguments(argv)
+    motor = load_motor_params()
+    if args.gear_ratio is not None:
+        motor = replace(motor, gear_ratio=args.gear_ratio)
+    config = driver_settings().grasp_config()
+    if args.close_voltage is not None:
+        config = replace(config, close_voltage=args.close_voltage)
+    if args.timeout is not None:
+        config = replace(config, timeout=args.timeout)
+    print(f'drive: {config.close_voltage:g} V closing, gear ratio {motor.gear_ratio:g}, '
+          f'current limit {config.current_limit:g} A, time limit {config.timeout:g} s',
+          flush=True)
+    runs = run_table(motor_params=motor, config=config)
+    failures = [f'{part} {scheme}: {run.error}' for (part, scheme), run in runs.items()
+                if not run.success]
     times = {scheme: {part: runs[part, scheme].location_time for part in PARTS}
              for scheme in SCHEMES}
     print(f'{"location time, s":26}' + ''.join(f'{part:>8}' for part in PARTS)
@@ -55,8 +105,13 @@ def main() -> int:
         print(f'{"paper, " + scheme:26}' + ''.join(f'{row[p]:8.2f}' for p in PARTS)
               + f'{sum(row.values()) / len(row):8.2f}')
     if failed:
-        print('a grasp failed: no reduction')
+        print(f'a grasp failed ({"; ".join(failures)}): no reduction')
         return 1
+    print(f'{"paper / simulation":26}' + ''.join(
+        f'{PAPER["basic"][p] / times["basic"][p]:8.1f}' for p in PARTS) + '   (basic)')
+    print(f'{"":26}' + ''.join(
+        f'{PAPER["joint_b_fixed"][p] / times["joint_b_fixed"][p]:8.1f}' for p in PARTS)
+        + '   (joint B fixed)')
     per_part = ', '.join(
         f'{part} {100 * (1 - times["joint_b_fixed"][part] / times["basic"][part]):.0f} %'
         for part in PARTS)
