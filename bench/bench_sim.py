@@ -7,15 +7,26 @@ time the grasp loop took (physics, contacts, locator and executor; without build
 simulation and spawning the part), both ratios and the 1-minute load average at the end of the
 case; and the same for the rigid design on a cylinder inside its adaptivity area. The machine
 is shared: the CPU-time ratio is what the code achieves, the wall-clock one what the load left.
+
+``--split`` prints instead where the time of the eight adaptive grasps goes, per simulated
+second: each piece of the control tick is timed by a wrapper (which adds about 1 us a call).
 """
 
 import argparse
+import collections
 import os
 import statistics
+import time
+from typing import Any
 
+from adaptive_gripper.control.loop import DriverLoop
+from adaptive_gripper.locating.locator import ContactLocator
+from adaptive_gripper.locating.observer import ContactObserver
 from adaptive_gripper.parts import make_part, PartSpec, preset
-from adaptive_gripper.sim.backend import create_simulation
+from adaptive_gripper.sim.backend import create_simulation, SimulatedGripper
+from adaptive_gripper.sim.drive import Drive
 from adaptive_gripper.sim.run import run_grasp
+from adaptive_gripper.sim.scene import Scene
 
 TARGET = 20.0
 
@@ -36,11 +47,62 @@ def measure(design: str, part: PartSpec, scheme: str, offset: float,
     return sim, min(walls), min(cpus), located
 
 
+# The pieces of a control tick that --split times, nested as printed.
+PIECES = [('the control tick, all of it', DriverLoop, 'tick'),
+          ('  backend step (physics and state read)', SimulatedGripper, 'step'),
+          ('    physics loop (motor model, springs, drives)', Drive, 'run'),
+          ('      stepSimulation', None, 'stepSimulation'),
+          ('    state read', SimulatedGripper, '_read_state'),
+          ('      contacts and their merging', Scene, 'contacts'),
+          ('  locator', ContactLocator, 'update'),
+          ('    support memory (move, match, merge)', ContactLocator, '_remembered'),
+          ('    observer (merge, support matrix, reactions)', ContactObserver, 'observe')]
+
+
+def timed(spent: collections.Counter, key: str, function: Any) -> Any:
+    """Return ``function`` wrapped to add its wall time to ``spent[key]``."""
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        start = time.perf_counter()
+        try:
+            return function(*args, **kwargs)
+        finally:
+            spent[key] += time.perf_counter() - start
+    return wrapper
+
+
+def split() -> None:
+    """Print where the time of the eight adaptive grasps goes, ms per simulated second."""
+    spent: collections.Counter = collections.Counter()
+    for label, owner, name in PIECES:
+        if owner is not None:
+            setattr(owner, name, timed(spent, label, getattr(owner, name)))
+    gripper = create_simulation('adaptive')
+    client = gripper.client
+    client.stepSimulation = timed(spent, PIECES[3][0], client.stepSimulation)
+    simulated = cpu = 0.0
+    try:
+        for name in ('T1', 'T2', 'C', 'P'):
+            for scheme in ('basic', 'joint_b_fixed'):
+                run = run_grasp(gripper, preset(name), scheme, 0.03)
+                simulated, cpu = simulated + run.sim_time, cpu + run.cpu_time
+    finally:
+        gripper.close()
+    print(f'{simulated:.2f} s simulated in {cpu:.2f} s of CPU ({simulated / cpu:.1f} x real '
+          f'time, with the timers); ms per simulated second:')
+    for label, _, _ in PIECES:
+        print(f'{label:50} {1000 * spent[label] / simulated:7.1f}')
+
+
 def main() -> None:
     """Measure and print the table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument('--repeat', type=int, default=3, help='grasps per case (best counts)')
+    parser.add_argument('--split', action='store_true',
+                        help='print where the time goes instead (ms per simulated second)')
     args = parser.parse_args()
+    if args.split:
+        split()
+        return
     print(f'{os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f} at the start')
     print(f'{"design":9} {"part":5} {"scheme":14} {"sim s":>7} {"wall s":>7} {"x wall":>7} '
           f'{"CPU s":>7} {"x CPU":>7} {"load":>5}')
