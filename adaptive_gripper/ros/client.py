@@ -43,6 +43,11 @@ FIRST_CALL_SETTLE = 0.2
 # Wall time after which an idempotent first request without a reply is sent again, s.
 FIRST_REPLY_WAIT = 2.0
 
+# wait_for_driver: how long the driver's parameter service may take to be discovered once its
+# action and services are, and how often a ping without a reply is sent again, s.
+PING_DISCOVERY = 2.0
+PING_RESEND = 1.0
+
 # Grasp result error codes by value, for messages: {1: 'ERROR_INVALID_GOAL', ...}
 ERROR_NAMES = {getattr(Grasp.Result, name): name for name in dir(Grasp.Result)
                if name.startswith('ERROR_')}
@@ -106,8 +111,6 @@ class GripperClient:
         self.alive_timeout = float(alive_timeout)
         self._heard = time.monotonic()
         self._ping: 'Future | None' = None
-        self.ping_client = node.create_client(GetParameters,
-                                              f'{prefix}/{driver_node}/get_parameters')
         self.grasp_client = SafeActionClient(node, Grasp, f'{prefix}/grasp')
         self.locate_client = node.create_client(Locate, f'{prefix}/locate')
         self.stop_client = node.create_client(Trigger, f'{prefix}/stop')
@@ -115,6 +118,10 @@ class GripperClient:
         self.reset_client = node.create_client(Trigger, f'{prefix}/reset')
         self.spawn_client = node.create_client(SpawnPart, f'{prefix}/sim/spawn_part')
         self.inject_client = node.create_client(InjectFault, f'{prefix}/sim/inject_fault')
+        # Created last: discovery announces a node's endpoints in order, so once the driver has
+        # answered a ping (wait_for_driver), it knows every reply topic above as well.
+        self.ping_client = node.create_client(GetParameters,
+                                              f'{prefix}/{driver_node}/get_parameters')
 
     def spin_until(self, done: Callable[[], bool], timeout: float) -> bool:
         """
@@ -131,11 +138,28 @@ class GripperClient:
         return True
 
     def wait_for_driver(self, timeout: float = 10.0) -> bool:
-        """Wait until the grasp action server and the services are discovered."""
+        """
+        Wait until the driver's action and services are discovered and it answers a ping.
+
+        The ping (a parameter read of the driver's node, sent again each PING_RESEND s without a
+        reply) proves that the driver's replies reach this client; a driver under another node
+        name is not pinged.
+        """
+        deadline = time.monotonic() + timeout
         clients = (self.locate_client, self.stop_client, self.release_client, self.reset_client)
-        return self.spin_until(
-            lambda: self.grasp_client.server_is_ready()
-            and all(client.service_is_ready() for client in clients), timeout)
+        if not self.spin_until(
+                lambda: self.grasp_client.server_is_ready()
+                and all(client.service_is_ready() for client in clients), timeout):
+            return False
+        if not self.spin_until(self.ping_client.service_is_ready,
+                               min(PING_DISCOVERY, max(0.0, deadline - time.monotonic()))):
+            return True
+        while time.monotonic() < deadline:
+            ping = self.ping_client.call_async(GetParameters.Request())
+            if self.spin_until(ping.done, min(PING_RESEND, deadline - time.monotonic())):
+                return True
+            self.ping_client.remove_pending_request(ping)
+        return False
 
     def wait_future(self, future: Future, timeout: float, what: str) -> Any:
         """
@@ -213,7 +237,8 @@ class GripperClient:
               timeout: float = 10.0) -> SpawnPart.Response:
         """Place a part in the simulation at ``offset`` m from the stop S, yawed ``yaw`` rad."""
         request = SpawnPart.Request(part=part, offset=float(offset), yaw=float(yaw))
-        return self.call(self.spawn_client, request, timeout)
+        # Idempotent: a second spawn of the same part places it the same way in a fresh scene.
+        return self.call(self.spawn_client, request, timeout, idempotent=True)
 
     def inject_fault(self, fault: str, duration: float = 0.0, after: float = 0.0,
                      timeout: float = 10.0) -> InjectFault.Response:
