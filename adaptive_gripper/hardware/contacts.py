@@ -71,9 +71,10 @@ def cluster_contacts(contacts: Iterable[Contact], distance: float = 0.003,
             clusters.append((seed, members))
             queue = rest
     clusters.sort()
-    # Force-weighted means; the plain mean for a cluster without load.
-    sums, totals = [], []
-    for _, members in clusters:
+    # Force-weighted means (the plain mean for a cluster without load), the normal the unit
+    # of the weighted sum of normals.
+    merged, seeds = [], []
+    for seed, members in clusters:
         total = sum(forces[index] for index in members)
         sx = sy = sz = tx = ty = tz = sw = 0.0
         for index in members:
@@ -86,13 +87,8 @@ def cluster_contacts(contacts: Iterable[Contact], distance: float = 0.003,
             ty += weight * ny
             tz += weight * nz
             sw += weight
-        sums.append((sx, sy, sz, tx, ty, tz, sw))
-        totals.append(total)
-    # One array for all clusters; each contact gets a row of it (numpy per row costs more).
-    table = np.array(sums)
-    centres = table[:, :3] / table[:, 6:7]
-    directions = table[:, 3:6] / np.sqrt((table[:, 3:6] ** 2).sum(axis=1))[:, None]
-    seeds = [seed for seed, _ in clusters]
-    merged = [Contact(contacts[seed].body, centres[k], directions[k], totals[k])
-              for k, seed in enumerate(seeds)]
+        length = math.sqrt(tx * tx + ty * ty + tz * tz)
+        merged.append(Contact(contacts[seed].body, np.array([sx / sw, sy / sw, sz / sw]),
+                              np.array([tx / length, ty / length, tz / length]), total))
+        seeds.append(seed)
     return merged, seeds
