@@ -30,6 +30,22 @@ from adaptive_gripper.sim.scene import Scene
 
 TARGET = 20.0
 
+#: The cases: (design, part, radius of a custom cylinder in m (0: the preset), scheme, offset
+#: a in m): every preset under both schemes, and a cylinder inside the rigid jaw's area.
+CASES = [('adaptive', name, 0.0, scheme, 0.03)
+         for name in ('T1', 'T2', 'C', 'P') for scheme in ('basic', 'joint_b_fixed')]
+CASES.append(('rigid', 'C', 0.012, 'basic', 0.01))
+
+
+def case_part(name: str, radius: float) -> PartSpec:
+    """Return a case's part: the preset, or a cylinder of ``radius``."""
+    return make_part(name, radius=radius) if radius else preset(name)
+
+
+def case_label(name: str, radius: float) -> str:
+    """Return a case's part as printed: the preset's name, or R and the radius in mm."""
+    return f'R{radius * 1000:g}' if radius else name
+
 
 def measure(design: str, part: PartSpec, scheme: str, offset: float,
             repeat: int) -> tuple[float, float, float, bool]:
@@ -107,15 +123,14 @@ def main() -> None:
     print(f'{"design":9} {"part":5} {"scheme":14} {"sim s":>7} {"wall s":>7} {"x wall":>7} '
           f'{"CPU s":>7} {"x CPU":>7} {"load":>5}')
     ratios, cpu_ratios = [], []
-    cases = [('adaptive', name, preset(name), scheme, 0.03)
-             for name in ('T1', 'T2', 'C', 'P') for scheme in ('basic', 'joint_b_fixed')]
-    cases.append(('rigid', 'R12', make_part('C', radius=0.012), 'basic', 0.01))
-    for design, name, part, scheme, offset in cases:
-        sim, wall, cpu, located = measure(design, part, scheme, offset, args.repeat)
+    for design, name, radius, scheme, offset in CASES:
+        sim, wall, cpu, located = measure(design, case_part(name, radius), scheme, offset,
+                                          args.repeat)
+        label = case_label(name, radius)
         ratios.append(sim / wall)
         cpu_ratios.append(sim / cpu)
         note = '' if located else '  (not located)'
-        print(f'{design:9} {name:5} {scheme:14} {sim:7.3f} {wall:7.3f} {sim / wall:7.1f} '
+        print(f'{design:9} {label:5} {scheme:14} {sim:7.3f} {wall:7.3f} {sim / wall:7.1f} '
               f'{cpu:7.3f} {sim / cpu:7.1f} {os.getloadavg()[0]:5.2f}{note}')
     print(f'wall clock: median {statistics.median(ratios):.1f} x real time, worst '
           f'{min(ratios):.1f} x; CPU: median {statistics.median(cpu_ratios):.1f} x, worst '

@@ -19,15 +19,12 @@ import subprocess
 import sys
 import tempfile
 
+from bench_sim import case_label, CASES
+
 TOP = Path(__file__).resolve().parents[1]
 
-# The cases of bench_sim.py: (design, part, its radius for a custom cylinder (0: the preset),
-# scheme, offset in m).
-CASES = [('adaptive', name, 0.0, scheme, 0.03)
-         for name in ('T1', 'T2', 'C', 'P') for scheme in ('basic', 'joint_b_fixed')]
-CASES.append(('rigid', 'C', 0.012, 'basic', 0.01))
-
-# Run in a child with one tree first on its path: the best CPU time of ``repeat`` grasps.
+# Run in a child with one tree first on its path: the best CPU time of ``repeat`` grasps. It
+# builds the part itself: an older tree's bench_sim need not have the case helpers.
 MEASURE = """
 import json, sys
 from adaptive_gripper.parts import make_part, preset
@@ -86,7 +83,7 @@ def main() -> int:
                 new = measure(TOP, case, args.repeat)
                 was, now = old['sim'] / old['cpu'], new['sim'] / new['cpu']
                 gains.append(now / was)
-                name = f'R{case[2] * 1000:g}' if case[2] else case[1]
+                name = case_label(case[1], case[2])
                 note = '' if old['located'] and new['located'] else '  (not located)'
                 print(f'{case[0]:9} {name:5} {case[3]:14} {new["sim"]:7.3f} {was:9.2f} '
                       f'{now:8.2f} {now / was:13.2f}{note}', flush=True)
