@@ -2,14 +2,15 @@
 The sensorless (model) locating source against the contact source, in simulation.
 
 Run: ``.venv/bin/python bench/validate_sensorless.py [--count N] [--seed S] [--json FILE]
-[--require-step]``.
+[--require-step] [--true-size]``.
 Every grasp decides on the model (the motor alone); the contact source runs beside it on the
 same samples. Prints one line per grasp and then the issue's numbers: Table I and ``--count``
 randomized custom parts and offsets (located exactly when the contact source locates; the
 location times within 2 control periods; the share of samples with the same stage), jams and
 misses (a goal naming another part than the one held, parts out of reach, parts pinned short
 of the stop: none may end located), and the cost per sample of each source (wall clock; the
-machine is shared).
+machine is shared). ``--true-size`` grasps parts of their true size (``simulation.true_size``)
+instead of the shipped ones grown by the collision margin, to which the model's tuning is fitted.
 """
 
 import argparse
@@ -17,6 +18,7 @@ import json
 import math
 import os
 
+from adaptive_gripper.hardware.design import load_config
 from adaptive_gripper.locating.model import ModelConfig
 from adaptive_gripper.sim.backend import create_simulation
 from adaptive_gripper.validation.sensorless import cases, compare, summary
@@ -34,12 +36,16 @@ def main() -> None:
     parser.add_argument('--json', default=None, help='write every result and the summary here')
     parser.add_argument('--require-step', action='store_true',
                         help='the model takes only a current step as the stop (require_step)')
+    parser.add_argument('--true-size', action='store_true',
+                        help='parts of their true size, not grown by the collision margin')
     args = parser.parse_args()
     model_config = ModelConfig.from_file(require_step=True) if args.require_step else None
     print(f'{os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f} at the start')
     print(f'{"case":50} {"kind":6} {"on model":>9} {"on cont.":>9} {"lt model":>8} '
           f'{"lt cont":>7} {"agree":>6} {"resid":>6}')
-    gripper = create_simulation('adaptive')
+    config = load_config(None, 'adaptive')
+    config['simulation']['true_size'] = args.true_size or config['simulation']['true_size']
+    gripper = create_simulation('adaptive', config)
     results, kinds = [], []
     try:
         for case in cases(args.count, args.seed):
