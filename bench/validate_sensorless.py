@@ -2,7 +2,7 @@
 The sensorless (model) locating source against the contact source, in simulation.
 
 Run: ``.venv/bin/python bench/validate_sensorless.py [--count N] [--seed S] [--json FILE]
-[--require-step] [--true-size]``.
+[--require-step] [--true-size [--part-margin M]]``.
 Every grasp decides on the model (the motor alone); the contact source runs beside it on the
 same samples. Prints one line per grasp and then the issue's numbers: Table I and ``--count``
 randomized custom parts and offsets (located exactly when the contact source locates; the
@@ -10,7 +10,8 @@ location times within 2 control periods; the share of samples with the same stag
 misses (a goal naming another part than the one held, parts out of reach, parts pinned short
 of the stop: none may end located), and the cost per sample of each source (wall clock; the
 machine is shared). ``--true-size`` grasps parts of their true size (``simulation.true_size``)
-instead of the shipped ones grown by the collision margin, to which the model's tuning is fitted.
+instead of the shipped ones grown by the collision margin, to which the model's tuning is fitted;
+``--part-margin`` sets that margin (m, ``simulation.part_margin``).
 """
 
 import argparse
@@ -38,6 +39,8 @@ def main() -> None:
                         help='the model takes only a current step as the stop (require_step)')
     parser.add_argument('--true-size', action='store_true',
                         help='parts of their true size, not grown by the collision margin')
+    parser.add_argument('--part-margin', type=float, default=None,
+                        help="the parts' collision margin, m (default: pybullet's 1 mm)")
     args = parser.parse_args()
     model_config = ModelConfig.from_file(require_step=True) if args.require_step else None
     print(f'{os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f} at the start')
@@ -45,6 +48,8 @@ def main() -> None:
           f'{"lt cont":>7} {"agree":>6} {"resid":>6}')
     config = load_config(None, 'adaptive')
     config['simulation']['true_size'] = args.true_size or config['simulation']['true_size']
+    if args.part_margin is not None:
+        config['simulation']['part_margin'] = args.part_margin
     gripper = create_simulation('adaptive', config)
     results, kinds = [], []
     try:

@@ -12,6 +12,7 @@ from adaptive_gripper.parts import make_part, preset
 from adaptive_gripper.sim.backend import create_simulation
 from adaptive_gripper.sim.model import load_config
 from adaptive_gripper.sim.part import _inset
+from adaptive_gripper.sim.quiet import pybullet
 import numpy as np
 import pytest
 
@@ -101,3 +102,45 @@ def test_a_many_sided_cylinder_rolls_without_rocking() -> None:
     # shipped 12 sides rock by most of a millimetre.
     assert _rolling_height(48) < TOLERANCE
     assert _rolling_height(12) > 3 * TOLERANCE
+
+
+def _corner_recess(**settings) -> tuple[float, float]:
+    """Return (the depth of settled T2's top corner inside the nominal one m, its angle rad)."""
+    sim = _adaptive(true_size=True, **settings)
+    try:
+        part = preset('T2')
+        sim.spawn_part(part, 0.03)
+        sim.step(0.2)
+        section = part.section
+        k = int(np.argmax(section[:, 1]))
+        before, after = section[k - 1] - section[k], section[(k + 1) % len(section)] - section[k]
+        angle = math.acos(float(before @ after)
+                          / float(np.linalg.norm(before) * np.linalg.norm(after)))
+        vertices = sim.part_vertices()
+        top = vertices[np.argmax(vertices[:, 2])]
+        client = sim.client
+        # A speck of a sphere on the nominal corner, halfway along the part.
+        radius = 1e-4
+        probe = client.createMultiBody(
+            0.0, client.createCollisionShape(pybullet.GEOM_SPHERE, radius=radius), -1,
+            [float(top[0]), part.length / 2, float(top[2])])
+        gap = min(point[8] for point in client.getClosestPoints(sim.part_body, probe, 0.01))
+        return gap + radius, angle
+    finally:
+        sim.close()
+
+
+@pytest.mark.parametrize('margin', (None, 2e-4))
+def test_a_corner_is_rounded_by_the_part_margin(margin) -> None:
+    # Hull and margin make the nominal prism with its edges rounded by the margin: a corner of
+    # interior angle phi lies margin (1 / sin(phi / 2) - 1) inside the nominal one (0.9 mm for
+    # T2's top corner with pybullet's 1 mm, 0.18 mm with a margin of 0.2 mm).
+    settings = {} if margin is None else {'part_margin': margin}
+    recess, angle = _corner_recess(**settings)
+    expected = (margin or 1e-3) * (1.0 / math.sin(angle / 2) - 1.0)
+    assert recess == pytest.approx(expected, abs=2e-5)
+
+
+def test_a_part_margin_out_of_range_is_refused() -> None:
+    with pytest.raises(ValueError, match='part_margin'):
+        _adaptive(part_margin=0.01)

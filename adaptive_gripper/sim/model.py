@@ -58,6 +58,7 @@ class SimSettings:
     cylinder_sides: int = 12
     friction_anchor: bool = True
     true_size: bool = True
+    part_margin: 'float | None' = None
 
     @property
     def gravity_vector(self) -> NDArray[np.float64]:
@@ -128,13 +129,16 @@ def _settings(data: dict, where: str) -> SimSettings:
         cylinder_sides=int(config_number(sim, 'cylinder_sides', where)) if 'cylinder_sides' in sim
         else 12,
         friction_anchor=bool(sim.get('friction_anchor', True)),
-        true_size=bool(sim.get('true_size', True)))
+        true_size=bool(sim.get('true_size', True)),
+        part_margin=config_number(sim, 'part_margin', where) if 'part_margin' in sim else None)
     if not 1e-4 <= settings.time_step <= 0.01:
         raise ValueError(f'{where}: time_step must be within [1e-4, 0.01] s')
     if settings.solver_iterations < 1:
         raise ValueError(f'{where}: solver_iterations must be at least 1')
     if settings.cylinder_sides < 8:
         raise ValueError(f'{where}: cylinder_sides must be at least 8')
+    if settings.part_margin is not None and not 1e-5 <= settings.part_margin <= 0.002:
+        raise ValueError(f'{where}: part_margin must be within [1e-5, 0.002] m')
     for name in ('gravity', 'settle_time', 'contact_tolerance', 'merge_distance'):
         if getattr(settings, name) < 0:
             raise ValueError(f'{where}: {name} must not be negative')

@@ -16,9 +16,8 @@ from adaptive_gripper.sim.scene import CLAMP_GROUP, PART_GROUP, SURFACE_GROUP
 import numpy as np
 from numpy.typing import NDArray
 
-# Collision margin of a convex hull (pybullet's default for shapes it creates), m: Bullet adds
-# it around the hull's vertices, so a part's hull is made this much smaller on every face.
-HULL_MARGIN = 0.001
+# pybullet's collision margin of a convex hull it creates, m.
+DEFAULT_MARGIN = 0.001
 
 #: A part is placed turned by less than this about Z, rad (exclusive).
 MAX_YAW = math.pi / 4
@@ -81,11 +80,13 @@ class PlacedPart:
         wall_y = -model.extra['params'].b if model.design == 'rigid' else 0.0
         centre = np.array([offset - placed[:, 0].min(), wall_y + 2e-4 - placed[:, 1].min(),
                            1e-4 - placed[:, 2].min()])
-        # A convex hull's margin lies outside its vertices: with true_size the hull is the
-        # section moved in by the margin on every face, so that hull and margin make the nominal
-        # prism (a cylinder's many-sided prism with edges rounded by the margin); without it the
-        # part collides as its outline grown by the margin.
-        margin = HULL_MARGIN if model.settings.true_size else 0.0
+        # A convex hull's collision margin (``simulation.part_margin``; pybullet's default is
+        # 1 mm) lies outside its vertices: with true_size the hull is the section moved in by the
+        # margin on every face, so that hull and margin make the nominal prism with its edges
+        # rounded by the margin; without it the part collides as its outline grown by it.
+        own_margin = model.settings.part_margin
+        hull_margin = DEFAULT_MARGIN if own_margin is None else own_margin
+        margin = hull_margin if model.settings.true_size else 0.0
         shape = client.createCollisionShape(
             pybullet.GEOM_MESH,
             vertices=_extrude(_inset(section, margin), half - margin).tolist())
@@ -107,6 +108,8 @@ class PlacedPart:
         client.changeDynamics(self.body, -1, lateralFriction=model.friction['part'],
                               localInertiaDiagonal=inertia.tolist(),
                               frictionAnchor=int(model.settings.friction_anchor))
+        if own_margin is not None:
+            client.changeDynamics(self.body, -1, collisionMargin=own_margin)
         self.mass = mass
         self._vertices = vertices
         self._frame: 'tuple[tuple, tuple, NDArray[np.float64]] | None' = None
