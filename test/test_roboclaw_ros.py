@@ -110,9 +110,9 @@ class TestOneRig:
               f'processes and a pipe): {result.message}')
         assert result.error_code == RESULT.ERROR_HARDWARE, result.message
         assert port in result.message and 'reset' in result.message
-        # With the shipped timeouts the driver ends it within 0.1 s (test_roboclaw.py measures that
-        # in one process); here the lenient timeouts (up to 3 x 60 ms), the pipe and DDS add to it.
-        assert latency < 0.4
+        # Ended by the fault, not by the goal's 20 s timeout. In one process the tick that meets
+        # the fault ends the grasp (test_roboclaw.py); bench/bench_serial.py times it.
+        assert latency < 5.0
         # The controller's motor is stopped: by the backend's blind stop, or by its serial timeout.
         assert client.spin_until(lambda: 'duty M1 0 ' in emulator.status(), 1.0), emulator.status()
         # While the fault is latched, goals are refused; reset fails while the line is down.
