@@ -5,13 +5,37 @@ A physics engine (or a tactile sensor) reports one physical support as several c
 fraction of a millimetre apart with the same normal. :func:`merge_contacts` turns them into one
 :class:`~adaptive_gripper.hardware.interface.Contact` each, so that a backend can report its
 contacts merged and the locating layer counts each support once.
+
+The merging runs on :data:`ContactRow` s, a contact as plain floats: a control period merges a
+few dozen contacts three times (the backend, the locator's memory, the observer), where numpy's
+overhead per call and per small array would cost more than the arithmetic. The rows carry the
+same float64 values as the contacts' arrays, so both forms give the same results bit for bit.
 """
 
 import math
-from typing import Iterable
+from typing import Iterable, Sequence
 
 from adaptive_gripper.hardware.interface import Contact
 import numpy as np
+
+#: A contact as plain floats in the gripper frame: (surface, x, y, z in m, unit normal nx, ny,
+#: nz of the action on the part, normal force in N).
+ContactRow = tuple[str, float, float, float, float, float, float, float]
+
+
+def contact_rows(contacts: Iterable[Contact]) -> list[ContactRow]:
+    """Return the :data:`ContactRow` of each contact (float64 values, as in its arrays)."""
+    contacts = list(contacts)
+    if not contacts:
+        return []
+    points = np.hstack([np.array([c.position for c in contacts], dtype=float),
+                        np.array([c.normal for c in contacts], dtype=float)]).tolist()
+    return [(c.body, *point, float(c.normal_force)) for c, point in zip(contacts, points)]
+
+
+def row_contact(row: ContactRow) -> Contact:
+    """Return the :class:`Contact` of a :data:`ContactRow`."""
+    return Contact(row[0], np.array(row[1:4]), np.array(row[4:7]), row[7])
 
 
 def merge_contacts(contacts: Iterable[Contact], distance: float = 0.003,
@@ -41,28 +65,37 @@ def cluster_contacts(contacts: Iterable[Contact], distance: float = 0.003,
     :return: (merged contacts, index in ``contacts`` of each one's seed)
     """
     contacts = list(contacts)
-    count = len(contacts)
+    if len(contacts) < 2:
+        return contacts, list(range(len(contacts)))
+    merged, seeds = cluster_rows(contact_rows(contacts), distance, angle)
+    return [row_contact(row) for row in merged], seeds
+
+
+def cluster_rows(rows: Sequence[ContactRow], distance: float = 0.003,
+                 angle: float = 0.35) -> tuple[list[ContactRow], list[int]]:
+    """
+    Merge near-duplicate contacts given as :data:`ContactRow` s (see :func:`merge_contacts`).
+
+    :return: (merged rows, index in ``rows`` of each one's seed); fewer than two rows come back
+        as they are
+    """
+    count = len(rows)
     if count < 2:
-        return contacts, list(range(count))
-    # Plain floats: an instant has a few dozen contacts at most, where numpy's overhead per call
-    # (about 1 us) costs more than the arithmetic (this runs three times per control period).
-    rows = np.hstack([np.array([c.position for c in contacts], dtype=float),
-                      np.array([c.normal for c in contacts], dtype=float)]).tolist()
-    forces = [float(c.normal_force) for c in contacts]
+        return list(rows), list(range(count))
     limit = distance * distance
     cosine = math.cos(angle)
     # Clusters never span two surfaces: the greedy pass runs on each surface's contacts alone,
     # and the clusters are put back in the order of their seeds.
     queues: dict[str, list[int]] = {}
-    for index, contact in enumerate(contacts):
-        queues.setdefault(contact.body, []).append(index)
+    for index, row in enumerate(rows):
+        queues.setdefault(row[0], []).append(index)
     clusters = []
     for queue in queues.values():
         while queue:
             seed, members, rest = queue[0], [queue[0]], []
-            px, py, pz, nx, ny, nz = rows[seed]
+            _, px, py, pz, nx, ny, nz, _ = rows[seed]
             for other in queue[1:]:
-                qx, qy, qz, mx, my, mz = rows[other]
+                _, qx, qy, qz, mx, my, mz, _ = rows[other]
                 if ((qx - px) ** 2 + (qy - py) ** 2 + (qz - pz) ** 2 < limit
                         and nx * mx + ny * my + nz * mz > cosine):
                     members.append(other)
@@ -75,11 +108,11 @@ def cluster_contacts(contacts: Iterable[Contact], distance: float = 0.003,
     # of the weighted sum of normals.
     merged, seeds = [], []
     for seed, members in clusters:
-        total = sum(forces[index] for index in members)
+        total = sum(rows[index][7] for index in members)
         sx = sy = sz = tx = ty = tz = sw = 0.0
         for index in members:
-            weight = forces[index] if total > 0 else 1.0
-            px, py, pz, nx, ny, nz = rows[index]
+            _, px, py, pz, nx, ny, nz, force = rows[index]
+            weight = force if total > 0 else 1.0
             sx += weight * px
             sy += weight * py
             sz += weight * pz
@@ -88,7 +121,7 @@ def cluster_contacts(contacts: Iterable[Contact], distance: float = 0.003,
             tz += weight * nz
             sw += weight
         length = math.sqrt(tx * tx + ty * ty + tz * tz)
-        merged.append(Contact(contacts[seed].body, np.array([sx / sw, sy / sw, sz / sw]),
-                              np.array([tx / length, ty / length, tz / length]), total))
+        merged.append((rows[seed][0], sx / sw, sy / sw, sz / sw,
+                       tx / length, ty / length, tz / length, total))
         seeds.append(seed)
     return merged, seeds

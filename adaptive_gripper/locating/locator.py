@@ -22,7 +22,7 @@ import math
 import statistics
 from typing import Any, Optional, Sequence
 
-from adaptive_gripper.hardware.contacts import cluster_contacts
+from adaptive_gripper.hardware.contacts import cluster_rows, contact_rows, ContactRow
 from adaptive_gripper.hardware.interface import Contact
 from adaptive_gripper.locating.observer import ContactObserver, Observation, ObserverConfig
 from adaptive_gripper.locating.stages import stage_name, StageConfig, StageMachine
@@ -106,12 +106,18 @@ def contact_gap(contacts: Sequence[Contact], setback: float = 0.0,
     (from the goal's shape, :func:`guide_base`) and the ``previous`` estimate, the contacts are
     taken as the far end when that puts the part nearer to where it was.
     """
+    return row_gap(contact_rows(contacts), setback, centred, base, previous)
+
+
+def row_gap(contacts: Sequence[ContactRow], setback: float = 0.0, centred: bool = False,
+            base: float = 0.0, previous: float = math.nan) -> float:
+    """Return :func:`contact_gap` of contacts given as rows, m."""
     low, high = math.inf, -math.inf
     for contact in contacts:
-        if contact.body == 'stop':
+        if contact[0] == 'stop':
             return 0.0
-        if contact.body == 'guide':
-            x = float(contact.position[0])
+        if contact[0] == 'guide':
+            x = contact[1]
             low, high = min(low, x), max(high, x)
     if not math.isfinite(low):
         return math.nan
@@ -208,7 +214,7 @@ class ContactLocator:
         self.memory = memory
         self.memory_distance = memory_distance
         self.match_distance = 1e-3
-        self._recent: list[tuple[float, Contact]] = []
+        self._recent: list[tuple[float, ContactRow]] = []
         self._symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
         self._setback = 0.0
         self._base = 0.0
@@ -232,28 +238,30 @@ class ContactLocator:
         """Whether a held part is gone: no contact with it any more."""
         return not state.contacts
 
-    def _remembered(self, stamp: float, contacts: Sequence[Contact]) -> list[Contact]:
+    def _remembered(self, stamp: float, contacts: Sequence[ContactRow]) -> list[ContactRow]:
         """Return the contacts now plus the supports of the recent past, moved with the part."""
         config = self.observer.config
-        supports = [c for c in contacts if c.body in config.support_bodies]
-        present = {c.body for c in supports}
+        supports = [c for c in contacts if c[0] in config.support_bodies]
+        present = {c[0] for c in supports}
         kept = self._recent
         shift = self._part_motion(supports, kept) if kept else None
         if shift is None:
             kept = []
-        moved = np.array([shift or 0.0, 0.0, 0.0])
-        old = [(t, Contact(c.body, c.position + moved, c.normal, c.normal_force))
-               for t, c in kept if t >= stamp - self.memory and c.body in present]
+        # Moved along X only; y + 0.0 and z + 0.0 as an added [shift, 0, 0] (a -0.0 turns +0.0).
+        moved = shift or 0.0
+        old = [(t, (body, x + moved, y + 0.0, z + 0.0, nx, ny, nz, force))
+               for t, (body, x, y, z, nx, ny, nz, force) in kept
+               if t >= stamp - self.memory and body in present]
         # The newest first: a cluster takes the time of its newest member, its seed.
         old.sort(key=lambda entry: -entry[0])
         stamps = [stamp] * len(supports) + [t for t, _ in old]
-        merged, seeds = cluster_contacts(supports + [c for _, c in old],
-                                         config.cluster_distance, config.cluster_angle)
+        merged, seeds = cluster_rows(supports + [c for _, c in old],
+                                     config.cluster_distance, config.cluster_angle)
         self._recent = [(stamps[seed], c) for c, seed in zip(merged, seeds)]
-        return [c for c in contacts if c.body not in config.support_bodies] + merged
+        return [c for c in contacts if c[0] not in config.support_bodies] + merged
 
-    def _part_motion(self, supports: Sequence[Contact],
-                     kept: Sequence[tuple[float, Contact]]) -> 'float | None':
+    def _part_motion(self, supports: Sequence[ContactRow],
+                     kept: Sequence[tuple[float, ContactRow]]) -> 'float | None':
         """
         Return how far the part moved along the guide (X) since the last sample, m.
 
@@ -266,15 +274,13 @@ class ContactLocator:
         if not supports:
             return None
         match, reach = self.match_distance, self.memory_distance
-        # Plain floats: a few dozen points, where numpy's overhead per call would dominate.
-        then: dict[str, list[list[float]]] = {}
+        then: dict[str, list[ContactRow]] = {}
         for _, contact in kept:
-            then.setdefault(contact.body, []).append(contact.position.tolist())
+            then.setdefault(contact[0], []).append(contact)
         moves = []
-        for contact in supports:
-            x, y, z = contact.position.tolist()
+        for body, x, y, z, *_ in supports:
             nearest, move = math.inf, 0.0
-            for old_x, old_y, old_z in then.get(contact.body, ()):
+            for _, old_x, old_y, old_z, *_ in then.get(body, ()):
                 dx = x - old_x
                 if (abs(y - old_y) < match and abs(z - old_z) < match and abs(dx) <= reach
                         and abs(dx) < nearest):
@@ -300,12 +306,11 @@ class ContactLocator:
         :param contacts: the part's contacts in the gripper frame (None: the backend senses
             none, as no contact)
         """
-        contacts = contacts or ()
-        gap = contact_gap(contacts, self._setback, self._symmetry is not None, self._base,
-                          self._gap)
+        rows = contact_rows(contacts or ())
+        gap = row_gap(rows, self._setback, self._symmetry is not None, self._base, self._gap)
         if math.isfinite(gap):
             self._gap = gap
-        remembered = self._remembered(stamp, contacts)
-        observation = self.observer.observe(stamp, remembered, gap, symmetry=self._symmetry)
+        remembered = self._remembered(stamp, rows)
+        observation = self.observer.observe_rows(stamp, remembered, gap, symmetry=self._symmetry)
         stage = self.machine.update(stamp, observation)
         return snapshot_of(stamp, stage, observation)

@@ -13,7 +13,8 @@ reactions must balance.
 from dataclasses import dataclass, field
 from typing import Optional, Sequence
 
-from adaptive_gripper.hardware.contacts import cluster_contacts, merge_contacts
+from adaptive_gripper.hardware.contacts import (cluster_contacts, cluster_rows, contact_rows,
+                                                ContactRow, merge_contacts)
 from adaptive_gripper.hardware.interface import Contact
 from adaptive_gripper.theory.supports import analyze_supports, DEFAULT_RTOL
 import numpy as np
@@ -131,6 +132,8 @@ class ContactObserver:
     def __init__(self, config: 'ObserverConfig | None' = None) -> None:
         """Create an observer with ``config`` (None: the defaults)."""
         self.config = config or ObserverConfig()
+        self._twist_key: tuple[float, ...] = ()
+        self._twist_value = np.zeros(6)
 
     def observe(self, stamp: float, contacts: Sequence[Contact],
                 distance_to_stop: 'float | None' = None,
@@ -151,50 +154,89 @@ class ContactObserver:
             direction [x, y, z]), for a cylinder; None for a part without one
         :return: the observation
         """
+        return self.observe_rows(stamp, contact_rows(contacts), distance_to_stop,
+                                 external_wrench, symmetry)
+
+    def observe_rows(self, stamp: float, contacts: Sequence[ContactRow],
+                     distance_to_stop: 'float | None' = None,
+                     external_wrench: 'NDArray[np.float64] | None' = None,
+                     symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
+                     ) -> Observation:
+        """
+        Analyse the supports of the part given its contacts as rows (see :meth:`observe`).
+
+        :param contacts: the part's contacts in the gripper frame, as
+            :data:`~adaptive_gripper.hardware.contacts.ContactRow` s
+        """
         config = self.config
-        merged = merge_contacts(
-            (c for c in contacts if c.normal_force >= config.min_force),
-            config.cluster_distance, config.cluster_angle)
-        supports = [c for c in merged if c.body in config.support_bodies]
-        clamps = [c for c in merged if c.body in config.clamp_bodies]
-        wrench = np.zeros(6)
-        if clamps:
-            positions = np.array([c.position for c in clamps])
-            forces = np.array([c.normal_force * c.normal for c in clamps])
-            # r x F of every contact at once (np.cross costs ~15 us a call on short arrays).
-            moments = (positions[:, [1, 2, 0]] * forces[:, [2, 0, 1]]
-                       - positions[:, [2, 0, 1]] * forces[:, [1, 2, 0]])
-            wrench[:3] = forces.sum(axis=0)
-            wrench[3:] = moments.sum(axis=0)
+        minimum = config.min_force
+        merged, _ = cluster_rows([c for c in contacts if c[7] >= minimum],
+                                 config.cluster_distance, config.cluster_angle)
+        supports = [c for c in merged if c[0] in config.support_bodies]
+        clamps = [c for c in merged if c[0] in config.clamp_bodies]
+        wrench = np.array(clamp_wrench(clamps))
         if external_wrench is not None:
             wrench = wrench + np.asarray(external_wrench, dtype=float)
-        points = np.array([c.position for c in supports]).reshape(-1, 3)
-        directions = np.array([c.normal for c in supports]).reshape(-1, 3)
-        loaded = bool(clamps) and float(np.linalg.norm(wrench)) > 0.0
+        points = np.array([c[1:4] for c in supports]).reshape(-1, 3)
+        directions = np.array([c[4:7] for c in supports]).reshape(-1, 3)
+        # |F| > 0, from the sum of squares (as the norm's: positive when any square is).
+        loaded = bool(clamps) and sum(value * value for value in wrench.tolist()) > 0.0
         analysis = analyze_supports(points, directions, wrench if loaded else None, config.rtol)
-        on_stop = any(c.body == 'stop' for c in supports)
+        on_stop = any(c[0] == 'stop' for c in supports)
         if distance_to_stop is None:
             distance_to_stop = (0.0 if on_stop else
                                 float(points[:, 0].min()) if len(points) else float('nan'))
-        touching = tuple(sorted({c.body for c in clamps}))
+        touching = tuple(sorted({c[0] for c in clamps}))
         symmetric = (symmetry is not None and analysis.dof == 1
-                     and _is_symmetry(analysis.free_motions[0], symmetry))
+                     and abs(float(np.dot(analysis.free_motions[0],
+                                          self._twist(symmetry)))) > 0.95)
         return Observation(
             stamp=float(stamp), rank=analysis.rank, dof=analysis.dof,
             determinant=analysis.determinant, condition_number=analysis.condition_number,
             free_motions=analysis.free_motions, reactions=analysis.reactions,
             reactions_positive=analysis.reactions_positive,
             distance_to_stop=float(distance_to_stop), contact_count=len(merged),
-            support_bodies=tuple(c.body for c in supports), support_points=points,
+            support_bodies=tuple(c[0] for c in supports), support_points=points,
             support_directions=directions, clamp_wrench=wrench, touching=touching,
             on_stop=on_stop, symmetric_free=symmetric)
 
+    def _twist(self, symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]]'
+               ) -> NDArray[np.float64]:
+        """Return the unit twist of the turn about a symmetry axis, kept for the next sample."""
+        point, axis = (np.asarray(v, dtype=float) for v in symmetry)
+        key = (*point.tolist(), *axis.tolist())
+        if key != self._twist_key:
+            self._twist_key, self._twist_value = key, symmetry_twist(point, axis)
+        return self._twist_value
 
-def _is_symmetry(motion: NDArray[np.float64],
-                 symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]]') -> bool:
-    """Whether a unit free motion [v, w] is (nearly) the turn about the symmetry axis."""
-    point, axis = (np.asarray(v, dtype=float) for v in symmetry)
+
+def clamp_wrench(clamps: Sequence[ContactRow]) -> list[float]:
+    """
+    Return the clamping wrench of contacts: the sum of their forces and of their moments r x F.
+
+    :param clamps: the clamping contacts, as rows (gripper frame)
+    :return: [Fx, Fy, Fz, Mx, My, Mz] in N and N m about S (zeros without a contact)
+    """
+    # Plain floats, summed in contact order from +0.0 as numpy sums along an array's first axis.
+    wrench = [0.0] * 6
+    for _, x, y, z, nx, ny, nz, force in clamps:
+        fx, fy, fz = force * nx, force * ny, force * nz
+        for index, value in enumerate((fx, fy, fz, y * fz - z * fy, z * fx - x * fz,
+                                       x * fy - y * fx)):
+            wrench[index] += value
+    return wrench
+
+
+def symmetry_twist(point: NDArray[np.float64], axis: NDArray[np.float64]) -> NDArray[np.float64]:
+    """
+    Return the unit twist [v, w] of a turn about an axis (shape (6,)).
+
+    :param point: a point of the axis [x, y, z] in m
+    :param axis: its direction [x, y, z] (any nonzero length)
+    """
     axis = axis / np.linalg.norm(axis)
-    twist = np.concatenate([np.cross(point, axis), axis])
+    px, py, pz = point.tolist()
+    ax, ay, az = axis.tolist()
+    twist = np.array([py * az - pz * ay, pz * ax - px * az, px * ay - py * ax, ax, ay, az])
     twist /= np.linalg.norm(twist)
-    return abs(float(np.dot(motion, twist))) > 0.95
+    return twist

@@ -11,7 +11,7 @@ It also computes the linkage's mobility (:meth:`Scene.mobility`). The part is
 import os
 import tempfile
 
-from adaptive_gripper.hardware.contacts import merge_contacts
+from adaptive_gripper.hardware.contacts import cluster_rows, row_contact
 from adaptive_gripper.hardware.interface import Contact
 from adaptive_gripper.sim.model import GripperModel
 from adaptive_gripper.sim.quiet import BulletClient, pybullet, quiet_output
@@ -109,15 +109,16 @@ class Scene:
         if part_body is None:
             return ()
         settings = self.model.settings
+        tolerance, surface_of = settings.contact_tolerance, self.surface_of
         raw = []
         for point in self._client.getContactPoints(bodyA=part_body):
-            surface = self.surface_of.get((point[2], point[4]))
-            if surface is None or point[8] > settings.contact_tolerance:
+            surface = surface_of.get((point[2], point[4]))
+            if surface is None or point[8] > tolerance:
                 continue
             # normalOnB points from the gripper (B) toward the part (A): the action on the part.
-            raw.append(Contact(surface, np.array(point[6]), np.array(point[7]),
-                               max(0.0, float(point[9]))))
-        return tuple(merge_contacts(raw, settings.merge_distance, 0.05))
+            raw.append((surface, *point[6], *point[7], max(0.0, float(point[9]))))
+        merged, _ = cluster_rows(raw, settings.merge_distance, 0.05)
+        return tuple(row_contact(row) for row in merged)
 
     def com_frame(self, link: int) -> tuple:
         """Return a link's centre-of-mass frame: position (m), quaternion [x, y, z, w]."""
