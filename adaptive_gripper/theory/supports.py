@@ -219,11 +219,15 @@ def _canonical_signs(rows: NDArray[np.float64]) -> NDArray[np.float64]:
     """Flip each row so that its largest-magnitude component is positive (a stable output)."""
     if rows.shape[0] == 0:
         return rows
-    pivots = rows[np.arange(rows.shape[0]), np.argmax(np.abs(rows), axis=1)]
-    rows = rows * np.where(pivots < 0.0, -1.0, 1.0)[:, None]
-    # Components at rounding level of a unit vector are noise: report them as exact zeros.
-    rows[np.abs(rows) < 1e-12] = 0.0
-    return rows
+    # Plain floats: at most six rows of six, where numpy's overhead per call would dominate.
+    flipped = []
+    for row in rows.tolist():
+        magnitudes = [abs(value) for value in row]
+        # The first component of largest magnitude, as argmax takes it.
+        sign = -1.0 if row[magnitudes.index(max(magnitudes))] < 0.0 else 1.0
+        # Components at rounding level of a unit vector are noise: report them as exact zeros.
+        flipped.append([0.0 if abs(value * sign) < 1e-12 else value * sign for value in row])
+    return np.array(flipped)
 
 
 def analyze_matrix(matrix: ArrayLike, wrench: Optional[ArrayLike] = None,
