@@ -25,12 +25,9 @@ ContactRow = tuple[str, float, float, float, float, float, float, float]
 
 def contact_rows(contacts: Iterable[Contact]) -> list[ContactRow]:
     """Return the :data:`ContactRow` of each contact (float64 values, as in its arrays)."""
-    contacts = list(contacts)
-    if not contacts:
-        return []
-    points = np.hstack([np.array([c.position for c in contacts], dtype=float),
-                        np.array([c.normal for c in contacts], dtype=float)]).tolist()
-    return [(c.body, *point, float(c.normal_force)) for c, point in zip(contacts, points)]
+    asarray = np.asarray
+    return [(c.body, *asarray(c.position, dtype=float).tolist(),
+             *asarray(c.normal, dtype=float).tolist(), float(c.normal_force)) for c in contacts]
 
 
 def row_contact(row: ContactRow) -> Contact:
@@ -83,24 +80,28 @@ def cluster_rows(rows: Sequence[ContactRow], distance: float = 0.003,
     if count < 2:
         return list(rows), list(range(count))
     limit = distance * distance
+    # A pair farther apart than this along X or Y fails the squared-distance test below
+    # whatever the rounding of its terms (the margin is far beyond it): a cheap exact rejection.
+    reach = abs(distance) * (1.0 + 1e-6)
     cosine = math.cos(angle)
     # Clusters never span two surfaces: the greedy pass runs on each surface's contacts alone,
     # and the clusters are put back in the order of their seeds.
-    queues: dict[str, list[int]] = {}
+    queues: dict[str, list[tuple[int, float, float, float, float, float, float]]] = {}
     for index, row in enumerate(rows):
-        queues.setdefault(row[0], []).append(index)
+        queues.setdefault(row[0], []).append((index, *row[1:7]))
     clusters = []
     for queue in queues.values():
         while queue:
-            seed, members, rest = queue[0], [queue[0]], []
-            _, px, py, pz, nx, ny, nz, _ = rows[seed]
-            for other in queue[1:]:
-                _, qx, qy, qz, mx, my, mz, _ = rows[other]
-                if ((qx - px) ** 2 + (qy - py) ** 2 + (qz - pz) ** 2 < limit
+            seed, px, py, pz, nx, ny, nz = queue[0]
+            members, rest = [seed], []
+            for entry in queue[1:]:
+                other, qx, qy, qz, mx, my, mz = entry
+                if (abs(qx - px) <= reach and abs(qy - py) <= reach
+                        and (qx - px) ** 2 + (qy - py) ** 2 + (qz - pz) ** 2 < limit
                         and nx * mx + ny * my + nz * mz > cosine):
                     members.append(other)
                 else:
-                    rest.append(other)
+                    rest.append(entry)
             clusters.append((seed, members))
             queue = rest
     clusters.sort()
@@ -108,7 +109,7 @@ def cluster_rows(rows: Sequence[ContactRow], distance: float = 0.003,
     # of the weighted sum of normals.
     merged, seeds = [], []
     for seed, members in clusters:
-        total = sum(rows[index][7] for index in members)
+        total = sum([rows[index][7] for index in members])
         sx = sy = sz = tx = ty = tz = sw = 0.0
         for index in members:
             _, px, py, pz, nx, ny, nz, force = rows[index]
