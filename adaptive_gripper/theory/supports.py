@@ -160,22 +160,13 @@ def plucker_rows(points: ArrayLike, directions: ArrayLike) -> NDArray[np.float64
     if points.shape != directions.shape:
         raise ValueError(f'points {points.shape} and directions {directions.shape} '
                          'must have the same shape')
-    # A sum is a cheap finiteness test (inf and NaN propagate); the full test names the item.
-    if not math.isfinite(float(points.sum())):
-        _check_finite_rows(points, 'points')
-    if not math.isfinite(float(directions.sum())):
-        _check_finite_rows(directions, 'directions')
     # einsum, unlike a ufunc product, overflows to inf without a RuntimeWarning.
     norms = np.sqrt(np.einsum('...i,...i->...', directions, directions))
     # Directions are dimensionless: one shorter than 1e-12 has no meaningful sense, and one
-    # whose squared length overflows (components beyond about 1e154) cannot be normalised.
-    if norms.size and not norms.min() > 1e-12:
-        index = tuple(int(i) for i in np.argwhere(~(norms > 1e-12))[0])
-        raise ValueError(f'directions[{_index(index)}] is zero: a support needs a direction')
-    if norms.size and not math.isfinite(float(norms.max())):
-        index = tuple(int(i) for i in np.argwhere(~np.isfinite(norms))[0])
-        raise ValueError(f'directions[{_index(index)}] is too long to normalise (its squared '
-                         f'length overflows): {directions[index].tolist()}')
+    # whose squared length overflows (components beyond about 1e154) cannot be normalised. A
+    # direction that is not finite has no finite norm either.
+    if norms.size and not (norms.min() > 1e-12 and math.isfinite(float(norms.max()))):
+        _check_supports(points, directions, norms)
     rows = np.empty(points.shape[:-1] + (6,))
     unit = rows[..., :3]
     np.divide(directions, norms[..., None], out=unit)
@@ -186,13 +177,30 @@ def plucker_rows(points: ArrayLike, directions: ArrayLike) -> NDArray[np.float64
             rows[..., 3:] = np.cross(points, unit)
     else:
         np.einsum('ijk,...j,...k->...i', _LEVI_CIVITA, points, unit, out=rows[..., 3:])
-    if not math.isfinite(float(rows[..., 3:].sum())):
+    # A sum is a cheap finiteness test (inf and NaN propagate): a point that is not finite
+    # makes its moment so (every component of r meets a zero or a nonzero one of a).
+    if not math.isfinite(float(rows.sum())):
+        _check_supports(points, directions, norms)
         bad = ~np.isfinite(rows[..., 3:]).all(axis=-1)
         if bad.any():
             index = tuple(int(i) for i in np.argwhere(bad)[0])
             raise ValueError(f'points[{_index(index)}] is too far out: its moment r x a '
                              f'overflows ({points[index].tolist()})')
     return rows
+
+
+def _check_supports(points: NDArray[np.float64], directions: NDArray[np.float64],
+                    norms: NDArray[np.float64]) -> None:
+    """Raise naming the first bad item: a point or direction not finite, a zero direction."""
+    _check_finite_rows(points, 'points')
+    _check_finite_rows(directions, 'directions')
+    if norms.size and not norms.min() > 1e-12:
+        index = tuple(int(i) for i in np.argwhere(~(norms > 1e-12))[0])
+        raise ValueError(f'directions[{_index(index)}] is zero: a support needs a direction')
+    if norms.size and not math.isfinite(float(norms.max())):
+        index = tuple(int(i) for i in np.argwhere(~np.isfinite(norms))[0])
+        raise ValueError(f'directions[{_index(index)}] is too long to normalise (its squared '
+                         f'length overflows): {directions[index].tolist()}')
 
 
 def _as_matrix(matrix: ArrayLike) -> NDArray[np.float64]:
