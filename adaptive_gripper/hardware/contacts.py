@@ -107,13 +107,17 @@ def cluster_rows(rows: Sequence[ContactRow], distance: float = 0.003,
     clusters.sort()
     # Force-weighted means (the plain mean for a cluster without load), the normal the unit
     # of the weighted sum of normals.
-    merged, seeds = [], []
+    merged = []
     for seed, members in clusters:
-        total = sum([rows[index][7] for index in members])
+        group = [rows[index] for index in members]
+        # The forces summed in member order.
+        total = 0.0
+        for row in group:
+            total += row[7]
+        loaded = total > 0
         sx = sy = sz = tx = ty = tz = sw = 0.0
-        for index in members:
-            _, px, py, pz, nx, ny, nz, force = rows[index]
-            weight = force if total > 0 else 1.0
+        for _, px, py, pz, nx, ny, nz, force in group:
+            weight = force if loaded else 1.0
             sx += weight * px
             sy += weight * py
             sz += weight * pz
@@ -122,7 +126,6 @@ def cluster_rows(rows: Sequence[ContactRow], distance: float = 0.003,
             tz += weight * nz
             sw += weight
         length = math.sqrt(tx * tx + ty * ty + tz * tz)
-        merged.append((rows[seed][0], sx / sw, sy / sw, sz / sw,
+        merged.append((group[0][0], sx / sw, sy / sw, sz / sw,
                        tx / length, ty / length, tz / length, total))
-        seeds.append(seed)
-    return merged, seeds
+    return merged, [seed for seed, _ in clusters]

@@ -177,8 +177,7 @@ class ContactObserver:
         wrench = np.array(clamp_wrench(clamps))
         if external_wrench is not None:
             wrench = wrench + np.asarray(external_wrench, dtype=float)
-        points = np.array([c[1:4] for c in supports]).reshape(-1, 3)
-        directions = np.array([c[4:7] for c in supports]).reshape(-1, 3)
+        points, directions = _triples(supports, 1), _triples(supports, 4)
         # |F| > 0, from the sum of squares (as the norm's: positive when any square is).
         loaded = bool(clamps) and sum(value * value for value in wrench.tolist()) > 0.0
         analysis = analyze_supports(points, directions, wrench if loaded else None, config.rtol)
@@ -208,6 +207,14 @@ class ContactObserver:
         if key != self._twist_key:
             self._twist_key, self._twist_value = key, symmetry_twist(point, axis)
         return self._twist_value
+
+
+def _triples(rows: Sequence[ContactRow], start: int) -> NDArray[np.float64]:
+    """Return the three values from ``start`` of each row, shape (N, 3)."""
+    flat: list[float] = []
+    for row in rows:
+        flat += row[start:start + 3]
+    return np.array(flat).reshape(-1, 3)
 
 
 def clamp_wrench(clamps: Sequence[ContactRow]) -> list[float]:

@@ -93,7 +93,8 @@ class PlacedPart:
                                           indices=_hull_indices(len(section)),
                                           rgbaColor=(0.95, 0.75, 0.1, 1))
         base_orientation = pybullet.getQuaternionFromEuler((0, 0, yaw))
-        self._inertial_offset = ((0.0, 0.0, 0.0), orientation)
+        # pybullet reports the inertial frame; this undoes its rotation to give the part's frame.
+        self._from_inertial = pybullet.invertTransform((0.0, 0.0, 0.0), orientation)
         #: The pybullet body id.
         self.body = client.createMultiBody(
             mass, shape, visual, basePosition=centre.tolist(),
@@ -125,9 +126,8 @@ class PlacedPart:
         if self._frame is None:
             position, orientation = self._client.getBasePositionAndOrientation(
                 self.body)
-            # pybullet reports the inertial frame; undo its rotation to get the part's frame.
-            inverse = pybullet.invertTransform(*self._inertial_offset)
-            position, orientation = pybullet.multiplyTransforms(position, orientation, *inverse)
+            position, orientation = pybullet.multiplyTransforms(position, orientation,
+                                                                *self._from_inertial)
             rotation = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
             self._frame = (position, orientation, rotation)
         return self._frame
