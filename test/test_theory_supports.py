@@ -299,6 +299,10 @@ def test_batched_plucker_rows() -> None:
      r'directions\[1\] is too long to normalise'),
     ([[0, 0, 0]], [[1e-300, 0, 0]], r'directions\[0\] is zero'),
     ([[1.5e308, -1.5e308, 0]], [[0.6, 0.8, 0]], r'points\[0\] is too far out'),
+    # The first bad item in the order above: the points, then the directions.
+    ([[0, 0, 0], [np.inf, 0, 0]], [[0, 0, 0], [0, 0, 1]], r'points\[1\] is not finite'),
+    ([[0, 0, np.nan]], [[np.nan, 0, 1]], r'points\[0\] is not finite'),
+    ([[0, 0, 0], [0, 0, 0]], [[0, 0, 0], [0, np.nan, 1]], r'directions\[1\] is not finite'),
 ])
 def test_bad_supports_are_named(points: list, directions: list, message: str) -> None:
     with pytest.raises(ValueError, match=message):

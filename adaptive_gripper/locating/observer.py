@@ -174,12 +174,14 @@ class ContactObserver:
                                  config.cluster_distance, config.cluster_angle)
         supports = [c for c in merged if c[0] in config.support_bodies]
         clamps = [c for c in merged if c[0] in config.clamp_bodies]
-        wrench = np.array(clamp_wrench(clamps))
+        values = clamp_wrench(clamps)
+        wrench = np.array(values)
         if external_wrench is not None:
             wrench = wrench + np.asarray(external_wrench, dtype=float)
+            values = wrench.tolist()
         points, directions = _triples(supports, 1), _triples(supports, 4)
         # |F| > 0, from the sum of squares (as the norm's: positive when any square is).
-        loaded = bool(clamps) and sum(value * value for value in wrench.tolist()) > 0.0
+        loaded = bool(clamps) and sum(value * value for value in values) > 0.0
         analysis = analyze_supports(points, directions, wrench if loaded else None, config.rtol)
         on_stop = any(c[0] == 'stop' for c in supports)
         if distance_to_stop is None:

@@ -224,9 +224,7 @@ def _as_wrench(wrench: ArrayLike) -> NDArray[np.float64]:
 
 
 def _canonical_signs(rows: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Flip each row so that its largest-magnitude component is positive (a stable output)."""
-    if rows.shape[0] == 0:
-        return rows
+    """Return the rows (K, 6) flipped so that each one's largest component is positive (a copy)."""
     # Plain floats: at most six rows of six, where numpy's overhead per call would dominate.
     flipped = []
     for row in rows.tolist():
@@ -235,7 +233,7 @@ def _canonical_signs(rows: NDArray[np.float64]) -> NDArray[np.float64]:
         sign = -1.0 if row[magnitudes.index(max(magnitudes))] < 0.0 else 1.0
         # Components at rounding level of a unit vector are noise: report them as exact zeros.
         flipped.append([0.0 if abs(value * sign) < 1e-12 else value * sign for value in row])
-    return np.array(flipped)
+    return np.array(flipped).reshape(-1, 6)
 
 
 def analyze_matrix(matrix: ArrayLike, wrench: Optional[ArrayLike] = None,
@@ -270,7 +268,7 @@ def _analyze_rows(matrix: NDArray[np.float64], wrench: Optional[ArrayLike],
     values = singular.tolist()
     largest = values[0] if values else 0.0
     rank = sum(1 for value in values if value > rtol * largest) if largest > 0.0 else 0
-    free = _canonical_signs(right[rank:].copy())
+    free = _canonical_signs(right[rank:])
     determinant = float(np.linalg.det(matrix)) if count == 6 else 0.0
     sixth = values[5] if len(values) == 6 else 0.0
     condition = largest / sixth if sixth > 0.0 else float('inf')
