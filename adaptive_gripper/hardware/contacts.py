@@ -86,30 +86,30 @@ def cluster_rows(rows: Sequence[ContactRow], distance: float = 0.003,
     cosine = math.cos(angle)
     # Clusters never span two surfaces: the greedy pass runs on each surface's contacts alone,
     # and the clusters are put back in the order of their seeds.
-    queues: dict[str, list[tuple[int, float, float, float, float, float, float]]] = {}
+    queues: dict[str, list[tuple[int, ContactRow]]] = {}
     for index, row in enumerate(rows):
-        queues.setdefault(row[0], []).append((index, *row[1:7]))
+        queues.setdefault(row[0], []).append((index, row))
     clusters = []
     for queue in queues.values():
         while queue:
-            seed, px, py, pz, nx, ny, nz = queue[0]
-            members, rest = [seed], []
+            seed, (_, px, py, pz, nx, ny, nz, _) = queue[0]
+            members, rest = [queue[0][1]], []
             for entry in queue[1:]:
-                other, qx, qy, qz, mx, my, mz = entry
+                row = entry[1]
+                _, qx, qy, qz, mx, my, mz, _ = row
                 if (abs(qx - px) <= reach and abs(qy - py) <= reach
                         and (qx - px) ** 2 + (qy - py) ** 2 + (qz - pz) ** 2 < limit
                         and nx * mx + ny * my + nz * mz > cosine):
-                    members.append(other)
+                    members.append(row)
                 else:
                     rest.append(entry)
             clusters.append((seed, members))
             queue = rest
-    clusters.sort()
+    clusters.sort(key=lambda cluster: cluster[0])
     # Force-weighted means (the plain mean for a cluster without load), the normal the unit
     # of the weighted sum of normals.
     merged = []
-    for seed, members in clusters:
-        group = [rows[index] for index in members]
+    for _, group in clusters:
         # The forces summed in member order.
         total = 0.0
         for row in group:
