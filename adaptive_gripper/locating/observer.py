@@ -22,8 +22,8 @@ from numpy.typing import NDArray
 
 # The merging of near-duplicate contacts is the interface layer's (a backend merges what it
 # reports); it is importable from here too.
-__all__ = ['CLAMP_BODIES', 'cluster_contacts', 'ContactObserver', 'merge_contacts', 'Observation',
-           'ObserverConfig', 'SUPPORT_BODIES']
+__all__ = ['clamp_wrench', 'CLAMP_BODIES', 'cluster_contacts', 'ContactObserver', 'merge_contacts',
+           'Observation', 'ObserverConfig', 'SUPPORT_BODIES', 'symmetry_twist']
 
 #: Gripper surfaces that support the part (rigid jaw 1).
 SUPPORT_BODIES = ('guide', 'wall', 'stop')
