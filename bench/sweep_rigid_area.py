@@ -47,6 +47,14 @@ def _seconds(value: 'float | None') -> str:
     return 'n/a' if value is None else f'{value:.2f} s'
 
 
+def _named(figure: str, spec: str) -> str:
+    """Return a figure's file name for a specification: ``rigid_area_X.yaml`` adds ``_X``."""
+    stem = Path(spec).stem
+    suffix = stem[len('rigid_area'):] if stem.startswith('rigid_area') else f'_{stem}'
+    path = Path(figure)
+    return f'{path.stem}{suffix}{path.suffix}'
+
+
 def main() -> int:
     """Run the sweep and print its numbers."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
@@ -58,12 +66,17 @@ def main() -> int:
     parser.add_argument('--scheduler', default=None, help='a Dask scheduler tcp://host:port')
     parser.add_argument('--csv', default=None,
                         help="the engine's CSV (resumed when it exists; default: none)")
-    parser.add_argument('--png', default=str(ROOT / 'docs' / 'sim' / AGREEMENT_FILE),
-                        help='overlay figure to write')
-    parser.add_argument('--times-png', default=str(ROOT / 'docs' / 'sim' / TIMES_FILE),
-                        help='location time against contact angle figure to write')
+    parser.add_argument('--png', default=None,
+                        help='overlay figure to write (default: docs/sim/' + AGREEMENT_FILE
+                        + ', named after the specification: rigid_area_psi_max.yaml writes '
+                        'rigid_area_agreement_psi_max.png)')
+    parser.add_argument('--times-png', default=None,
+                        help='location time against contact angle figure to write (default: '
+                        'docs/sim/' + TIMES_FILE + ', named after the specification)')
     parser.add_argument('--json', default=None, help='also write every point to this file')
     args = parser.parse_args()
+    args.png = args.png or str(ROOT / 'docs' / 'sim' / _named(AGREEMENT_FILE, args.spec))
+    args.times_png = args.times_png or str(ROOT / 'docs' / 'sim' / _named(TIMES_FILE, args.spec))
     try:
         spec = load_spec(args.spec)
         radii, gaps, length, yaw = spec_grid(spec)

@@ -22,7 +22,8 @@ simulation:
   merge_distance: 0.0005      # m: pybullet contact points closer than this on one surface merge
   render_size: [640, 480]     # px, PNG frames of --render
   cylinder_sides: 12          # a cylinder collides as a prism of this many sides: 12 rocks over
-                              # its edges; 48 (with true_size) rolls like a cylinder
+                              # its edges; 32 or more (with true_size) roll like a cylinder, which
+                              # then rolls under the plate (docs/sim/adaptive.md, Limits)
   true_size: false            # the parts collide grown by pybullet's 1 mm hull margin: the
                               # sensorless model's tuning (config/sensorless.yaml) is fitted
                               # to them; true: hulls made smaller by the margin (true sizes)

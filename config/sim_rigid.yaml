@@ -16,8 +16,8 @@ simulation:
   contact_tolerance: 0.0002
   merge_distance: 0.0005
   render_size: [640, 480]
-  cylinder_sides: 12          # a cylinder collides as a prism of this many sides: 12 rocks over
-                              # its edges; 48 (with true_size) rolls like a cylinder
+  cylinder_sides: 32          # a cylinder collides as a prism of this many sides: 32 (with
+                              # true_size) rolls like a cylinder; 12 rocks over its edges
   true_size: true             # hulls made smaller by pybullet's 1 mm margin: every part's
                               # contact faces where its nominal outline says
   friction_anchor: true       # the part's contacts hold where they stick (Bullet's friction

@@ -98,9 +98,9 @@ def _rolling_height(sides: int) -> float:
 
 
 def test_a_many_sided_cylinder_rolls_without_rocking() -> None:
-    # 48 sides with edges rounded by the margin: the centre stays within 0.1 mm of R; the
-    # shipped 12 sides rock by most of a millimetre.
-    assert _rolling_height(48) < TOLERANCE
+    # The rigid jaw's 32 sides with edges rounded by the margin: the centre stays within 0.1 mm
+    # of R; the adaptive gripper's 12 sides rock by most of a millimetre.
+    assert _rolling_height(32) < TOLERANCE
     assert _rolling_height(12) > 3 * TOLERANCE
 
 
