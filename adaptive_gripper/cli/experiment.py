@@ -14,7 +14,7 @@ import math
 import os
 from pathlib import Path
 import sys
-from typing import Callable
+from typing import Any, Callable
 
 from adaptive_gripper import paper
 from adaptive_gripper.cli.common import CliError, print_json
@@ -133,7 +133,7 @@ def run_rows(client: GripperClient, offset: float, timeout: float,
                 result = client.grasp(make_goal(part, scheme, timeout=timeout), timeout=600.0)
             finally:
                 if recorder is not None:
-                    client.spin_until(lambda: False, 0.2)
+                    _settle(client, recorder)
                     current[0] = None
                     recorder.finish()
                     stream.close()
@@ -145,6 +145,19 @@ def run_rows(client: GripperClient, offset: float, timeout: float,
                      else f'failed ({error})\n')
     client.trigger('release', timeout=30.0)
     return rows
+
+
+def _settle(client: GripperClient, recorder: Any, limit: float = 2.0) -> None:
+    """
+    Wait (at most ``limit`` s) until two more locating states have come after the result.
+
+    The driver goes on publishing while it holds the part, and one publisher's samples arrive
+    in order: then the recording has every locating state of the grasp.
+    """
+    from adaptive_gripper.ros.recording import full_topic
+    topic = full_topic(client.namespace, 'locating_state')
+    seen = recorder.counts.get(topic, 0)
+    client.spin_until(lambda: recorder.counts.get(topic, 0) >= seen + 2, limit)
 
 
 def user_domain_id(environ: 'dict[str, str] | None' = None) -> 'int | None':
