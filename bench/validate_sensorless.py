@@ -47,7 +47,8 @@ def main() -> None:
     print(f'{"case":50} {"kind":6} {"on model":>9} {"on cont.":>9} {"lt model":>8} '
           f'{"lt cont":>7} {"agree":>6} {"resid":>6}')
     config = load_config(None, 'adaptive')
-    config['simulation']['true_size'] = args.true_size or config['simulation']['true_size']
+    if args.true_size:
+        config['simulation']['true_size'] = True
     if args.part_margin is not None:
         config['simulation']['part_margin'] = args.part_margin
     gripper = create_simulation('adaptive', config)
