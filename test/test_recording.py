@@ -50,11 +50,12 @@ def test_a_recorded_grasp_has_every_topic_and_every_sample(bringup, tmp_path):
         assert client.spawn(preset_part('T1'), 0.03).success
         result = client.grasp(make_goal(preset_part('T1'), timeout=10.0), timeout=60.0)
         assert result.success
-        # the recorder gets what this client gets: a held state after the result and the next
-        # diagnostics (published once a second); stopped then, it still takes what had arrived
+        # the recorder gets what this client gets: a held state after the result and the
+        # diagnostics (published once a second). Stopped when the second diagnostics since the
+        # result comes, it has had the first for a second, and takes what had arrived.
         end = result.final_state.header.stamp
         seen = len(diagnostics)
-        assert client.spin_until(lambda: len(diagnostics) > seen and any(
+        assert client.spin_until(lambda: len(diagnostics) > seen + 1 and any(
             (state.header.stamp.sec, state.header.stamp.nanosec) > (end.sec, end.nanosec)
             for state in states), 10.0)
         recorder.send_signal(signal.SIGINT)
