@@ -227,13 +227,16 @@ def clamp_wrench(clamps: Sequence[ContactRow]) -> list[float]:
     :return: [Fx, Fy, Fz, Mx, My, Mz] in N and N m about S (zeros without a contact)
     """
     # Plain floats, summed in contact order from +0.0 as numpy sums along an array's first axis.
-    wrench = [0.0] * 6
+    sfx = sfy = sfz = smx = smy = smz = 0.0
     for _, x, y, z, nx, ny, nz, force in clamps:
         fx, fy, fz = force * nx, force * ny, force * nz
-        for index, value in enumerate((fx, fy, fz, y * fz - z * fy, z * fx - x * fz,
-                                       x * fy - y * fx)):
-            wrench[index] += value
-    return wrench
+        sfx += fx
+        sfy += fy
+        sfz += fz
+        smx += y * fz - z * fy
+        smy += z * fx - x * fz
+        smz += x * fy - y * fx
+    return [sfx, sfy, sfz, smx, smy, smz]
 
 
 def symmetry_twist(point: NDArray[np.float64], axis: NDArray[np.float64]) -> NDArray[np.float64]:
