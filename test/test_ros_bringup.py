@@ -258,15 +258,24 @@ def test_stop_ends_the_grasp_and_cuts_the_motor(gripper):
     recorder = gripper.recorder
     # a first stop while idle: the service's reply path is discovered before the one timed
     assert gripper.trigger('stop').success
-    assert gripper.spawn(preset_part('P'), 0.04).success
-    handle = grasp_until_stage(gripper, make_goal(preset_part('P'), timeout=60.0),
-                               STAGE.STAGE_APPROACH)
-    # the feedback can overtake the motor topic: wait for a sample of the drive running
-    assert gripper.spin_until(lambda: recorder.motor and recorder.motor[-1].voltage > 0.0, 10.0)
-    before = max(stamp_key(message) for message in recorder.motor)
-    stopped = gripper.trigger('stop')
-    assert stopped.success and 'grasp aborted' in stopped.message
-    result = gripper.grasp_result(handle, timeout=10.0)
+    # A grasp at factor 0 can end on its own between the sample seen and the stop's arrival (a
+    # loaded machine delays the test, not the simulation): then it was not the case under test,
+    # and the grasp runs again (at most three times).
+    for _attempt in range(3):
+        assert gripper.spawn(preset_part('P'), 0.04).success
+        handle = grasp_until_stage(gripper, make_goal(preset_part('P'), timeout=60.0),
+                                   STAGE.STAGE_APPROACH)
+        # the feedback can overtake the motor topic: wait for a sample of the drive running
+        assert gripper.spin_until(lambda: recorder.motor and recorder.motor[-1].voltage > 0.0,
+                                  10.0)
+        before = max(stamp_key(message) for message in recorder.motor)
+        stopped = gripper.trigger('stop')
+        result = gripper.grasp_result(handle, timeout=10.0)
+        assert stopped.success, stopped.message
+        if 'grasp aborted' in stopped.message:
+            break
+        assert result.error_code != RESULT.ERROR_STOPPED, (stopped.message, result.message)
+    assert 'grasp aborted' in stopped.message
     assert result.error_code == RESULT.ERROR_STOPPED and not result.success
     assert_motor_cut(gripper, before, result)
 

@@ -8,6 +8,7 @@ runs a point. Every run must give the same CSV, byte for byte.
 """
 
 import csv
+from dataclasses import replace
 import json
 import os
 from pathlib import Path
@@ -17,6 +18,7 @@ import sys
 import time
 
 from adaptive_gripper.cli.main import main
+from adaptive_gripper.control.grasp import GraspConfig
 from adaptive_gripper.experiments import sweep
 from adaptive_gripper.experiments.sweep import point_setup
 from adaptive_gripper.experiments.sweep_spec import expand, load_spec, SpecError
@@ -259,6 +261,18 @@ def test_setup_sets_each_namespace() -> None:
     assert setup['driver'] == {'control_rate': 200.0}
     # The base configuration is not touched.
     assert spec['_base']['linkage']['springs']['joint_b']['stiffness'] == 0.5
+
+
+def test_a_count_among_the_grasp_parameters_is_a_whole_number() -> None:
+    spec = load_spec(_spec(parameters={'grasp.relocate_limit': [1.0, 2.5]}))
+    setups = [point_setup(point, spec['_base']) for point in expand(spec)]
+    first, second = (next(setup for setup in setups if setup['grasp']['relocate_limit'] == value)
+                     for value in (1, 2.5))
+    assert first['grasp'] == {'relocate_limit': 1}
+    config = replace(GraspConfig(), **first['grasp'])
+    assert config.relocate_limit == 1
+    with pytest.raises(ValueError, match='relocate_limit must be a count'):
+        replace(GraspConfig(), **second['grasp'])
 
 
 @pytest.mark.parametrize('scale', [0.8, 1.25])

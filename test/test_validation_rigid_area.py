@@ -24,6 +24,9 @@ import pytest
 
 MM = 1e-3
 LENGTH = 0.038
+# A cylinder the rigid jaw locates is located within about 1 s; one still not located at three
+# times that is not (the default timeout of 30 s would only spend the suite's time).
+SHORT = GraspConfig(timeout=3.0)
 
 
 @pytest.fixture(scope='module')
@@ -109,7 +112,7 @@ CLEARLY_ABOVE_LINE = [(10.0, 115.0), (19.0, 60.0), (15.0, 100.0)]
 def test_simulated_outcome_matches_prediction_far_from_the_boundary(
         rigid, params, radius, gap) -> None:
     point = simulate_point(rigid, radius * MM, gap * MM, LENGTH, params,
-                           scale=(1 * MM, 5 * MM))
+                           scale=(1 * MM, 5 * MM), config=SHORT)
     assert abs(point.grid_distance) >= 2.0
     assert point.predicted == ((radius, gap) in CLEARLY_INSIDE)
     assert point.success == point.predicted, (
@@ -152,7 +155,7 @@ BETWEEN_LINES = [(12.0, 45.0), (10.0, 60.0)]
 @pytest.mark.parametrize('radius, gap', BETWEEN_LINES)
 def test_between_the_lines_the_part_stays_wedged(rigid, params, radius, gap) -> None:
     point = simulate_point(rigid, radius * MM, gap * MM, LENGTH, params,
-                           scale=(1 * MM, 5 * MM), config=GraspConfig(timeout=1.5))
+                           scale=(1 * MM, 5 * MM), config=SHORT)
     assert point.region == 'between_lines' and point.grid_distance > 1.5
     assert math.degrees(point.alpha_start) < math.degrees(alpha_bounds(params, 'coulomb')[0]) - 3.0
     assert point.predicted and not point.predicted_coulomb
@@ -161,7 +164,8 @@ def test_between_the_lines_the_part_stays_wedged(rigid, params, radius, gap) -> 
 
 @pytest.mark.slow
 def test_sweep_summary_and_figure(rigid, tmp_path) -> None:
-    result = sweep([10 * MM, 19 * MM], [30 * MM, 110 * MM], LENGTH, gripper=rigid)
+    result = sweep([10 * MM, 19 * MM], [30 * MM, 110 * MM], LENGTH, gripper=rigid,
+                   config=SHORT)
     assert [(p.R, p.a) for p in result.points] == [
         (10 * MM, 30 * MM), (10 * MM, 110 * MM), (19 * MM, 30 * MM), (19 * MM, 110 * MM)]
     summary = result.summary()

@@ -161,8 +161,7 @@ def grid_spec(radii: ArrayLike, gaps: ArrayLike, length: float, yaw: float = 0.0
     parameters: dict = {'part.radius': [float(r) for r in np.asarray(radii).reshape(-1)],
                         'offset': [float(a) for a in np.asarray(gaps).reshape(-1)]}
     if config is not None:
-        parameters.update({f'grasp.{name}': [float(value)]
-                           for name, value in asdict(config).items()})
+        parameters.update({f'grasp.{name}': [value] for name, value in asdict(config).items()})
     return {'design': 'rigid', 'parts': [{'shape': 'cylinder', 'radius': 0.01,
                                           'length': float(length)}],
             'schemes': ['basic'], 'yaws': [float(yaw)], 'parameters': parameters}

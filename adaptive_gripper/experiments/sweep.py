@@ -17,6 +17,7 @@ import threading
 import time
 from typing import Any, Callable, Iterable, Optional
 
+from adaptive_gripper.control.grasp import GraspConfig
 from adaptive_gripper.experiments.sweep_spec import (columns, expand, part_args, path_in,
                                                      point_key, SpecError, STOP_STEP_COLUMNS)
 from adaptive_gripper.hardware.motor import MotorParams
@@ -54,7 +55,9 @@ def point_setup(point: dict, base: dict) -> dict:
         elif space == 'driver':
             driver[rest] = value
         elif space == 'grasp':
-            grasp[rest] = value
+            # a spec's numbers are floats; a count (relocate_limit) takes a whole one as an int
+            counted = isinstance(getattr(GraspConfig, rest, None), int)
+            grasp[rest] = int(value) if counted and float(value).is_integer() else value
         elif name == 'drive.voltage':
             motor['supply_voltage'] = value
             grasp['close_voltage'] = value
