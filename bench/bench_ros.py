@@ -34,7 +34,7 @@ def bench_bringup(runs: int = 3) -> None:
     for _ in range(runs):
         domain = private_domain_id()
         start = time.perf_counter()
-        with BringupProcess(real_time_factor=0.0, domain_id=domain), \
+        with BringupProcess(real_time_factor=0.0, domain_id=domain, discovery_wait=0.0), \
                 client_session('bench_bringup', domain_id=domain) as client:
             if not client.wait_for_driver(60.0):
                 raise RuntimeError('the bring-up did not come up within 60 s')
@@ -59,7 +59,7 @@ def bench_grasps(real_time_factor: float, runs: int = 3) -> None:
     """
     sim = create_simulation('adaptive')
     domain = private_domain_id()
-    with BringupProcess(real_time_factor=real_time_factor, domain_id=domain), \
+    with BringupProcess(real_time_factor=real_time_factor, domain_id=domain, discovery_wait=0.0), \
             client_session('bench_grasp', domain_id=domain) as client:
         client.wait_for_driver(60.0)
         states: list = []
@@ -116,7 +116,7 @@ def cpu_seconds(pid: int) -> float:
 def bench_idle(seconds: float = 5.0) -> None:
     """CPU share of an idle bring-up (default real-time factor, a part spawned, nothing moving)."""
     domain = private_domain_id()
-    bringup = BringupProcess(real_time_factor=1.0, domain_id=domain)
+    bringup = BringupProcess(real_time_factor=1.0, domain_id=domain, discovery_wait=0.0)
     with bringup, client_session('bench_idle', domain_id=domain) as client:
         client.wait_for_driver(60.0)
         client.spawn(preset_part('T1'), OFFSET)
@@ -132,7 +132,7 @@ def bench_idle(seconds: float = 5.0) -> None:
 def bench_cancel(real_time_factor: float, runs: int = 3) -> None:
     """Wall time from a cancel request to its answer, to the motor cut and to the result."""
     domain = private_domain_id()
-    with BringupProcess(real_time_factor=real_time_factor, domain_id=domain), \
+    with BringupProcess(real_time_factor=real_time_factor, domain_id=domain, discovery_wait=0.0), \
             client_session('bench_cancel', domain_id=domain) as client:
         client.wait_for_driver(60.0)
         motor: list = []

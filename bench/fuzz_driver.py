@@ -24,7 +24,7 @@ def main() -> int:
     count = int(sys.argv[1]) if len(sys.argv) > 1 else 1000
     seed = int(sys.argv[2]) if len(sys.argv) > 2 else 1
     domain = private_domain_id()
-    bringup = BringupProcess(real_time_factor=0.0, domain_id=domain).start()
+    bringup = BringupProcess(real_time_factor=0.0, domain_id=domain, discovery_wait=0.0).start()
     start = time.perf_counter()
     try:
         with client_session('fuzz_bench', domain_id=domain) as client:

@@ -31,7 +31,7 @@ def main() -> int:
     """Run the soak; exit 1 unless every grasp was located and the bring-up survived."""
     count = int(sys.argv[1]) if len(sys.argv) > 1 else 500
     domain = private_domain_id()
-    bringup = BringupProcess(real_time_factor=0.0, domain_id=domain).start()
+    bringup = BringupProcess(real_time_factor=0.0, domain_id=domain, discovery_wait=0.0).start()
     located, failures, warm = 0, [], None
     start = time.perf_counter()
     try:

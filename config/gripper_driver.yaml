@@ -16,6 +16,7 @@
     backend_config: ''  # the backend's YAML file ('': its default, e.g. config/roboclaw.yaml) (read-only)
     design: adaptive  # mechanism: the adaptive jaw (Section 3.2) or the rigid non-parallel jaw (Section 3.1) (read-only) [adaptive, rigid]
     design_file: ''  # the mechanism's design file: geometry, springs, stop, reach and drive, which every backend builds on ('': the packaged config/design/<design>.yaml) (read-only)
+    discovery_wait: 5.0  # before it starts, how long the driver looks over DDS for a gripper_driver already running in its namespace on its ROS domain, s of wall time (Fast DDS may take 3 s to show one; one on this host is found at once by its lock; 0: the lock only, for a ROS domain nothing else uses, as in CI) (read-only) [0 .. 60]
     control_rate: 250.0  # control loop rate, Hz (backend steps per second of backend time; a serial drive at 115200 bit/s: at most about 200) (read-only) [100 .. 2000]
     clock: auto  # the control loop's time, which stamps and decides everything: simulated (one control period a tick while anything moves, published on /clock: a simulation, or a RoboClaw on an emulator in lockstep), steady (wall time: a real drive), or auto (simulated for a simulated backend, else steady) (read-only) [auto, simulated, steady]
     tick_watchdog: 0.1  # a grasp tick later than this after the previous one ends the grasp (ERROR_CONTROL_STUCK), s of the loop's time [0.02 .. 10]

@@ -40,7 +40,7 @@ FAULTS = [
 @pytest.fixture(scope='module')
 def client(module_ros_domain_id):
     """Yield a client of one bring-up at real-time factor 0 for the module."""
-    bringup = BringupProcess(real_time_factor=0.0).start()
+    bringup = BringupProcess(real_time_factor=0.0, discovery_wait=0.0).start()
     try:
         with client_session('fault_client') as client:
             assert client.wait_for_driver(30.0), bringup.log()

@@ -6,7 +6,7 @@ from driver_fuzz import fuzz
 
 
 def test_random_goals_spawns_and_parameters_are_all_answered(ros_domain_id):
-    bringup = BringupProcess(real_time_factor=0.0).start()
+    bringup = BringupProcess(real_time_factor=0.0, discovery_wait=0.0).start()
     try:
         with client_session('fuzz_client') as client:
             assert client.wait_for_driver(30.0), bringup.log()

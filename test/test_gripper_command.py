@@ -54,7 +54,7 @@ def run_commands(env: dict, commands: list) -> list:
 def test_gripper_command_closes_by_grasping_and_opens_by_releasing(ros_domain_id,
                                                                    control_msgs):
     env = environment(control_msgs)
-    bringup = BringupProcess(real_time_factor=0.0)
+    bringup = BringupProcess(real_time_factor=0.0, discovery_wait=0.0)
     bringup.env = env
     with bringup:
         outcomes = run_commands(env, [

@@ -90,7 +90,8 @@ class GraspThroughRos:
 
 def bringup_session(real_time_factor: float, ros_args: 'list[str] | None' = None):
     """Yield a GraspThroughRos on a fresh bring-up; check that it stops cleanly."""
-    bringup = BringupProcess(ros_args, real_time_factor=real_time_factor).start()
+    bringup = BringupProcess(ros_args, real_time_factor=real_time_factor,
+                             discovery_wait=0.0).start()
     try:
         with client_session('one_path_client') as client:
             assert client.wait_for_driver(30.0), bringup.log()

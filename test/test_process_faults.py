@@ -14,7 +14,7 @@ import pytest
 
 
 def test_a_killed_bringup_is_noticed_and_a_new_one_comes_up_clean(ros_domain_id):
-    first = BringupProcess(real_time_factor=1.0).start()
+    first = BringupProcess(real_time_factor=1.0, discovery_wait=0.0).start()
     try:
         with client_session('kill_client', alive_timeout=3.0) as client:
             assert client.wait_for_driver(30.0), first.log()
@@ -30,7 +30,7 @@ def test_a_killed_bringup_is_noticed_and_a_new_one_comes_up_clean(ros_domain_id)
             assert time.monotonic() - killed < 10.0
     finally:
         first.stop()
-    second = BringupProcess(real_time_factor=0.0).start()
+    second = BringupProcess(real_time_factor=0.0, discovery_wait=0.0).start()
     try:
         with client_session('restart_client') as client:
             assert client.wait_for_driver(30.0), second.log()

@@ -36,7 +36,7 @@ def test_schema_text_holds_every_type_it_uses_once():
 
 @pytest.fixture
 def bringup(ros_domain_id):
-    process = BringupProcess(real_time_factor=0.0).start()
+    process = BringupProcess(real_time_factor=0.0, discovery_wait=0.0).start()
     yield process
     assert process.stop() == 0, process.log()
 
@@ -143,7 +143,7 @@ def test_the_recorder_follows_the_simulation_s_clock_at_real_time_factor_one(ros
     # At factor 1 the simulation's stamps are still simulation time on /clock (the driver's one
     # clock): a recorder's log times must follow it there too.
     from adaptive_gripper.ros.recording import follow_driver_clock
-    with BringupProcess(real_time_factor=1.0) as bringup, \
+    with BringupProcess(real_time_factor=1.0, discovery_wait=0.0) as bringup, \
             client_session('clock_follower') as client:
         assert client.wait_for_driver(30.0), bringup.log()
         assert follow_driver_clock(client, 20.0)

@@ -47,7 +47,7 @@ def start_rig(folder, part='T1', offset=0.03, real_time_factor=1.0):
     bringup = BringupProcess(['-p', 'backend:=roboclaw', '-p', f'serial.port:={port}',
                               '-p', f'backend_config:={config}', '-p', f'control_rate:={RATE}',
                               '-p', 'clock:=simulated'],
-                             real_time_factor=real_time_factor).start()
+                             real_time_factor=real_time_factor, discovery_wait=0.0).start()
     return emulator, bringup, port
 
 

@@ -56,7 +56,7 @@ def shared_gripper(module_ros_domain_id):
     The tests share it: each spawns its own part and leaves the driver idle, with the default
     parameters.
     """
-    bringup = BringupProcess(real_time_factor=0.0).start()
+    bringup = BringupProcess(real_time_factor=0.0, discovery_wait=0.0).start()
     try:
         with client_session('test_client') as client:
             assert client.wait_for_driver(30.0), bringup.log()
@@ -327,7 +327,8 @@ def test_invalid_parameters_are_refused(gripper):
 
 
 def test_rigid_design_refuses_parts_outside_the_adaptivity_area(ros_domain_id):
-    with BringupProcess(real_time_factor=0.0, ros_args=['-p', 'design:=rigid']) as bringup, \
+    with BringupProcess(real_time_factor=0.0, ros_args=['-p', 'design:=rigid'],
+                        discovery_wait=0.0) as bringup, \
             client_session('test_rigid') as client:
         assert client.wait_for_driver(30.0), bringup.log()
         # R = 18 mm at a = 30 mm (the default offset) lies above the line (16) of Fig. 6

@@ -18,7 +18,7 @@ CLI = [sys.executable, '-m', 'adaptive_gripper.cli.main']
 @pytest.fixture(scope='module')
 def bringup(module_ros_domain_id):
     """Yield the module's bring-up (simulation as fast as possible); each command spawns."""
-    process = BringupProcess(real_time_factor=0.0).start()
+    process = BringupProcess(real_time_factor=0.0, discovery_wait=0.0).start()
     yield process
     assert process.stop() == 0, process.log()
 
@@ -76,7 +76,7 @@ def first_line(process: subprocess.Popen, timeout: float) -> str:
 def test_grasp_command_ctrl_c_cancels(ros_domain_id):
     # A bring-up of its own, paced at real time: the grasp takes its 1.6 s of simulated time at
     # least in wall time (a busy machine only makes that longer), so Ctrl-C comes while it runs.
-    with BringupProcess(real_time_factor=1.0) as bringup, \
+    with BringupProcess(real_time_factor=1.0, discovery_wait=0.0) as bringup, \
             running('grasp', '--part', 'P', '--offset', '0.04', '--timeout', '60', '--wait',
                     '30') as process:
         first = first_line(process, 60.0)
@@ -146,6 +146,13 @@ def test_bringup_refuses_a_bad_parameter_in_one_line(ros_domain_id):
     assert len(error) == 1 and 'goal_policy' in error[0] and 'Traceback' not in done.stderr
 
 
+def test_bringup_refuses_a_negative_discovery_wait_in_one_line(ros_domain_id):
+    done = cli('bringup', '--discovery-wait', '-1', timeout=60)
+    assert done.returncode == 2, done.stderr
+    lines = [line for line in done.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and 'discovery_wait' in lines[0], done.stderr
+
+
 @pytest.mark.parametrize(('arguments', 'named'), [
     (['--params-file', '/nonexistent/params.yaml'], 'params file'),
     (['--params-file', 'MALFORMED'], 'params file'),
@@ -165,7 +172,8 @@ def test_bringup_bad_ros_arguments_are_one_line_exit_2(ros_domain_id, tmp_path, 
         bad = tmp_path / 'bad.yaml'
         bad.write_text('gripper_driver:\n  ros__parameters: [1, 2\n')
         arguments = [str(bad) if item == 'MALFORMED' else item for item in arguments]
-    done = cli('bringup', '--ros-args', *arguments, timeout=60)
+    # (no DDS look for another driver: some values are only refused once the nodes are made)
+    done = cli('bringup', '--discovery-wait', '0', '--ros-args', *arguments, timeout=60)
     assert done.returncode == 2, done.stderr
     lines = [line for line in done.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and named in lines[0], done.stderr

@@ -56,7 +56,7 @@ def left(module_ros_domain_id, tmp_path_factory):
     bringup = BringupProcess(real_time_factor=None, ros_args=[
         '-r', '__ns:=/left', '--params-file', str(driver_file), '--params-file',
         str(estimator_file), '-p', 'sim.real_time_factor:=0', '-p', 'idle_rate:=20',
-        '-p', 'max_current:=7']).start()
+        '-p', 'max_current:=7'], discovery_wait=0.0).start()
     try:
         with client_session('config_test', namespace='/left') as client:
             assert client.wait_for_driver(30.0), bringup.log()

@@ -46,7 +46,10 @@ def children(pid: int) -> 'list[int]':
     """Return the pids of the direct children of ``pid`` (Linux /proc)."""
     found = []
     for task in Path(f'/proc/{pid}/task').iterdir():
-        found += [int(child) for child in (task / 'children').read_text().split()]
+        try:
+            found += [int(child) for child in (task / 'children').read_text().split()]
+        except FileNotFoundError:
+            pass  # the thread ended between the listing and the read
     return found
 
 
@@ -146,7 +149,8 @@ def test_a_second_bringup_refuses_to_start_and_the_first_stops_on_sigterm(ros_do
             assert client.wait_for_driver(30.0), first.log()
             # another namespace is another gripper: it starts beside the first (and stops on
             # SIGINT with a locate call in flight)
-            with BringupProcess(real_time_factor=1.0, ros_args=['-r', '__ns:=/left']) as left, \
+            with BringupProcess(real_time_factor=1.0, ros_args=['-r', '__ns:=/left'],
+                                discovery_wait=0.0) as left, \
                     client_session('left_client', '/left') as other:
                 assert other.wait_for_driver(30.0), left.log()
                 assert_stops_mid_grasp(other, left.process, signal.SIGINT, 'locate')
@@ -174,7 +178,7 @@ def test_a_second_bringup_refuses_to_start_and_the_first_stops_on_sigterm(ros_do
 @pytest.fixture(scope='module')
 def bringup(module_ros_domain_id):
     """Yield a client of the module's bring-up in real time (a grasp lasts long enough to stop)."""
-    process = BringupProcess(real_time_factor=1.0).start()
+    process = BringupProcess(real_time_factor=1.0, discovery_wait=0.0).start()
     with client_session('signal_module_client') as client:
         assert client.wait_for_driver(30.0), process.log()
         client.bringup = process

@@ -29,7 +29,7 @@ from adaptive_gripper.nodes import driver, estimator
 from adaptive_gripper.nodes.driver import check_parameters, GripperDriver, NAMESPACE
 from adaptive_gripper.ros.bringup_description import driver_overrides, OPTIONS, PARAMETER_FILES
 from adaptive_gripper.ros.config import node_parameter_args
-from adaptive_gripper.ros.presence import running_driver
+from adaptive_gripper.ros.presence import claim_driver
 from adaptive_gripper.ros.spin import spin_until_stopped, stop_nodes
 from adaptive_gripper.signals import die_with_parent, StopSignals
 import rclpy
@@ -154,15 +154,16 @@ def _run(overrides: list, arguments: list[str]) -> int:
             # rcl refuses its arguments (a bad remap rule or parameter file)
             kept.clear()
             raise CliError(_rcl_message(error)) from None
-    node = None
+    node = claim = None
     # The driver's control loop runs in its own thread; the executor only serves requests (the
     # action's execute callback and locate wait on their grasp, hence several threads).
     executor = MultiThreadedExecutor(num_threads=4, context=context)
     try:
         with StopSignals() as signals:
             # Bad values first: they are refused at once, not after the discovery wait.
-            check_parameters(context, overrides)
-            reason = running_driver(context, NAMESPACE, note=_note, cancel=signals.event)
+            wait = check_parameters(context, overrides)
+            claim, reason = claim_driver(context, NAMESPACE, wait, note=_note,
+                                         cancel=signals.event)
             if reason is not None:
                 raise CliError(reason)
             if signals.event.is_set():
@@ -187,4 +188,6 @@ def _run(overrides: list, arguments: list[str]) -> int:
             node.destroy_node()
         executor.shutdown(timeout_sec=0.0)
         rclpy.try_shutdown(context=context)
+        if claim is not None:
+            claim.release()
     return 0

@@ -37,15 +37,21 @@ class BringupProcess:
     :param ros_args: extra ROS arguments, e.g. ['-p', 'design:=rigid']
     :param real_time_factor: passed as ``--real-time-factor`` (None: the config file's)
     :param domain_id: the child's ROS_DOMAIN_ID (None: inherit the caller's environment)
+    :param discovery_wait: passed as ``--discovery-wait``: how long the child looks over DDS
+        for a driver already running in its namespace, s (None: the config file's, 5 s; 0: only
+        on this host, for a ROS domain nothing else uses)
     """
 
     def __init__(self, ros_args: 'list[str] | None' = None,
                  real_time_factor: 'float | None' = 0.0,
-                 domain_id: 'int | None' = None) -> None:
+                 domain_id: 'int | None' = None,
+                 discovery_wait: 'float | None' = None) -> None:
         """Prepare the command line and environment (nothing runs before :meth:`start`)."""
         self.command = [sys.executable, '-m', 'adaptive_gripper.cli.main', 'bringup']
         if real_time_factor is not None:
             self.command += ['--real-time-factor', repr(float(real_time_factor))]
+        if discovery_wait is not None:
+            self.command += ['--discovery-wait', repr(float(discovery_wait))]
         if ros_args:
             self.command += ['--ros-args', *ros_args]
         self.env = dict(os.environ, **{PARENT_VARIABLE: str(os.getpid())})

@@ -204,7 +204,10 @@ def run_experiment(args: argparse.Namespace, progress: Callable[[str], None]) ->
                         raise CliError(f'{running}; or pass --attach to use it')
                 progress(f'starting the simulated bring-up (ROS_DOMAIN_ID {domain}, as fast as '
                          'possible)\n')
-                bringup = BringupProcess(real_time_factor=0.0, domain_id=domain).start()
+                # It has just looked (or the domain is its own): its bring-up need not look again
+                # over DDS; this host's lock still keeps a second driver out.
+                bringup = BringupProcess(real_time_factor=0.0, domain_id=domain,
+                                         discovery_wait=0.0).start()
             _wait_for_driver(client, bringup)
             return run_rows(client, args.offset, args.timeout, progress,
                             Path(record) if record else None)

@@ -58,7 +58,7 @@ from adaptive_gripper.nodes.gripper_command import (control_msgs_actions, Driver
                                                     GripperCommandServers)
 from adaptive_gripper.ros.goals import max_offset, max_yaw
 from adaptive_gripper.ros.parameters import declare_all, values
-from adaptive_gripper.ros.presence import running_driver
+from adaptive_gripper.ros.presence import claim_driver, DISCOVERY_WAIT
 from adaptive_gripper.ros.spin import spin_node
 from adaptive_gripper.theory.jaw_design import load_params
 from adaptive_gripper_interfaces.action import Grasp
@@ -289,7 +289,7 @@ class GripperDriver(Node):
             super().destroy_node()
 
 
-def check_parameters(context: Any, overrides: 'list | None' = None) -> None:
+def check_parameters(context: Any, overrides: 'list | None' = None) -> float:
     """
     Check the parameters the driver and its estimator would start with, before either exists.
 
@@ -299,10 +299,12 @@ def check_parameters(context: Any, overrides: 'list | None' = None) -> None:
     before its backend is opened.
 
     :param overrides: the driver's parameter overrides (as for :class:`GripperDriver`)
+    :return: the driver's ``discovery_wait``, s (how long to look for a running driver)
     :raises rclpy.exceptions.ParameterException: a value of the wrong type or out of range
     :raises ValueError: a combination refused (a default current above the maximum)
     """
     from adaptive_gripper.nodes import estimator
+    wait = DISCOVERY_WAIT
     for name, specs, cross_check, given, renamed in (
             ('gripper_driver', PARAMETERS, check_currents, overrides or [], RENAMED),
             ('locating_estimator', estimator.PARAMETERS, estimator.check_configs, [], None)):
@@ -310,8 +312,11 @@ def check_parameters(context: Any, overrides: 'list | None' = None) -> None:
                     start_parameter_services=False, enable_rosout=False)
         try:
             declare_all(node, specs, cross_check, renamed)
+            if node.has_parameter('discovery_wait'):
+                wait = float(node.get_parameter('discovery_wait').value)
         finally:
             node.destroy_node()
+    return wait
 
 
 def main(args: 'list[str] | None' = None) -> int:
@@ -321,8 +326,17 @@ def main(args: 'list[str] | None' = None) -> int:
     It refuses to start (exit status 2) when a driver already answers in its namespace on its
     ROS domain; SIGINT and SIGTERM stop it cleanly (exit status 0).
     """
+    claims = []
+
     def check(context: Any, stop: threading.Event) -> 'str | None':
-        check_parameters(context)
-        return running_driver(context, NAMESPACE, cancel=stop)
-    return spin_node(GripperDriver, lambda: MultiThreadedExecutor(num_threads=4), args,
-                     check=check)
+        wait = check_parameters(context)
+        claim, reason = claim_driver(context, NAMESPACE, wait, cancel=stop)
+        claims.append(claim)
+        return reason
+    try:
+        return spin_node(GripperDriver, lambda: MultiThreadedExecutor(num_threads=4), args,
+                         check=check)
+    finally:
+        for claim in claims:
+            if claim is not None:
+                claim.release()

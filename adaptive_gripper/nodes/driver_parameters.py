@@ -13,6 +13,7 @@ from adaptive_gripper.control.jobs import DriverSettings, MAX_TIMEOUT
 from adaptive_gripper.hardware.registry import backend_names
 from adaptive_gripper.parts import PRESETS
 from adaptive_gripper.ros.parameters import ParameterSpec
+from adaptive_gripper.ros.presence import DISCOVERY_WAIT
 
 # The defaults are the driver loop's (DriverSettings), which simulate uses too.
 DEFAULTS = DriverSettings()
@@ -31,6 +32,11 @@ PARAMETERS = [
     ParameterSpec('design_file', '', "the mechanism's design file: geometry, springs, stop, "
                   "reach and drive, which every backend builds on ('': the packaged "
                   'config/design/<design>.yaml)', read_only=True),
+    ParameterSpec('discovery_wait', DISCOVERY_WAIT, 'before it starts, how long the driver looks '
+                  'over DDS for a gripper_driver already running in its namespace on its ROS '
+                  'domain, s of wall time (Fast DDS may take 3 s to show one; one on this host '
+                  'is found at once by its lock; 0: the lock only, for a ROS domain nothing else '
+                  'uses, as in CI)', minimum=0.0, maximum=60.0, read_only=True),
     ParameterSpec('control_rate', DEFAULTS.control_rate,
                   'control loop rate, Hz (backend steps per second of '
                   'backend time; a serial drive at 115200 bit/s: at most about 200)',

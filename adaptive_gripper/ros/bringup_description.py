@@ -30,6 +30,10 @@ OPTIONS: dict[str, tuple[str, type, str]] = {
     'real_time_factor': ('sim.real_time_factor', float, 'pace of the simulation: 1 real time, 0 '
                                                         "as fast as possible (unset: the files', "
                                                         '1)'),
+    'discovery_wait': ('discovery_wait', float, 'seconds to look over DDS for a driver already '
+                                                'running in the namespace before starting; 0: '
+                                                "only this host's, for a ROS domain of its own "
+                                                "(unset: the files', 5)"),
 }
 
 #: The launch file's arguments: name -> (default, description).
