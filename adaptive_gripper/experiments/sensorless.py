@@ -9,7 +9,7 @@ the model with the contact source beside it (:class:`~adaptive_gripper.locating.
 CompareLocator`), and prints the numbers of the issue.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 import math
 from typing import Any
 
@@ -90,6 +90,10 @@ class Comparison:
     :param evidence: what the model's last state said the part's place rests on
     :param truth_on_stop: the simulator's truth as the model's grasp answered: the part
         touches S (for validation only)
+    :param goal_other: the goal names another part than the one held
+    :param arrival_lag: each source's located onset less the instant the part first touched
+        S by the simulator's truth, in the grasp that decided on it, s (None: not located or
+        never on S; for validation only)
     """
 
     label: str
@@ -105,6 +109,8 @@ class Comparison:
     refusal: str
     evidence: str = ''
     truth_on_stop: bool = False
+    goal_other: bool = False
+    arrival_lag: dict = field(default_factory=dict)
 
     def as_dict(self) -> dict:
         """Return the fields as plain JSON values."""
@@ -113,14 +119,20 @@ class Comparison:
 
 def _grasp(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
            offset: float, source: str, timeout: float, pinned: bool = False,
-           model_config: Any = None) -> tuple[Any, CompareLocator]:
+           model_config: Any = None) -> tuple[Any, CompareLocator, 'float | None']:
     """
-    Grasp once deciding on ``source`` with the other beside it; return (run, locator).
+    Grasp once deciding on ``source`` with the other beside it; return (run, locator, arrival).
 
     ``pinned``: the part is wedged where it lies from the grasp's first control period on (the
-    ``part_jam`` fault of ``sim/inject_fault``).
+    ``part_jam`` fault of ``sim/inject_fault``). ``arrival``: the first control period's stamp
+    on which the simulator's truth has the part touch S (None: never; validation only).
     """
     made: list[CompareLocator] = []
+    arrival: list[float] = []
+
+    def watch(_wall: float, state: Any, _snapshot: Any) -> None:
+        if not arrival and gripper.probe.stop_truth()[0]:
+            arrival.append(state.stamp)
     build = factory(source, compare=True, model_config=model_config,
                     current_resolution=gripper.capabilities.current_resolution)
 
@@ -129,8 +141,8 @@ def _grasp(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme:
         return made[-1]
     run = run_grasp(gripper, spawned, scheme, offset, timeout=timeout, locator_factory=tracked,
                     goal_part=None if same_part(goal, spawned) else goal,
-                    fault='part_jam' if pinned else '')
-    return run, made[-1]
+                    fault='part_jam' if pinned else '', on_progress=watch)
+    return run, made[-1], arrival[0] if arrival else None
 
 
 def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
@@ -147,11 +159,14 @@ def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme
                            model_config)
             for source in ('contacts', 'model')}
     times = {source: locator.primary.machine.location_time
-             for source, (_, locator) in runs.items()}
-    run, locator = runs['model']
+             for source, (_, locator, _) in runs.items()}
+    lags = {source: (None if arrival is None or locator.primary.machine.located_time is None
+                     else locator.primary.machine.located_time - arrival)
+            for source, (_, locator, arrival) in runs.items()}
+    run, locator, _ = runs['model']
     pairs = [(a.stage, b.stage) for _, a, b in locator.samples if b is not None]
     merged = [(min(a, LOCATED), min(b, LOCATED)) for a, b in pairs]
-    ticks = {source: max(1, len(one.samples)) for source, (_, one) in runs.items()}
+    ticks = {source: max(1, len(one.samples)) for source, (_, one, _) in runs.items()}
     total = sum(ticks.values())
     model_cost = (runs['model'][1].cost['primary'] + runs['contacts'][1].cost['shadow']) / total
     contact_cost = (runs['model'][1].cost['shadow']
@@ -160,13 +175,14 @@ def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme
     last = locator.samples[-1][1] if locator.samples else None
     return Comparison(
         label=label, scheme=scheme,
-        success={source: one.success for source, (one, _) in runs.items()},
-        error={source: one.error for source, (one, _) in runs.items()}, location_time=times,
+        success={source: one.success for source, (one, _, _) in runs.items()},
+        error={source: one.error for source, (one, _, _) in runs.items()}, location_time=times,
         agreement=sum(a == b for a, b in pairs) / len(pairs) if pairs else math.nan,
         agreement_merged=sum(a == b for a, b in merged) / len(merged) if merged else math.nan,
         ticks=len(locator.samples), cost={'model': model_cost, 'contacts': contact_cost},
         residual=float(model.residual), refusal=model.refusal,
-        evidence=getattr(last, 'evidence', ''), truth_on_stop=bool(run.truth['on_stop']))
+        evidence=getattr(last, 'evidence', ''), truth_on_stop=bool(run.truth['on_stop']),
+        goal_other=not same_part(goal, spawned), arrival_lag=lags)
 
 
 @dataclass(frozen=True)
@@ -250,9 +266,14 @@ def summary(results: list[Comparison], kinds: list[str]) -> dict:
     Over Table I and the randomized parts: ``located_match``, the grasps on the model that
     succeed exactly when the grasps on the contacts do (a stopped-short or an unconfirmed end
     is not a success); of those both locate, the location times within 2 and within 10 control
-    periods; ``stage_agreement``, over all the samples of the grasps on the model. Over jams
-    and misses: ``false_located``, grasps on the model that succeed. ``cost_ratio``: model /
-    contacts per sample. ``by_scheme``: the same per scheme.
+    periods; ``stage_agreement``, over all the samples of the grasps on the model;
+    ``arrival_within_2_ticks``: per source, of those both locate, the located onsets within 2
+    control periods after the part first touched S (the simulator's truth). Over jams and
+    misses: ``false_located``, grasps on the model that succeed, split into
+    ``false_located_other_part_on_s`` (the goal names another part and the part held was on S
+    as the grasp answered: the place is true, the part is not the goal's) and
+    ``false_located_off_s`` (the part held was not on S). ``cost_ratio``: model / contacts
+    per sample. ``by_scheme``: the same per scheme.
     """
     period = 1.0 / driver_settings().control_rate
     cost = {name: sum(r.cost[name] for r in results) / max(1, len(results))
@@ -276,6 +297,11 @@ def _counts(results: list[Comparison], kinds: list[str], period: float) -> dict:
     def within(ticks: int) -> int:
         return sum(abs(r.location_time['model'] - r.location_time['contacts'])
                    <= ticks * period + 1e-9 for r in both)
+
+    def arrived(source: str) -> int:
+        return sum(r.arrival_lag.get(source) is not None
+                   and -1e-9 <= r.arrival_lag[source] <= 2 * period + 1e-9 for r in both)
+    false = [r for r in jams if r.success['model']]
     samples = sum(r.ticks for r in normal)
 
     def share(attribute: str) -> float:
@@ -290,7 +316,10 @@ def _counts(results: list[Comparison], kinds: list[str], period: float) -> dict:
         'both_located': len(both), 'time_within_2_ticks': within(2),
         'time_within_10_ticks': within(10),
         'stage_agreement': share('agreement'), 'stage_agreement_merged': share('agreement_merged'),
-        'false_located': sum(r.success['model'] for r in jams),
+        'arrival_within_2_ticks': {source: arrived(source) for source in ('model', 'contacts')},
+        'false_located': len(false),
+        'false_located_other_part_on_s': sum(r.goal_other and r.truth_on_stop for r in false),
+        'false_located_off_s': sum(not r.truth_on_stop for r in false),
         'jam_errors': sorted({r.error['model'] for r in jams if not r.success['model']})}
 
 

@@ -38,6 +38,7 @@ the stage.
 """
 
 from bisect import bisect_right
+from collections import deque
 from dataclasses import replace
 import math
 from typing import Any, Optional, Sequence
@@ -52,6 +53,27 @@ from adaptive_gripper.locating.stages import StageConfig, StageMachine
 from adaptive_gripper.parts import PartSpec
 import numpy as np
 from numpy.typing import NDArray
+
+
+#: Samples kept to find where a load or a current step began to rise (32 ms at 250 Hz).
+RISE_SAMPLES = 8
+
+
+def _rise_start(samples: Sequence[tuple[float, float]], least: float) -> Optional[float]:
+    """
+    Return the stamp where the rise that ends at the last of ``samples`` began.
+
+    ``samples``: (stamp, value) in time order; the rise is the run of samples up to the last,
+    each more than ``least`` above its predecessor, and it began at the run's first sample (the
+    last one when it did not rise); None if there are none.
+    """
+    if not samples:
+        return None
+    values = list(samples)
+    k = len(values) - 1
+    while k > 0 and values[k][1] - values[k - 1][1] > least:
+        k -= 1
+    return values[min(k + 1, len(values) - 1)][0]
 
 
 class _Table:
@@ -147,6 +169,12 @@ class ModelLocator:
         self._load_seen = 0.0
         self._load_angle = 0.0
         self._start_angle: Optional[float] = None
+        # The stamp of the stroke's first sample (None before it).
+        self._first_stamp: Optional[float] = None
+        # The recent samples read for contact (stamp, load A) and after it (stamp, current A):
+        # where a load or a step was read, they say where it began to rise.
+        self._loads: deque = deque(maxlen=RISE_SAMPLES)
+        self._currents: deque = deque(maxlen=RISE_SAMPLES)
         self._read = False
         self._previous_current = math.inf
         self.contact_angle: Optional[float] = None
@@ -229,6 +257,7 @@ class ModelLocator:
         if self._start_angle is None:
             # Where the stroke began: a real gripper need not start fully open.
             self._start_angle = angle
+            self._first_stamp = float(stamp)
         dt = stamp - self._last_stamp if self._last_stamp is not None else 0.0
         self._last_stamp = stamp
         if self.contact_angle is None:
@@ -241,6 +270,7 @@ class ModelLocator:
             predicted, least, most = self._gaps(angle, scheme)
             gap = max(predicted, 0.0)
             level = self._level if self._level is not None else current
+            self._currents.append((stamp, current))
             stepped = current - level >= self._stop_current[scheme]
             at_end = angle >= self.geometry.motor_range[1] - config.end_margin
             loaded = stepped or (limiting and not at_end)
@@ -266,7 +296,7 @@ class ModelLocator:
             if stop_switch and seated:
                 self._switch_event(angle, predicted, least, most, scheme)
                 if self.stop_angle is not None:
-                    self._stop_onset = self._rise_since if loaded else self._switch_since
+                    self._stop_onset = self._step_onset(scheme) if loaded else self._switch_since
             elif loaded and not stop_switch:
                 self._load_event(angle, predicted, least, most, scheme,
                                  switch_open=stop_switch is not None)
@@ -341,8 +371,8 @@ class ModelLocator:
         low, high = self.config.residual_window[scheme]
         if not switch_open and self._plausible(least, most) and low <= residual <= high:
             self._found(angle, residual, 'load_step')
-            # The step began where the current first rose above its level.
-            self._stop_onset = self._rise_since
+            # The step began where the current began the rise that made it.
+            self._stop_onset = self._step_onset(scheme)
             return
         if least > tolerance:
             self.evidence, self.short_gap = 'stopped_short', max(predicted, 0.0)
@@ -414,11 +444,15 @@ class ModelLocator:
         first = not self._read
         self._read = True
         load = current - free
+        self._loads.append((stamp, load))
         if load < threshold:
             self._load_since = None
             return
         if self._load_since is None:
-            self._load_since = self._start if first else stamp
+            # Read on the stroke's first sample read: the plate was on the part from its first
+            # sample (the earliest any source can see it); else where the load began its rise.
+            self._load_since = (self._first_stamp if first
+                                else _rise_start(self._loads, threshold / 4))
             self._load_seen = stamp
             self._load_angle = self._start_angle if first else angle
         if stamp - self._load_seen >= config.contact_time - 1e-9:
@@ -427,6 +461,17 @@ class ModelLocator:
             gap = self.geometry.touch_gap(self._load_angle, self._outline)
             self.initial_gap = gap
             self._contact_x = float(self.geometry.carrier(self._load_angle)[0])
+
+    def _step_onset(self, scheme: str) -> Optional[float]:
+        """
+        Return where the step just read began: the first sample of the rise that made it.
+
+        Never later than where the current first rose half a step above its level.
+        """
+        start = _rise_start(self._currents, self._stop_current[scheme] / 16)
+        if self._rise_since is None:
+            return start
+        return min(start, self._rise_since) if start is not None else self._rise_since
 
     def _gaps(self, angle: float, scheme: str) -> tuple[float, float, float]:
         """Return the predicted gap at ``angle`` (nominal, least, most), m."""
