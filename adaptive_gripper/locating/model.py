@@ -166,6 +166,8 @@ class ModelLocator:
         self._symmetry = part_symmetry(part)
         self._start = 0.0
         self._load_since: Optional[float] = None
+        # Since when the load read for contact has stayed above half its threshold (None: not).
+        self._half_since: Optional[float] = None
         self._load_seen = 0.0
         self._load_angle = 0.0
         self._start_angle: Optional[float] = None
@@ -445,14 +447,21 @@ class ModelLocator:
         self._read = True
         load = current - free
         self._loads.append((stamp, load))
+        if load < threshold / 2:
+            self._half_since = None
+        elif self._half_since is None:
+            self._half_since = stamp
         if load < threshold:
             self._load_since = None
             return
         if self._load_since is None:
             # Read on the stroke's first sample read: the plate was on the part from its first
-            # sample (the earliest any source can see it); else where the load began its rise.
-            self._load_since = (self._first_stamp if first
-                                else _rise_start(self._loads, threshold / 4))
+            # sample (the earliest any source can see it); else where the load began its rise,
+            # or, if earlier, where it last rose above half the threshold and stayed there.
+            rise = _rise_start(self._loads, threshold / 4)
+            self._load_since = (self._first_stamp if first else
+                                min(rise, self._half_since) if self._half_since is not None
+                                else rise)
             self._load_seen = stamp
             self._load_angle = self._start_angle if first else angle
         if stamp - self._load_seen >= config.contact_time - 1e-9:
