@@ -355,3 +355,50 @@ def test_locating_stays_below_located_until_the_stop(plain):
     assert all(s.evidence == '' for s in seen[:first - 6])
     assert any(s.stage == LOCATING for s in seen[:first])
     assert seen[first].evidence == 'load_step'
+
+
+def step_once(drive: Drive, load: float):
+    """One control sample of ``drive`` closing at 0.8 rad/s with ``load`` A above free running."""
+    return drive.run(drive.angle + 0.0032, load)[-1]
+
+
+def test_a_first_contact_is_dated_where_its_load_began_to_rise():
+    model = ModelLocator()
+    model.start(0.0, preset('T1'))
+    drive = Drive(model)
+    drive.run(0.05, 0.0)
+    drive.run(0.3, 0.0)
+    # Flat, then a load that creeps past the threshold (6 mA) two samples after it rose above
+    # half of it.
+    step_once(drive, 0.001)
+    before = drive.stamp
+    rising = []
+    for load in (0.0035, 0.005, 0.0065, 0.008):
+        step_once(drive, load)
+        rising.append(drive.stamp)
+    drive.run(drive.angle + 0.1, 0.012)
+    assert model.contact_angle is not None
+    assert model.contact_onset == pytest.approx(rising[0], abs=1e-9)
+    assert model.contact_onset > before
+
+
+def test_a_step_at_s_is_dated_where_its_rise_began_not_in_the_slow_ramp_before_it():
+    model = ModelLocator()
+    model.start(0.0, preset('T1'))
+    drive = Drive(model)
+    drive.run(0.05, 0.0)
+    drive.run(0.12, 0.03)
+    target = stop_angle(model, 'joint_b_fixed')
+    drive.run(target - 0.01, 0.03)
+    # A slow ramp (1 mA a sample, as the contour conforms) and then the step.
+    for k in range(6):
+        step_once(drive, 0.03 + 0.001 * k)
+    last_flat = drive.stamp
+    rise = []
+    for load in (0.05, 0.09, 0.15, 0.2, 0.25):
+        step_once(drive, load)
+        rise.append(drive.stamp)
+    held = drive.hold(0.1, 0.25)
+    assert held[-1].stage == LOCATED and held[-1].evidence == 'load_step'
+    assert model.machine.located_time == pytest.approx(rise[0], abs=1e-9)
+    assert model.machine.located_time > last_flat
