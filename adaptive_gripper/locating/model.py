@@ -416,9 +416,11 @@ class ModelLocator:
         The current says nothing while the drive accelerates at its limit at the start, nor
         while that transient still decays (the current falling by more than the contact
         threshold from one sample to the next). The load must last ``contact_time`` from the
-        sample it was first read on. The contact began there; when the very first sample read
-        shows it, the plate was on the part before: the contact is dated to the stroke's start
-        and placed at the angle the stroke began at.
+        sample it was first read on. The contact began where that load began to rise (see
+        :func:`_rise_start`, or where it last rose above half the threshold and stayed, if
+        earlier); when the very first sample read shows it, the plate was on the part before:
+        the contact is dated to the stroke's first sample and placed at the angle the stroke
+        began at.
         """
         config = self.config
         elapsed = stamp - self._start
