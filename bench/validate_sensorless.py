@@ -11,8 +11,9 @@ misses (a goal naming another part than the one held, parts out of reach, parts 
 of the stop: none may end located; split by the simulator's truth into a goal naming another
 part with the part held on S, and the part held not on S), the located onsets within 2 periods
 of the part's arrival at S (the simulator's truth, each source), and the cost per sample of each
-source (wall clock; the machine is shared), overall and per scheme. ``--quantize`` reads the drive as a RoboClaw
-reports it (the current in 10 mA steps, read 2 ms after the encoder: the simulation's
+source (wall clock; the machine is shared), overall and per scheme. ``--quantize`` reads the
+drive as a RoboClaw reports it (the current in 10 mA steps, read 2 ms after the encoder: the
+simulation's
 ``readings:``); ``--stop-switch`` fits the switch at S, on which the model then locates.
 ``--true-size`` grasps parts of their true size (``simulation.true_size``)
 instead of the shipped ones grown by the collision margin, to which the model's tuning is fitted;
