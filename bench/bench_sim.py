@@ -72,7 +72,7 @@ PIECES = [('the control tick, all of it', DriverLoop, 'tick'),
           ('      contacts and their merging', Scene, 'contacts'),
           ('  locator', ContactLocator, 'update'),
           ('    support memory (move, match, merge)', ContactLocator, '_remembered'),
-          ('    observer (merge, support matrix, reactions)', ContactObserver, 'observe_rows')]
+          ('    observer (merge, support matrix, reactions)', ContactObserver, 'observe')]
 
 
 def timed(spent: collections.Counter, key: str, function: Any) -> Any:

@@ -56,8 +56,8 @@ def test_near_duplicates_merge_into_one_support() -> None:
               for k in range(4)]
     merged = merge_contacts(copies + [GUIDE[1]], distance=0.001)
     assert len(merged) == 2
-    assert merged[0].normal_force == pytest.approx(2.0)
-    np.testing.assert_allclose(merged[0].position, base.position + [1.5e-4, 0, 0])
+    assert merged[0]['normal_force'] == pytest.approx(2.0)
+    np.testing.assert_allclose(merged[0]['position'], base.position + [1.5e-4, 0, 0])
     # Same place, other surface: not merged.
     assert len(merge_contacts([GUIDE[0], contact('wall', GUIDE[0].position, [0, 1, 0])])) == 2
     observation = ContactObserver(ObserverConfig(cluster_distance=0.001)).observe(
@@ -93,17 +93,19 @@ def test_clustering_matches_the_greedy_rule_and_keeps_force(seed: int) -> None:
                                 rng.uniform(0, 0.006, 3), normal / np.linalg.norm(normal), force))
     merged, seeds = cluster_contacts(contacts, 0.003, 0.35)
     reference = _greedy_reference(contacts, 0.003, 0.35)
-    assert seeds == [first for first, _ in reference]
+    assert seeds.tolist() == [first for first, _ in reference]
     for result, (first, members) in zip(merged, reference):
         group = [contacts[k] for k in members]
         forces = np.array([c.normal_force for c in group])
         weights = forces if forces.sum() > 0 else np.ones(len(group))
-        assert result.body == contacts[first].body
-        assert result.normal_force == pytest.approx(forces.sum())
+        assert result['body'] == contacts[first].body
+        assert result['normal_force'] == pytest.approx(forces.sum(), rel=1e-12)
         np.testing.assert_allclose(
-            result.position, weights @ np.array([c.position for c in group]) / weights.sum())
+            result['position'], weights @ np.array([c.position for c in group]) / weights.sum(),
+            rtol=1e-12)
         direction = weights @ np.array([c.normal for c in group])
-        np.testing.assert_allclose(result.normal, direction / np.linalg.norm(direction))
+        np.testing.assert_allclose(result['normal'], direction / np.linalg.norm(direction),
+                                   rtol=1e-12)
 
 
 def test_a_cylinder_turning_about_its_axis_still_counts_as_located() -> None:

@@ -2,7 +2,7 @@
 
 import math
 
-from adaptive_gripper.hardware.interface import Contact
+from adaptive_gripper.hardware.interface import Contact, contact_array
 from adaptive_gripper.locating.locator import LocatingSnapshot
 from adaptive_gripper.parts import preset, same_part
 from adaptive_gripper.ros import conversions
@@ -54,9 +54,11 @@ def test_contact_round_trip():
     header = Header(frame_id='gripper', stamp=conversions.stamp(1.25))
     message = conversions.contacts_to_msg([contact], header)
     (back,) = conversions.contacts_from_msg(message)
-    assert back.body == 'stop' and back.normal_force == 3.5
-    np.testing.assert_allclose(back.position, contact.position)
-    np.testing.assert_allclose(back.normal, contact.normal)
+    assert back['body'] == 'stop' and back['normal_force'] == 3.5
+    np.testing.assert_array_equal(back['position'], contact.position)
+    np.testing.assert_array_equal(back['normal'], contact.normal)
+    np.testing.assert_array_equal(conversions.contacts_from_msg(conversions.contacts_to_msg(
+        contact_array([contact]), header)), contact_array([contact]))
     assert conversions.seconds(message.header.stamp) == pytest.approx(1.25)
     assert conversions.contacts_to_msg(None, header).contacts == []
 

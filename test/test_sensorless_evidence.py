@@ -113,7 +113,7 @@ def test_a_part_jam_wedges_the_part_and_the_drive_reports_nothing(plain):
     for _ in range(150):
         stamp += 0.004
         state = plain.read(stamp, 0.004)
-    assert any(c.body == 'contact_link' for c in state.contacts)
+    assert 'contact_link' in state.contacts['body']
     assert abs(plain.probe.gap() - before) < 0.5e-3
     assert state.faults == () and state.fault_kinds == ()
     plain.clear_faults()

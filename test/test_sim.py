@@ -117,10 +117,10 @@ def test_contact_normals_are_unit_and_point_into_the_part(gripper) -> None:
     def check(wall, state, snap) -> None:
         centre = gripper.probe.pose()[0]
         for contact in state.contacts:
-            assert np.linalg.norm(contact.normal) == pytest.approx(1.0, abs=1e-9)
-            assert np.dot(centre - contact.position, contact.normal) > 0, contact
-            assert contact.normal_force >= 0.0
-            checked.append(contact.body)
+            assert np.linalg.norm(contact['normal']) == pytest.approx(1.0, abs=1e-9)
+            assert np.dot(centre - contact['position'], contact['normal']) > 0, contact
+            assert contact['normal_force'] >= 0.0
+            checked.append(str(contact['body']))
 
     run_grasp(gripper, preset('P'), 'basic', 0.02, on_progress=check)
     assert {'guide', 'wall', 'stop', 'contact_link'} <= set(checked)

@@ -34,7 +34,7 @@ def _push(sim, radius: float, gap: float, seconds: float) -> list[tuple[float, f
     trace = []
     for _ in range(int(seconds / 0.01)):
         state = sim.read(sim.state.stamp + 0.01, 0.01)
-        touching = any(c.body == 'active_link' for c in state.contacts)
+        touching = 'active_link' in state.contacts['body']
         trace.append((state.stamp, sim.probe.gap(), touching))
     return trace
 

@@ -1,44 +1,56 @@
 """
-Contact records: merging the near-duplicates an engine or a sensor reports (pure: numpy only).
+Contact arrays: merging the near-duplicates an engine or a sensor reports (pure: numpy only).
 
 A physics engine (or a tactile sensor) reports one physical support as several contacts a
 fraction of a millimetre apart with the same normal. :func:`merge_contacts` turns them into one
-:class:`~adaptive_gripper.hardware.interface.Contact` each, so that a backend can report its
-contacts merged and the locating layer counts each support once.
+contact each, so that a backend can report its contacts merged and the locating layer counts each
+support once.
 
-The merging runs on :data:`ContactRow` s, a contact as plain floats: a control period merges a
-few dozen contacts three times (the backend, the locator's memory, the observer), where numpy's
-overhead per call and per small array would cost more than the arithmetic. The rows carry the
-same float64 values as the contacts' arrays, so both forms give the same results bit for bit.
+A sample's contacts are one array of
+:data:`~adaptive_gripper.hardware.interface.CONTACT_DTYPE`, and the merging is vectorised over
+it: the pairs that may merge are one boolean matrix, the greedy pass takes one row of it per
+cluster, and the clusters' points, normals and forces are products of the clusters' membership
+matrix with the array's fields. Those products sum in another order than a loop over the members
+would: the merged values agree with a member-by-member sum to rounding (about 1e-16 relative),
+not bit for bit.
 """
 
 import math
 from typing import Iterable, Sequence
 
-from adaptive_gripper.hardware.interface import Contact
+from adaptive_gripper.hardware.interface import Contact, contact_array, CONTACT_DTYPE
 import numpy as np
-
-#: A contact as plain floats in the gripper frame: (surface, x, y, z in m, unit normal nx, ny,
-#: nz of the action on the part, normal force in N, friction force fx, fy, fz in N).
-ContactRow = tuple[str, float, float, float, float, float, float, float, float, float, float]
+from numpy.typing import NDArray
 
 
-def contact_rows(contacts: Iterable[Contact]) -> list[ContactRow]:
-    """Return the :data:`ContactRow` of each contact (float64 values, as in its arrays)."""
-    asarray = np.asarray
-    return [(c.body, *asarray(c.position, dtype=float).tolist(),
-             *asarray(c.normal, dtype=float).tolist(), float(c.normal_force),
-             *asarray(c.friction, dtype=float).tolist()) for c in contacts]
+def surface_codes(*groups: NDArray[np.void]) -> NDArray[np.int64]:
+    """Return a small integer per contact of the groups in turn, equal on the same surface."""
+    index: dict[str, int] = {}
+    return np.array([index.setdefault(body, len(index))
+                     for group in groups for body in group['body'].tolist()], dtype=np.int64)
 
 
-def row_contact(row: ContactRow) -> Contact:
-    """Return the :class:`Contact` of a :data:`ContactRow`."""
-    return Contact(row[0], np.array(row[1:4]), np.array(row[4:7]), row[7],
-                   np.array(row[8:11]))
+def join_contacts(*groups: NDArray[np.void]) -> NDArray[np.void]:
+    """Return contact arrays one after the other in one array (as ``np.concatenate``, faster)."""
+    joined = np.empty(sum(len(group) for group in groups), dtype=CONTACT_DTYPE)
+    start = 0
+    for group in groups:
+        joined[start:start + len(group)] = group
+        start += len(group)
+    return joined
 
 
-def merge_contacts(contacts: Iterable[Contact], distance: float = 0.003,
-                   angle: float = 0.35) -> list[Contact]:
+def on_surfaces(contacts: NDArray[np.void], names: Sequence[str]) -> NDArray[np.bool_]:
+    """Return which contacts are on one of the surfaces ``names`` (a boolean mask)."""
+    bodies = contacts['body']
+    mask = np.zeros(len(contacts), dtype=bool)
+    for name in names:
+        mask |= bodies == name
+    return mask
+
+
+def merge_contacts(contacts: 'Iterable[Contact] | NDArray[np.void]', distance: float = 0.003,
+                   angle: float = 0.35) -> NDArray[np.void]:
     """
     Merge near-duplicate contacts: same surface, points within ``distance``, normals alike.
 
@@ -48,89 +60,68 @@ def merge_contacts(contacts: Iterable[Contact], distance: float = 0.003,
     (the plain mean when all forces are zero), its normal the normalised force-weighted sum of
     its unit normals, its force the sum of its forces (normal and friction).
 
-    :param contacts: contacts in the gripper frame
+    :param contacts: contacts in the gripper frame (an array of
+        :data:`~adaptive_gripper.hardware.interface.CONTACT_DTYPE`, or :class:`Contact` s)
     :param distance: merge radius in m
     :param angle: largest angle between merged normals in rad
-    :return: the merged contacts, one per cluster, in the order of their seeds
+    :return: the merged contacts (an array of that dtype), one per cluster, in the order of
+        their seeds
     """
     return cluster_contacts(contacts, distance, angle)[0]
 
 
-def cluster_contacts(contacts: Iterable[Contact], distance: float = 0.003,
-                     angle: float = 0.35) -> tuple[list[Contact], list[int]]:
+def cluster_contacts(contacts: 'Iterable[Contact] | NDArray[np.void]', distance: float = 0.003,
+                     angle: float = 0.35) -> tuple[NDArray[np.void], NDArray[np.intp]]:
     """
     Merge near-duplicate contacts as :func:`merge_contacts` does; also return each cluster's seed.
 
-    :return: (merged contacts, index in ``contacts`` of each one's seed)
+    :return: (merged contacts, index in ``contacts`` of each one's seed); fewer than two
+        contacts come back as they are
     """
-    contacts = list(contacts)
-    if len(contacts) < 2:
-        return contacts, list(range(len(contacts)))
-    merged, seeds = cluster_rows(contact_rows(contacts), distance, angle)
-    return [row_contact(row) for row in merged], seeds
-
-
-def cluster_rows(rows: Sequence[ContactRow], distance: float = 0.003,
-                 angle: float = 0.35) -> tuple[list[ContactRow], list[int]]:
-    """
-    Merge near-duplicate contacts given as :data:`ContactRow` s (see :func:`merge_contacts`).
-
-    :return: (merged rows, index in ``rows`` of each one's seed); fewer than two rows come back
-        as they are
-    """
-    count = len(rows)
+    contacts = contact_array(contacts)
+    count = len(contacts)
     if count < 2:
-        return list(rows), list(range(count))
-    limit = distance * distance
-    # A pair farther apart than this along X or Y fails the squared-distance test below
-    # whatever the rounding of its terms (the margin is far beyond it): a cheap exact rejection.
-    reach = abs(distance) * (1.0 + 1e-6)
-    cosine = math.cos(angle)
-    # Clusters never span two surfaces: the greedy pass runs on each surface's contacts alone,
-    # and the clusters are put back in the order of their seeds.
-    queues: dict[str, list[tuple[int, ContactRow]]] = {}
-    for index, row in enumerate(rows):
-        queues.setdefault(row[0], []).append((index, row))
-    clusters = []
-    for queue in queues.values():
-        while queue:
-            seed, (_, px, py, pz, nx, ny, nz, *_) = queue[0]
-            members, rest = [queue[0][1]], []
-            for entry in queue[1:]:
-                row = entry[1]
-                _, qx, qy, qz, mx, my, mz, *_ = row
-                if (abs(qx - px) <= reach and abs(qy - py) <= reach
-                        and (qx - px) ** 2 + (qy - py) ** 2 + (qz - pz) ** 2 < limit
-                        and nx * mx + ny * my + nz * mz > cosine):
-                    members.append(row)
-                else:
-                    rest.append(entry)
-            clusters.append((seed, members))
-            queue = rest
-    clusters.sort(key=lambda cluster: cluster[0])
+        return contacts, np.arange(count)
+    position, normal = contacts['position'], contacts['normal']
+    # Squared distances from the Gram matrix, |p|^2 + |q|^2 - 2 p.q: a pair's differs from the
+    # sum of its squared differences by rounding, about 1e-16 of |p|^2 + |q|^2 (in the
+    # gripper's workspace under 1e-17 m^2, against 9e-6 m^2 at the default radius).
+    gram = position @ position.T
+    squares = gram.diagonal()
+    close = (squares[:, None] + squares) - 2.0 * gram < distance * distance
+    codes = surface_codes(contacts)
+    close &= normal @ normal.T > math.cos(angle)
+    close &= codes[:, None] == codes
+    np.fill_diagonal(close, True)
+    if np.count_nonzero(close) == count:
+        # Nothing to merge: every contact is a cluster of its own, as it is.
+        return contacts, np.arange(count)
+    # The greedy pass, on the rows of ``close`` as bit masks (Python integers): the first free
+    # contact seeds a cluster of the free contacts close to it.
+    packed = np.packbits(close, axis=1, bitorder='little')
+    width = packed.shape[1]
+    rows = packed.tobytes()
+    free = (1 << count) - 1
+    seeds, clusters = [], []
+    for seed in range(count):
+        if free >> seed & 1:
+            members = int.from_bytes(rows[seed * width:(seed + 1) * width], 'little') & free
+            free ^= members
+            seeds.append(seed)
+            clusters.append(members.to_bytes(width, 'little'))
+    bits = np.frombuffer(b''.join(clusters), dtype=np.uint8).reshape(len(seeds), width)
+    membership = np.unpackbits(bits, axis=1, count=count, bitorder='little').astype(np.float64)
+    force = contacts['normal_force']
+    total = membership @ force
     # Force-weighted means (the plain mean for a cluster without load), the normal the unit
     # of the weighted sum of normals.
-    merged = []
-    for _, group in clusters:
-        # The forces summed in member order.
-        total = 0.0
-        for row in group:
-            total += row[7]
-        loaded = total > 0
-        sx = sy = sz = tx = ty = tz = sw = fx = fy = fz = 0.0
-        for _, px, py, pz, nx, ny, nz, force, gx, gy, gz in group:
-            fx += gx
-            fy += gy
-            fz += gz
-            weight = force if loaded else 1.0
-            sx += weight * px
-            sy += weight * py
-            sz += weight * pz
-            tx += weight * nx
-            ty += weight * ny
-            tz += weight * nz
-            sw += weight
-        length = math.sqrt(tx * tx + ty * ty + tz * tz)
-        merged.append((group[0][0], sx / sw, sy / sw, sz / sw,
-                       tx / length, ty / length, tz / length, total, fx, fy, fz))
-    return merged, [seed for seed, _ in clusters]
+    weights = np.where((total > 0)[:, None], membership * force, membership)
+    sums = weights.sum(axis=1)[:, None]
+    direction = weights @ normal
+    merged = np.empty(len(seeds), dtype=CONTACT_DTYPE)
+    merged['body'] = contacts['body'][seeds]
+    merged['position'] = (weights @ position) / sums
+    merged['normal'] = direction / np.sqrt((direction * direction).sum(axis=1))[:, None]
+    merged['normal_force'] = total
+    merged['friction'] = membership @ contacts['friction']
+    return merged, np.array(seeds, dtype=np.intp)

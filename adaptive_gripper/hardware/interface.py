@@ -27,6 +27,7 @@ the guide, away from the stop (a part at distance ``a`` from S has its nearest f
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 import math
+from typing import Iterable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -131,7 +132,10 @@ class Capabilities:
 @dataclass(frozen=True)
 class Contact:
     """
-    A contact between the part and a gripper surface, in the gripper frame.
+    One contact between the part and a gripper surface, in the gripper frame.
+
+    A sample's contacts travel as one array (:data:`CONTACT_DTYPE`, :func:`contact_array`);
+    a contact is the record a backend or a user writes one of them down with.
 
     :param body: gripper surface name: 'guide', 'wall', 'stop', 'contact_link', 'active_link', ...
     :param position: contact point [x, y, z] in m, shape (3,)
@@ -146,6 +150,35 @@ class Contact:
     normal: NDArray[np.float64]
     normal_force: float
     friction: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
+
+
+#: Longest gripper surface name a contact array holds.
+BODY_LENGTH = 32
+#: The contacts of one sample, one structured array of this dtype, one element per contact: the
+#: fields of :class:`Contact` (``body`` a surface name of at most :data:`BODY_LENGTH`
+#: characters; ``position``, ``normal`` and ``friction`` of shape (3,)).
+CONTACT_DTYPE = np.dtype([('body', f'U{BODY_LENGTH}'), ('position', np.float64, (3,)),
+                          ('normal', np.float64, (3,)), ('normal_force', np.float64),
+                          ('friction', np.float64, (3,))])
+
+
+def contact_array(contacts: 'Iterable[Contact] | NDArray[np.void] | None'
+                  ) -> NDArray[np.void]:
+    """
+    Return the contacts of a sample as one array of :data:`CONTACT_DTYPE`.
+
+    :param contacts: an array of that dtype (returned as it is), or :class:`Contact` s, or None
+        (no contact: an empty array)
+    :raises ValueError: a surface name longer than :data:`BODY_LENGTH`
+    """
+    if isinstance(contacts, np.ndarray) and contacts.dtype == CONTACT_DTYPE:
+        return contacts
+    records = [(c.body, c.position, c.normal, c.normal_force, c.friction)
+               for c in contacts or ()]
+    for body, *_ in records:
+        if len(body) > BODY_LENGTH:
+            raise ValueError(f'surface name {body!r} is longer than {BODY_LENGTH} characters')
+    return np.array(records, dtype=CONTACT_DTYPE)
 
 
 @dataclass(frozen=True)
@@ -171,7 +204,8 @@ class HardwareState:
     :param joint_positions: their positions (rad or m), same order
     :param joint_velocities: their velocities (rad/s or m/s), same order
     :param joint_b_locked: whether joint B is locked (False where the design has none)
-    :param contacts: contacts on the part, or None when the backend cannot sense them
+    :param contacts: the contacts on the part, one array of :data:`CONTACT_DTYPE` (see
+        :func:`contact_array`), or None when the backend cannot sense them
     :param faults: latched fault descriptions (empty when healthy)
     :param fault_kinds: the kind of each fault (one of :data:`FAULT_KINDS`), same order
     :param supply_voltage: the drive's supply voltage in V (nan: not measured)
@@ -185,7 +219,7 @@ class HardwareState:
     joint_positions: tuple[float, ...]
     joint_velocities: tuple[float, ...]
     joint_b_locked: bool
-    contacts: 'tuple[Contact, ...] | None'
+    contacts: 'NDArray[np.void] | None'
     faults: tuple[str, ...] = field(default=())
     fault_kinds: tuple[str, ...] = field(default=())
     supply_voltage: float = math.nan

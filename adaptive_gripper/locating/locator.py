@@ -20,10 +20,11 @@ always the present ones (their forces make the clamping wrench).
 from dataclasses import dataclass
 import math
 import statistics
-from typing import Any, Optional, Sequence
+from typing import Any, Iterable, Optional
 
-from adaptive_gripper.hardware.contacts import cluster_rows, contact_rows, ContactRow
-from adaptive_gripper.hardware.interface import Contact
+from adaptive_gripper.hardware.contacts import (cluster_contacts, join_contacts, on_surfaces,
+                                                surface_codes)
+from adaptive_gripper.hardware.interface import Contact, contact_array
 from adaptive_gripper.locating.observer import ContactObserver, Observation, ObserverConfig
 from adaptive_gripper.locating.stages import stage_name, StageConfig, StageMachine
 from adaptive_gripper.parts import PartSpec, polygon_centroid
@@ -111,7 +112,7 @@ GAP_JUMP = 0.003
 GAP_RISE = 0.0005
 
 
-def contact_gap(contacts: Sequence[Contact], setback: float = 0.0,
+def contact_gap(contacts: 'Iterable[Contact] | NDArray[np.void]', setback: float = 0.0,
                 centred: bool = False, base: float = 0.0,
                 previous: float = math.nan) -> float:
     """
@@ -129,22 +130,18 @@ def contact_gap(contacts: Sequence[Contact], setback: float = 0.0,
     (nan), never a jump by the face's width. A part of
     unknown shape (``base`` 0): their smallest x, an upper bound of the gap. Contacts with the
     wall are not used: they lie anywhere on the part's end face.
+
+    :param contacts: an array of :data:`~adaptive_gripper.hardware.interface.CONTACT_DTYPE`
+        (or :class:`Contact` s)
     """
-    return row_gap(contact_rows(contacts), setback, centred, base, previous)
-
-
-def row_gap(contacts: Sequence[ContactRow], setback: float = 0.0, centred: bool = False,
-            base: float = 0.0, previous: float = math.nan) -> float:
-    """Return :func:`contact_gap` of contacts given as rows, m."""
-    low, high = math.inf, -math.inf
-    for contact in contacts:
-        if contact[0] == 'stop':
-            return 0.0
-        if contact[0] == 'guide':
-            x = contact[1]
-            low, high = min(low, x), max(high, x)
-    if not math.isfinite(low):
+    contacts = contact_array(contacts)
+    bodies = contacts['body']
+    if (bodies == 'stop').any():
+        return 0.0
+    xs = contacts['position'][bodies == 'guide', 0]
+    if not len(xs):
         return math.nan
+    low, high = float(xs.min()), float(xs.max())
     if centred:
         return max(0.0, 0.5 * (low + high) - setback)
     near = max(0.0, low - setback)
@@ -240,7 +237,8 @@ class ContactLocator:
         self.memory = memory
         self.memory_distance = memory_distance
         self.match_distance = 1e-3
-        self._recent: list[tuple[float, ContactRow]] = []
+        self._recent = contact_array(())
+        self._recent_stamps = np.zeros(0)
         self._symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
         self._setback = 0.0
         self._base = 0.0
@@ -254,7 +252,7 @@ class ContactLocator:
             axis leaves it located); None: unknown
         """
         self.machine.start(stamp)
-        self._recent = []
+        self._recent, self._recent_stamps = contact_array(()), np.zeros(0)
         self._symmetry = part_symmetry(part)
         self._setback = guide_setback(part)
         self._base = guide_base(part)
@@ -262,58 +260,58 @@ class ContactLocator:
 
     def part_lost(self, state: Any) -> bool:
         """Whether a held part is gone: no contact with it any more."""
-        return not state.contacts
+        return state.contacts is None or not len(state.contacts)
 
-    def _remembered(self, stamp: float, contacts: Sequence[ContactRow]) -> list[ContactRow]:
+    def _remembered(self, stamp: float, contacts: NDArray[np.void]) -> NDArray[np.void]:
         """Return the contacts now plus the supports of the recent past, moved with the part."""
         config = self.observer.config
-        supports = [c for c in contacts if c[0] in config.support_bodies]
-        present = {c[0] for c in supports}
-        kept = self._recent
-        shift = self._part_motion(supports, kept) if kept else None
+        is_support = on_surfaces(contacts, config.support_bodies)
+        supports = contacts[is_support]
+        kept, stamps = self._recent, self._recent_stamps
+        shift = self._part_motion(supports, kept) if len(kept) else None
         if shift is None:
-            kept = []
-        # Moved along X only; y + 0.0 and z + 0.0 as an added [shift, 0, 0] (a -0.0 turns +0.0).
-        moved, since = shift or 0.0, stamp - self.memory
-        old = [(t, (body, x + moved, y + 0.0, z + 0.0, *rest))
-               for t, (body, x, y, z, *rest) in kept
-               if t >= since and body in present]
-        # The newest first: a cluster takes the time of its newest member, its seed.
-        old.sort(key=lambda entry: -entry[0])
-        stamps = [stamp] * len(supports) + [t for t, _ in old]
-        merged, seeds = cluster_rows(supports + [c for _, c in old],
-                                     config.cluster_distance, config.cluster_angle)
-        self._recent = [(stamps[seed], c) for c, seed in zip(merged, seeds)]
-        return [c for c in contacts if c[0] not in config.support_bodies] + merged
+            kept, stamps = kept[:0], stamps[:0]
+        # The supports of surfaces still touched, not older than the memory, newest first (a
+        # cluster takes the time of its newest member, its seed), moved along X with the part.
+        touched = set(supports['body'].tolist())
+        recent = (stamps >= stamp - self.memory) & on_surfaces(kept, touched)
+        order = np.flatnonzero(recent)[np.argsort(-stamps[recent], kind='stable')]
+        old = kept[order]
+        old['position'][:, 0] += shift or 0.0
+        merged, seeds = cluster_contacts(join_contacts(supports, old),
+                                         config.cluster_distance, config.cluster_angle)
+        every = np.concatenate([np.full(len(supports), float(stamp)), stamps[order]])
+        self._recent, self._recent_stamps = merged, every[seeds]
+        return join_contacts(contacts[~is_support], merged)
 
-    def _part_motion(self, supports: Sequence[ContactRow],
-                     kept: Sequence[tuple[float, ContactRow]]) -> 'float | None':
+    def _part_motion(self, supports: NDArray[np.void],
+                     kept: NDArray[np.void]) -> 'float | None':
         """
         Return how far the part moved along the guide (X) since the last sample, m.
 
         A contact point of a sliding part sits on one of its edges or vertices and moves with
         it: each present support is paired with the remembered support of the same surface at
-        the same y and z (within ``match_distance``) and nearest in x, and the median of their
-        x displacements is the part's. None when no pair is found or the part jumped farther
-        than ``memory_distance`` (a knock, not a slide): the memory is then forgotten.
+        the same y and z (within ``match_distance``) and nearest in x (the first of equals), and
+        the median of their x displacements is the part's. None when no pair is found or the
+        part jumped farther than ``memory_distance`` (a knock, not a slide): the memory is then
+        forgotten.
         """
-        if not supports:
+        if not len(supports):
             return None
-        match, reach = self.match_distance, self.memory_distance
-        then: dict[str, list[ContactRow]] = {}
-        for _, contact in kept:
-            then.setdefault(contact[0], []).append(contact)
-        moves = []
-        for body, x, y, z, *_ in supports:
-            nearest, move = math.inf, 0.0
-            for _, old_x, old_y, old_z, *_ in then.get(body, ()):
-                dx = x - old_x
-                if (abs(y - old_y) < match and abs(z - old_z) < match and abs(dx) <= reach
-                        and abs(dx) < nearest):
-                    nearest, move = abs(dx), dx
-            if nearest < math.inf:
-                moves.append(move)
-        return float(statistics.median(moves)) if moves else None
+        now, then = supports['position'], kept['position']
+        codes = surface_codes(supports, kept)
+        dx = now[:, 0, None] - then[:, 0]
+        distance = np.abs(dx)
+        pairs = ((codes[:len(supports), None] == codes[len(supports):])
+                 & (np.abs(now[:, 1, None] - then[:, 1]) < self.match_distance)
+                 & (np.abs(now[:, 2, None] - then[:, 2]) < self.match_distance)
+                 & (distance <= self.memory_distance))
+        distance = np.where(pairs, distance, math.inf)
+        nearest = np.argmin(distance, axis=1)
+        rows = np.arange(len(supports))
+        paired = pairs[rows, nearest]
+        moves = dx[rows, nearest][paired]
+        return float(statistics.median(moves.tolist())) if len(moves) else None
 
     def step(self, state: Any) -> LocatingSnapshot:
         """
@@ -324,19 +322,22 @@ class ContactLocator:
         """
         return self.update(state.stamp, state.contacts)
 
-    def update(self, stamp: float, contacts: 'Sequence[Contact] | None') -> LocatingSnapshot:
+    def update(self, stamp: float, contacts: 'Iterable[Contact] | NDArray[np.void] | None'
+               ) -> LocatingSnapshot:
         """
         Observe the contacts (see :meth:`ContactObserver.observe`) and advance the stages.
 
         :param stamp: time of the contacts, s
-        :param contacts: the part's contacts in the gripper frame (None: the backend senses
-            none, as no contact)
+        :param contacts: the part's contacts in the gripper frame, an array of
+            :data:`~adaptive_gripper.hardware.interface.CONTACT_DTYPE` (or :class:`Contact` s;
+            None: the backend senses none, as no contact)
         """
-        rows = contact_rows(contacts or ())
-        gap = row_gap(rows, self._setback, self._symmetry is not None, self._base, self._gap)
+        contacts = contact_array(contacts)
+        gap = contact_gap(contacts, self._setback, self._symmetry is not None, self._base,
+                          self._gap)
         if math.isfinite(gap):
             self._gap = gap
-        remembered = self._remembered(stamp, rows)
-        observation = self.observer.observe_rows(stamp, remembered, gap, symmetry=self._symmetry)
+        remembered = self._remembered(stamp, contacts)
+        observation = self.observer.observe(stamp, remembered, gap, symmetry=self._symmetry)
         stage = self.machine.update(stamp, observation)
         return snapshot_of(stamp, stage, observation)

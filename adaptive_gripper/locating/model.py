@@ -42,7 +42,7 @@ from dataclasses import replace
 import math
 from typing import Any, Optional, Sequence
 
-from adaptive_gripper.hardware.interface import Contact
+from adaptive_gripper.hardware.interface import Contact, contact_array
 from adaptive_gripper.locating.linkage import check_part, LinkageGeometry, part_outline
 from adaptive_gripper.locating.locator import (LocatingSnapshot, part_symmetry, resting_face,
                                                snapshot_of)
@@ -75,13 +75,14 @@ class _Table:
 
 def placed_supports(outline: NDArray[np.float64], length: float, gap: float, on_stop: bool,
                     clamp: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None'
-                    ) -> list[Contact]:
+                    ) -> NDArray[np.void]:
     """
     Return the supports the model places for a part at gap ``gap``, as contacts (gripper frame).
 
     The guide under the lowest face (its ends, at both end faces of the part), the wall under
     the end face (two points across it), the stop S at the part's nearest point when
-    ``on_stop``, and the contact link's push ``clamp`` (point [x, z], unit direction [x, z]).
+    ``on_stop``, and the contact link's push ``clamp`` (point [x, z], unit direction [x, z]); one
+    array of :data:`~adaptive_gripper.hardware.interface.CONTACT_DTYPE`.
     """
     height = float(outline[:, 1].max())
     contacts = []
@@ -101,7 +102,7 @@ def placed_supports(outline: NDArray[np.float64], length: float, gap: float, on_
         point, direction = clamp
         contacts.append(Contact('contact_link', np.array([point[0], length / 2, point[1]]),
                                 np.array([direction[0], 0.0, direction[1]]), 1.0))
-    return contacts
+    return contact_array(contacts)
 
 
 class ModelLocator:

@@ -19,10 +19,10 @@ push (checked against the physics in test/test_clamp.py).
 
 from dataclasses import dataclass, field
 import math
-from typing import Optional, Sequence
+from typing import Iterable, Optional
 
-from adaptive_gripper.hardware.contacts import cluster_rows, contact_rows, ContactRow
-from adaptive_gripper.hardware.interface import Contact
+from adaptive_gripper.hardware.contacts import cluster_contacts, on_surfaces
+from adaptive_gripper.hardware.interface import Contact, contact_array
 from adaptive_gripper.theory.supports import analyze_supports, DEFAULT_RTOL, holds_against
 import numpy as np
 from numpy.typing import NDArray
@@ -151,7 +151,7 @@ class ContactObserver:
         self._twist_key: tuple[float, ...] = ()
         self._twist_value = np.zeros(6)
 
-    def observe(self, stamp: float, contacts: Sequence[Contact],
+    def observe(self, stamp: float, contacts: 'Iterable[Contact] | NDArray[np.void]',
                 distance_to_stop: 'float | None' = None,
                 external_wrench: 'NDArray[np.float64] | None' = None,
                 symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
@@ -160,7 +160,8 @@ class ContactObserver:
         Analyse the supports of the part.
 
         :param stamp: time of the contacts in s
-        :param contacts: the part's contacts in the gripper frame
+        :param contacts: the part's contacts in the gripper frame: an array of
+            :data:`~adaptive_gripper.hardware.interface.CONTACT_DTYPE` (or :class:`Contact` s)
         :param distance_to_stop: the gap a in m when known otherwise (the simulation knows the
             part's pose; a drive model can estimate it); None: estimated from the contacts as 0
             on the stop, else the smallest x of the supports (an upper bound of the gap)
@@ -170,40 +171,24 @@ class ContactObserver:
             direction [x, y, z]), for a cylinder; None for a part without one
         :return: the observation
         """
-        return self.observe_rows(stamp, contact_rows(contacts), distance_to_stop,
-                                 external_wrench, symmetry)
-
-    def observe_rows(self, stamp: float, contacts: Sequence[ContactRow],
-                     distance_to_stop: 'float | None' = None,
-                     external_wrench: 'NDArray[np.float64] | None' = None,
-                     symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
-                     ) -> Observation:
-        """
-        Analyse the supports of the part given its contacts as rows (see :meth:`observe`).
-
-        :param contacts: the part's contacts in the gripper frame, as
-            :data:`~adaptive_gripper.hardware.contacts.ContactRow` s
-        """
         config = self.config
-        minimum = config.min_force
-        merged, _ = cluster_rows([c for c in contacts if c[7] >= minimum],
-                                 config.cluster_distance, config.cluster_angle)
-        supports = [c for c in merged if c[0] in config.support_bodies]
-        clamps = [c for c in merged if c[0] in config.clamp_bodies]
-        values = clamp_wrench(clamps)
-        wrench = np.array(values)
+        contacts = contact_array(contacts)
+        merged, _ = cluster_contacts(contacts[contacts['normal_force'] >= config.min_force],
+                                     config.cluster_distance, config.cluster_angle)
+        supports = merged[on_surfaces(merged, config.support_bodies)]
+        clamps = merged[on_surfaces(merged, config.clamp_bodies)]
+        wrench = clamp_wrench(clamps)
         if external_wrench is not None:
             wrench = wrench + np.asarray(external_wrench, dtype=float)
-            values = wrench.tolist()
-        points, directions = _triples(supports, 1), _triples(supports, 4)
-        # |F| > 0, from the sum of squares (as the norm's: positive when any square is).
-        loaded = bool(clamps) and sum(value * value for value in values) > 0.0
+        points, directions = supports['position'], supports['normal']
+        loaded = len(clamps) > 0 and float(wrench @ wrench) > 0.0
         analysis = analyze_supports(points, directions, wrench if loaded else None, config.rtol)
-        on_stop = any(c[0] == 'stop' for c in supports)
+        bodies = supports['body'].tolist()
+        on_stop = 'stop' in bodies
         if distance_to_stop is None:
             distance_to_stop = (0.0 if on_stop else
                                 float(points[:, 0].min()) if len(points) else float('nan'))
-        touching = tuple(sorted({c[0] for c in clamps}))
+        touching = tuple(sorted(set(clamps['body'].tolist())))
         symmetric = (symmetry is not None and analysis.dof == 1
                      and abs(float(np.dot(analysis.free_motions[0],
                                           self._twist(symmetry)))) > 0.95)
@@ -224,7 +209,7 @@ class ContactObserver:
             free_motions=analysis.free_motions, reactions=analysis.reactions,
             reactions_positive=analysis.reactions_positive,
             distance_to_stop=float(distance_to_stop), contact_count=len(merged),
-            support_bodies=tuple(c[0] for c in supports), support_points=points,
+            support_bodies=tuple(bodies), support_points=points,
             support_directions=directions, clamp_wrench=wrench, touching=touching,
             on_stop=on_stop, symmetric_free=symmetric, clamped=bool(clamped))
 
@@ -273,35 +258,24 @@ def _without_spin(wrench: NDArray[np.float64],
     return np.concatenate([wrench[:3], wrench[3:] - spin * axis])
 
 
-def _triples(rows: Sequence[ContactRow], start: int) -> NDArray[np.float64]:
-    """Return the three values from ``start`` of each row, shape (N, 3)."""
-    flat: list[float] = []
-    for row in rows:
-        flat += row[start:start + 3]
-    return np.array(flat).reshape(-1, 3)
-
-
-def clamp_wrench(clamps: Sequence[ContactRow]) -> list[float]:
+def clamp_wrench(clamps: NDArray[np.void]) -> NDArray[np.float64]:
     """
     Return the clamping wrench of contacts: the sum of their forces and of their moments r x F.
 
     A contact's force is its normal force along its normal plus its friction force: the rubber
     plate of the contact link drags the part toward S by friction, the main part of its push.
 
-    :param clamps: the clamping contacts, as rows (gripper frame)
-    :return: [Fx, Fy, Fz, Mx, My, Mz] in N and N m about S (zeros without a contact)
+    :param clamps: the clamping contacts, an array of
+        :data:`~adaptive_gripper.hardware.interface.CONTACT_DTYPE` (gripper frame)
+    :return: [Fx, Fy, Fz, Mx, My, Mz] in N and N m about S, shape (6,) (zeros without a
+        contact)
     """
-    # Plain floats, summed in contact order from +0.0 as numpy sums along an array's first axis.
-    sfx = sfy = sfz = smx = smy = smz = 0.0
-    for _, x, y, z, nx, ny, nz, force, tx, ty, tz in clamps:
-        fx, fy, fz = force * nx + tx, force * ny + ty, force * nz + tz
-        sfx += fx
-        sfy += fy
-        sfz += fz
-        smx += y * fz - z * fy
-        smy += z * fx - x * fz
-        smz += x * fy - y * fx
-    return [sfx, sfy, sfz, smx, smy, smz]
+    force = clamps['normal_force'][:, None] * clamps['normal'] + clamps['friction']
+    (x, y, z), (fx, fy, fz) = clamps['position'].T, force.T
+    wrench = np.empty(6)
+    wrench[:3] = force.sum(axis=0)
+    wrench[3:] = ((y * fz - z * fy).sum(), (z * fx - x * fz).sum(), (x * fy - y * fx).sum())
+    return wrench
 
 
 def symmetry_twist(point: NDArray[np.float64], axis: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -7,15 +7,17 @@ classes, so these functions are unit-tested without a ROS context.
 """
 
 import math
-from typing import Any, Sequence
+from typing import Any, Iterable, Sequence
 
-from adaptive_gripper.hardware.interface import Contact, HardwareState, MotorReading
+from adaptive_gripper.hardware.interface import (Contact, contact_array, CONTACT_DTYPE,
+                                                 HardwareState, MotorReading)
 from adaptive_gripper.parts import make_part, PartSpec
 from adaptive_gripper_interfaces.msg import ContactArray, LocatingState, MotorState, Part
 from adaptive_gripper_interfaces.msg import SupportContact
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point, Twist, Vector3
 import numpy as np
+from numpy.typing import NDArray
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
@@ -56,38 +58,30 @@ def part_from_msg(message: Part) -> PartSpec:
                      float(message.length), section or None)
 
 
-def contact_to_msg(contact: Contact) -> SupportContact:
-    """Return the SupportContact message of a contact record (gripper frame)."""
-    x, y, z = (float(value) for value in contact.position)
-    nx, ny, nz = (float(value) for value in contact.normal)
-    fx, fy, fz = (float(value) for value in contact.friction)
-    return SupportContact(body=contact.body, position=Point(x=x, y=y, z=z),
+def contact_to_msg(contact: np.void) -> SupportContact:
+    """Return the SupportContact message of one contact (an element of a contact array)."""
+    x, y, z = contact['position'].tolist()
+    nx, ny, nz = contact['normal'].tolist()
+    fx, fy, fz = contact['friction'].tolist()
+    return SupportContact(body=str(contact['body']), position=Point(x=x, y=y, z=z),
                           normal=Vector3(x=nx, y=ny, z=nz),
-                          normal_force=float(contact.normal_force),
+                          normal_force=float(contact['normal_force']),
                           friction=Vector3(x=fx, y=fy, z=fz))
 
 
-def contact_from_msg(message: SupportContact) -> Contact:
-    """Return the contact record of a SupportContact message."""
-    position = message.position
-    normal = message.normal
-    friction = message.friction
-    return Contact(body=message.body,
-                   position=np.array([position.x, position.y, position.z]),
-                   normal=np.array([normal.x, normal.y, normal.z]),
-                   normal_force=float(message.normal_force),
-                   friction=np.array([friction.x, friction.y, friction.z]))
-
-
-def contacts_to_msg(contacts: 'Sequence[Contact] | None', header: Header) -> ContactArray:
+def contacts_to_msg(contacts: 'NDArray[np.void] | Iterable[Contact] | None',
+                    header: Header) -> ContactArray:
     """Return the ContactArray of a sample (an empty list when the backend senses none)."""
     return ContactArray(header=header,
-                        contacts=[contact_to_msg(contact) for contact in contacts or ()])
+                        contacts=[contact_to_msg(contact) for contact in contact_array(contacts)])
 
 
-def contacts_from_msg(message: ContactArray) -> tuple[Contact, ...]:
-    """Return the contact records of a ContactArray."""
-    return tuple(contact_from_msg(contact) for contact in message.contacts)
+def contacts_from_msg(message: ContactArray) -> NDArray[np.void]:
+    """Return the contacts of a ContactArray, one array of :data:`CONTACT_DTYPE`."""
+    return np.array([(c.body, (c.position.x, c.position.y, c.position.z),
+                      (c.normal.x, c.normal.y, c.normal.z), c.normal_force,
+                      (c.friction.x, c.friction.y, c.friction.z)) for c in message.contacts],
+                    dtype=CONTACT_DTYPE)
 
 
 def motor_to_msg(motor: MotorReading, header: Header, stalled: bool = False,

@@ -313,8 +313,8 @@ class SimulatedGripper(GripperHardware, SimulationControls):
         contacts = scene.contacts(self.part_body)
         switch = None
         if readings.stop_switch:
-            pressed = [c.normal_force for c in contacts if c.body == 'stop']
-            switch = bool(pressed) and sum(pressed) >= readings.stop_switch_force
+            pressed = contacts['normal_force'][contacts['body'] == 'stop']
+            switch = bool(len(pressed)) and float(pressed.sum()) >= readings.stop_switch_force
         return HardwareState(
             stamp=self._stamp, motor=reading, joint_names=scene.joint_names,
             joint_positions=tuple(s[0] for s in states),

@@ -11,8 +11,8 @@ It also computes the linkage's mobility (:meth:`Scene.mobility`). The part is
 import os
 import tempfile
 
-from adaptive_gripper.hardware.contacts import cluster_rows, row_contact
-from adaptive_gripper.hardware.interface import Contact
+from adaptive_gripper.hardware.contacts import merge_contacts
+from adaptive_gripper.hardware.interface import contact_array, CONTACT_DTYPE
 from adaptive_gripper.sim.model import GripperModel
 from adaptive_gripper.sim.quiet import BulletClient, pybullet, quiet_output
 import numpy as np
@@ -104,10 +104,14 @@ class Scene:
         #: Spring-damper gains by joint id (see the drive's spring_torque).
         self.spring_ids = {self.joints[name]: gains for name, gains in model.springs.items()}
 
-    def contacts(self, part_body: 'int | None') -> tuple[Contact, ...]:
-        """Return the part's contacts with the gripper's surfaces (near-duplicates merged)."""
+    def contacts(self, part_body: 'int | None') -> NDArray[np.void]:
+        """
+        Return the part's contacts with the gripper's surfaces (near-duplicates merged).
+
+        :return: an array of :data:`~adaptive_gripper.hardware.interface.CONTACT_DTYPE`
+        """
         if part_body is None:
-            return ()
+            return contact_array(())
         settings = self.model.settings
         tolerance, surface_of = settings.contact_tolerance, self.surface_of
         raw = []
@@ -119,11 +123,10 @@ class Scene:
             # the lateral friction forces along their directions act on the part (A) too.
             (ax, ay, az), (bx, by, bz) = point[11], point[13]
             first, second = float(point[10]), float(point[12])
-            raw.append((surface, *point[6], *point[7], max(0.0, float(point[9])),
-                        first * ax + second * bx, first * ay + second * by,
-                        first * az + second * bz))
-        merged, _ = cluster_rows(raw, settings.merge_distance, 0.05)
-        return tuple(row_contact(row) for row in merged)
+            raw.append((surface, point[6], point[7], max(0.0, float(point[9])),
+                        (first * ax + second * bx, first * ay + second * by,
+                         first * az + second * bz)))
+        return merge_contacts(np.array(raw, dtype=CONTACT_DTYPE), settings.merge_distance, 0.05)
 
     def com_frame(self, link: int) -> tuple:
         """Return a link's centre-of-mass frame: position (m), quaternion [x, y, z, w]."""
