@@ -6,7 +6,7 @@ The layers, lowest first (a module may import its own layer and the ones below):
 0. utilities: where the package's files are, how documents and arguments are read
 1. theory/: the paper's formulas (numpy only)
 2. the hardware interface and the neutral data types every layer shares (parts, the paper's
-   numbers, the contact records and their merging, the DC-motor model, the backend registry)
+   numbers, the contact arrays and their merging, the DC-motor model, the backend registry)
 3. backends: sim/ (the pybullet engine: backend, scene, drive, part, faults, render, model and
    URDF, the RoboClaw emulator) and the rest of hardware/ (the designs' configuration and reach,
    the RoboClaw, the fake)

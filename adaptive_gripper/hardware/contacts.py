@@ -40,13 +40,10 @@ def join_contacts(*groups: NDArray[np.void]) -> NDArray[np.void]:
     return joined
 
 
-def on_surfaces(contacts: NDArray[np.void], names: Sequence[str]) -> NDArray[np.bool_]:
+def on_surfaces(contacts: NDArray[np.void], names: Iterable[str]) -> NDArray[np.bool_]:
     """Return which contacts are on one of the surfaces ``names`` (a boolean mask)."""
-    bodies = contacts['body']
-    mask = np.zeros(len(contacts), dtype=bool)
-    for name in names:
-        mask |= bodies == name
-    return mask
+    names = set(names)
+    return np.array([body in names for body in contacts['body'].tolist()], dtype=bool)
 
 
 def merge_contacts(contacts: 'Iterable[Contact] | NDArray[np.void]', distance: float = 0.003,
@@ -92,7 +89,7 @@ def cluster_contacts(contacts: 'Iterable[Contact] | NDArray[np.void]', distance:
     codes = surface_codes(contacts)
     close &= normal @ normal.T > math.cos(angle)
     close &= codes[:, None] == codes
-    np.fill_diagonal(close, True)
+    close.flat[::count + 1] = True
     if np.count_nonzero(close) == count:
         # Nothing to merge: every contact is a cluster of its own, as it is.
         return contacts, np.arange(count)

@@ -298,19 +298,17 @@ class ContactLocator:
         """
         if not len(supports):
             return None
-        now, then = supports['position'], kept['position']
+        count = len(supports)
         codes = surface_codes(supports, kept)
-        dx = now[:, 0, None] - then[:, 0]
-        distance = np.abs(dx)
-        pairs = ((codes[:len(supports), None] == codes[len(supports):])
-                 & (np.abs(now[:, 1, None] - then[:, 1]) < self.match_distance)
-                 & (np.abs(now[:, 2, None] - then[:, 2]) < self.match_distance)
-                 & (distance <= self.memory_distance))
-        distance = np.where(pairs, distance, math.inf)
-        nearest = np.argmin(distance, axis=1)
-        rows = np.arange(len(supports))
-        paired = pairs[rows, nearest]
-        moves = dx[rows, nearest][paired]
+        offset = supports['position'][:, None, :] - kept['position']
+        distance = np.abs(offset)
+        pairs = ((codes[:count, None] == codes[count:])
+                 & (distance[..., 1:] < self.match_distance).all(axis=2)
+                 & (distance[..., 0] <= self.memory_distance))
+        cost = np.where(pairs, distance[..., 0], math.inf)
+        nearest = cost.argmin(axis=1)
+        rows = np.arange(count)
+        moves = offset[rows, nearest, 0][pairs[rows, nearest]]
         return float(statistics.median(moves.tolist())) if len(moves) else None
 
     def step(self, state: Any) -> LocatingSnapshot:
