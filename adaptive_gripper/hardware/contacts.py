@@ -16,7 +16,7 @@ not bit for bit.
 """
 
 import math
-from typing import Iterable, Sequence
+from typing import Iterable
 
 from adaptive_gripper.hardware.interface import Contact, contact_array, CONTACT_DTYPE
 import numpy as np
@@ -30,14 +30,14 @@ def surface_codes(*groups: NDArray[np.void]) -> NDArray[np.int64]:
                      for group in groups for body in group['body'].tolist()], dtype=np.int64)
 
 
+#: A contact as raw bytes: arrays of it join as plain memory, without numpy's field-by-field
+#: copy of a structured dtype (several times faster at a sample's size).
+_RECORD = np.dtype((np.void, CONTACT_DTYPE.itemsize))
+
+
 def join_contacts(*groups: NDArray[np.void]) -> NDArray[np.void]:
-    """Return contact arrays one after the other in one array (as ``np.concatenate``, faster)."""
-    joined = np.empty(sum(len(group) for group in groups), dtype=CONTACT_DTYPE)
-    start = 0
-    for group in groups:
-        joined[start:start + len(group)] = group
-        start += len(group)
-    return joined
+    """Return contact arrays one after the other in one array (``np.concatenate``, faster)."""
+    return np.concatenate([group.view(_RECORD) for group in groups]).view(CONTACT_DTYPE)
 
 
 def on_surfaces(contacts: NDArray[np.void], names: Iterable[str]) -> NDArray[np.bool_]:

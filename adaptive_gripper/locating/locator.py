@@ -238,7 +238,7 @@ class ContactLocator:
         self.memory_distance = memory_distance
         self.match_distance = 1e-3
         self._recent = contact_array(())
-        self._recent_stamps = np.zeros(0)
+        self._recent_stamps: list[float] = []
         self._symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
         self._setback = 0.0
         self._base = 0.0
@@ -252,7 +252,7 @@ class ContactLocator:
             axis leaves it located); None: unknown
         """
         self.machine.start(stamp)
-        self._recent, self._recent_stamps = contact_array(()), np.zeros(0)
+        self._recent, self._recent_stamps = contact_array(()), []
         self._symmetry = part_symmetry(part)
         self._setback = guide_setback(part)
         self._base = guide_base(part)
@@ -269,19 +269,19 @@ class ContactLocator:
         supports = contacts[is_support]
         kept, stamps = self._recent, self._recent_stamps
         shift = self._part_motion(supports, kept) if len(kept) else None
-        if shift is None:
-            kept, stamps = kept[:0], stamps[:0]
         # The supports of surfaces still touched, not older than the memory, newest first (a
         # cluster takes the time of its newest member, its seed), moved along X with the part.
-        touched = set(supports['body'].tolist())
-        recent = (stamps >= stamp - self.memory) & on_surfaces(kept, touched)
-        order = np.flatnonzero(recent)[np.argsort(-stamps[recent], kind='stable')]
+        order: list[int] = []
+        if shift is not None:
+            since, touched = stamp - self.memory, set(supports['body'].tolist())
+            order = sorted((k for k, (t, body) in enumerate(zip(stamps, kept['body'].tolist()))
+                            if t >= since and body in touched), key=lambda k: -stamps[k])
         old = kept[order]
         old['position'][:, 0] += shift or 0.0
         merged, seeds = cluster_contacts(join_contacts(supports, old),
                                          config.cluster_distance, config.cluster_angle)
-        every = np.concatenate([np.full(len(supports), float(stamp)), stamps[order]])
-        self._recent, self._recent_stamps = merged, every[seeds]
+        every = [float(stamp)] * len(supports) + [stamps[k] for k in order]
+        self._recent, self._recent_stamps = merged, [every[k] for k in seeds.tolist()]
         return join_contacts(contacts[~is_support], merged)
 
     def _part_motion(self, supports: NDArray[np.void],

@@ -34,6 +34,10 @@ SUPPORT_BODIES = ('guide', 'wall', 'stop')
 CLAMP_BODIES = ('contact_link', 'active_link')
 #: Largest gap to the stop S of a located part, m (a part on S is at 0).
 STOP_TOLERANCE = 1e-3
+#: The permutation symbol eps_ijk: (r x F)_i = eps_ijk r_j F_k.
+_LEVI_CIVITA = np.zeros((3, 3, 3))
+_LEVI_CIVITA[0, 1, 2] = _LEVI_CIVITA[1, 2, 0] = _LEVI_CIVITA[2, 0, 1] = 1.0
+_LEVI_CIVITA[0, 2, 1] = _LEVI_CIVITA[2, 1, 0] = _LEVI_CIVITA[1, 0, 2] = -1.0
 
 
 @dataclass(frozen=True)
@@ -271,10 +275,10 @@ def clamp_wrench(clamps: NDArray[np.void]) -> NDArray[np.float64]:
         contact)
     """
     force = clamps['normal_force'][:, None] * clamps['normal'] + clamps['friction']
-    (x, y, z), (fx, fy, fz) = clamps['position'].T, force.T
     wrench = np.empty(6)
     wrench[:3] = force.sum(axis=0)
-    wrench[3:] = ((y * fz - z * fy).sum(), (z * fx - x * fz).sum(), (x * fy - y * fx).sum())
+    # The sum of the moments r x F: eps_ijk r_j F_k, summed over the contacts.
+    wrench[3:] = np.einsum('ijk,nj,nk->i', _LEVI_CIVITA, clamps['position'], force)
     return wrench
 
 
