@@ -9,6 +9,7 @@ from adaptive_gripper.control.grasp import (ERROR_BUSY, ERROR_CANCELED, ERROR_HA
 from adaptive_gripper.control.jobs import DriverSettings, GraspGoal
 from adaptive_gripper.control.loop import DriverLoop
 from adaptive_gripper.control.stall import StallDetector
+from adaptive_gripper.locating.sources import factory
 from adaptive_gripper.locating.stages import APPROACH, FAILED, IDLE, is_located, LOCATED, RELEASING
 from adaptive_gripper.parts import make_part, preset
 from adaptive_gripper.sim.backend import create_simulation
@@ -109,6 +110,19 @@ def test_idle_reads_without_stepping_so_a_later_grasp_is_the_same(gripper):
         samples = [output.locating.stage for output in run_until(loop, future)]
         results.append((round(future.result().location_time / loop.settings.period), samples))
     assert results[0] == results[1]
+
+
+@pytest.mark.parametrize('source', ['contacts', 'model'])
+def test_the_states_between_grasps_name_the_loops_source(gripper, source):
+    loop = DriverLoop(gripper, locator_factory=factory(source))
+    assert loop.tick().locating.source == source
+    loop.spawn(preset('T1'), 0.03)
+    output = loop.tick()
+    assert output.locating.stage == IDLE and output.locating.source == source
+    future = loop.submit_grasp(goal('T1', 'joint_b_fixed'))
+    outputs = run_until(loop, future)
+    assert future.result().success
+    assert outputs and {o.locating.source for o in outputs} == {source}
 
 
 def test_busy_preempt_cancel_and_invalid_start(gripper):

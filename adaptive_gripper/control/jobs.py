@@ -159,10 +159,11 @@ class TickOutput:
     stage_changed: bool
 
 
-def idle_snapshot(stamp: float, stage: int = IDLE) -> LocatingSnapshot:
-    """Return a locating state with nothing known (no contacts analysed), at ``stage``."""
+def idle_snapshot(stamp: float, stage: int = IDLE, source: str = 'contacts'
+                  ) -> LocatingSnapshot:
+    """Return a locating state with nothing known (no sample analysed), at ``stage``."""
     return LocatingSnapshot(stamp=float(stamp), stage=stage, stage_name=stage_name(stage),
                             rank=0, dof=6, determinant=0.0, condition_number=math.inf,
                             free_motions=np.eye(6), reactions=np.zeros(0),
                             reactions_positive=False, distance_to_stop=math.nan,
-                            contact_count=0)
+                            contact_count=0, source=source)

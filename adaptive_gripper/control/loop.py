@@ -80,7 +80,8 @@ class DriverLoop:
         :param locator_factory: makes the locator of each grasp: a
             :class:`~adaptive_gripper.locating.locator.ContactLocator` or a
             :class:`~adaptive_gripper.locating.model.ModelLocator` (None: contacts, default
-            tuning); its ``start(stamp, part)`` may refuse a goal with ValueError
+            tuning); its ``start(stamp, part)`` may refuse a goal with ValueError; its
+            ``source`` names it in the states between grasps (without one: 'contacts')
         :param grasp_config: the grasp executor's configuration (None: from ``settings``)
         :param clock: the loop's clock (None: the simulated clock for a backend whose plant
             moves only as the loop steps it, else the steady clock)
@@ -106,7 +107,7 @@ class DriverLoop:
         self.last_grasp_wall = 0.0
         self._grasp_wall_start = 0.0
         self._state = hardware.read(self.clock.now(), 0.0)
-        self._locating = idle_snapshot(self._state.stamp)
+        self._locating = idle_snapshot(self._state.stamp, source=self._source())
         self._stall = StallDetector(self.settings.stall_window, self.controller.config.stall_speed)
         self._ticks_in_grasp = 0
         self._last_grasp_stamp: 'float | None' = None
@@ -298,6 +299,10 @@ class DriverLoop:
             and done.set_exception(RuntimeError(f'cannot open: {future.exception()}')))
         return done
 
+    def _source(self) -> str:
+        """Return the name of the locator's source, as the states between grasps give it."""
+        return getattr(self.locator, 'source', 'contacts')
+
     def spawn(self, part: PartSpec, offset: float, yaw: float = 0.0) -> None:
         """
         Spawn ``part`` in a fresh mechanism (open, joint B free): simulation, loop thread only.
@@ -313,7 +318,7 @@ class DriverLoop:
         self.part_released = self._grasped_since_spawn = False
         self.modes.end_opening('the opening was interrupted by a spawn')
         self._state = self.hardware.read(self.clock.now(), 0.0)
-        self._locating = idle_snapshot(self._state.stamp)
+        self._locating = idle_snapshot(self._state.stamp, source=self._source())
         # A fresh scene is at rest: nothing steps it until the next command.
         self._set_mode('idle')
 
@@ -474,7 +479,7 @@ class DriverLoop:
         self._grasped_since_spawn = True
         self._grasp_wall_start = time.perf_counter()
         self.locator = locator
-        self._locating = idle_snapshot(stamp, APPROACH)
+        self._locating = idle_snapshot(stamp, APPROACH, self._source())
         self._ticks_in_grasp = 0
         # The watchdog measures from this grasp's first tick, not from the last grasp's (a spawn
         # in between settles the part for a while of backend time).

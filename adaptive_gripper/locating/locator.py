@@ -218,6 +218,9 @@ def part_symmetry(part: 'PartSpec | None'
 class ContactLocator:
     """Follow the locating process of one grasp from the part's contacts."""
 
+    #: The source its snapshots name.
+    source = 'contacts'
+
     def __init__(self, observer_config: 'ObserverConfig | None' = None,
                  stage_config: 'StageConfig | None' = None, memory: float = 0.2,
                  memory_distance: float = 0.003) -> None:

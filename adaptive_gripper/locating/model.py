@@ -108,6 +108,9 @@ def placed_supports(outline: NDArray[np.float64], length: float, gap: float, on_
 class ModelLocator:
     """Follow the locating process of one grasp from the motor alone (source 'model')."""
 
+    #: The source its snapshots name.
+    source = 'model'
+
     def __init__(self, config: 'ModelConfig | None' = None,
                  stage_config: 'StageConfig | None' = None,
                  geometry: 'LinkageGeometry | None' = None,

@@ -2,7 +2,8 @@
 The locating sources and how one is chosen (pure: no rclpy, no pybullet).
 
 Two sources follow a grasp behind the same protocol (``start(stamp, part)``, ``step(state)``,
-``machine``, ``part_lost(state)``) and give the same :class:`LocatingSnapshot`:
+``machine``, ``part_lost(state)``, ``source``: its name) and give the same
+:class:`LocatingSnapshot`:
 
 - ``contacts``: :class:`~adaptive_gripper.locating.locator.ContactLocator`, from the part's
   sensed contacts (a simulation, a tactile gripper);
@@ -92,6 +93,11 @@ class CompareLocator:
     def machine(self) -> Any:
         """Return the stage machine of the primary (the history of the grasp)."""
         return self.primary.machine
+
+    @property
+    def source(self) -> str:
+        """Return the source of the primary (the one the grasp decides on)."""
+        return self.primary.source
 
     def start(self, stamp: float, part: 'PartSpec | None' = None) -> None:
         """Start both; the primary's refusal refuses the goal, the shadow's is only recorded."""
