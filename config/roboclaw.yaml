@@ -14,7 +14,8 @@ roboclaw:
   invert: false               # true: positive duty opens the jaws
   encoder_counts_per_rev: 48  # quadrature counts per motor-shaft revolution
   min_supply: 6.0             # V: below it the supply counts as lost (power_loss)
-  stroke: [0.0, 1.2]          # rad of gear output: open .. closed (the encoder zero is open)
+  stroke: [0.0, 1.2]          # rad of gear output: open .. closed (the encoder zero is open),
+                              # within the design file's linkage.motor_range
   status_every: 10            # control ticks between reads of the supply and the error word
   stop_switch: ''             # S4 or S5: the input a switch at the stop S is wired to, read every
                               # tick in the error word ('': none; docs/hardware/README.md)

@@ -297,6 +297,11 @@ def test_the_config_file_loads_and_bad_values_are_named(tmp_path):
     bad.write_text('roboclaw:\n  colour: red\n')
     with pytest.raises(ValueError, match='colour'):
         load_config(bad)
+    # the stroke lies within the mechanism's end stops (the design file's)
+    bad.write_text('roboclaw:\n  stroke: [0.0, 1.5]\n')
+    with pytest.raises(ValueError, match=r'stroke \[0.0, 1.5\] rad leaves the design.s motor '
+                                         r'range \[-0.05, 1.2\]'):
+        load_config(bad)
 
 
 def test_the_driver_loop_over_the_line_ends_a_grasp_on_a_fault_and_reset_recovers(wired):

@@ -147,15 +147,22 @@ def load_config(path: 'str | Path | None' = None, design: str = 'adaptive',
     if unknown:
         raise ValueError(f'{file}: unknown roboclaw key(s): {", ".join(unknown)} (gear, motor, '
                          "supply and current limit are the design file's drive)")
-    drive = design_motor(load_design(design_file or None, design))
+    mechanism = load_design(design_file or None, design)
+    drive = design_motor(mechanism)
     values.update({name: getattr(drive, name) for name in DRIVE_FIELDS})
     values.update({key: value for key, value in overrides.items() if value})
     if 'stroke' in values:
         values['stroke'] = tuple(float(v) for v in values['stroke'])
     try:
-        return RoboClawConfig(**values)
+        config = RoboClawConfig(**values)
     except TypeError as error:
         raise ValueError(f'{file}: {error}') from None
+    # The stroke the controller drives over lies within the mechanism's end stops.
+    ends = (mechanism.get('linkage') or {}).get('motor_range')
+    if ends is not None and not ends[0] <= config.stroke[0] < config.stroke[1] <= ends[1]:
+        raise ValueError(f'{file}: stroke {list(config.stroke)} rad leaves the design\'s motor '
+                         f'range {list(ends)} rad (linkage.motor_range)')
+    return config
 
 
 class _Link(Basicmicro):
