@@ -25,7 +25,7 @@ OFFSET = 0.03
 
 
 def _recorded(label: str) -> float:
-    """The location time of T1, joint B locked, at OFFSET in the record's grasps of ``label``."""
+    """Return the location time of T1, joint B locked, at OFFSET in the grasps of ``label``."""
     with open(RECORD / 'grasps.csv', newline='') as stream:
         rows = [row for row in csv.DictReader(stream)
                 if row['label'] == label and row['part'] == 'T1'
