@@ -94,8 +94,11 @@ def test_shipped_specs_load(spec) -> None:
 def test_the_full_spec_frees_every_link_the_springs_the_stop_and_the_drive() -> None:
     names = {v.name for v in optimize_spec.load_spec(
         ROOT / 'config' / 'optimize' / 'full.yaml')['variables']}
-    assert set(optimize_spec.LINKS) | {'linkage.crank_scale', 'linkage.stop_x', 'drive.voltage',
-                                       'motor.gear_ratio'} <= names
+    # Link 8 as a share of the crank (the parallelogram O-E-F-Q), the other links by length.
+    assert set(optimize_spec.LINKS) - {'linkage.link_8'} | {
+        optimize_spec.LINK_8_SHARE, 'linkage.crank_scale', 'linkage.stop_x', 'drive.voltage',
+        'motor.gear_ratio'} <= names
+    assert 'linkage.link_8' not in names
     assert {'sim.linkage.springs.joint_b.stiffness',
             'sim.linkage.springs.joint_f.stiffness'} <= names
 
@@ -117,6 +120,11 @@ def _spec(**changes) -> dict:
     ({'variables': {'sim.simulation.tilt': {'low': 0.1, 'high': 0.3}}}, 'not part of the design'),
     ({'variables': {'linkage.link_8': {'low': 0.02, 'high': 0.03}}},
      'the linkage assembles for none of 256 designs'),
+    ({'variables': {'linkage.link_8': {'low': 0.095, 'high': 0.1},
+                    'linkage.link_8_share': {'low': 0.99, 'high': 1.01}}},
+     'linkage.link_8_share and linkage.link_8 both set the length of link 8'),
+    ({'variables': {'linkage.link_8_share': {'low': 0.99, 'high': 1.01}},
+      'fixed': {'linkage.link_8': 0.1}}, 'both set the length of link 8'),
     ({'held_out': {'offsets': [0.02]}}, 'also a tuning placement'),
     ({'objectives': ['speed']}, 'objectives: expected distinct names'),
     ({'sampler': 'tpe'}, 'use nsga2 for several'),
@@ -194,6 +202,49 @@ def test_a_link_length_is_set_and_the_plate_rides_on_link_6(name, value) -> None
             np.hypot(*(old_pad[k] - old['G'])), abs=1e-12)
         assert angle(pad[k] - points['G']) - angle(points['H'] - points['G']) == pytest.approx(
             angle(old_pad[k] - old['G']) - angle(old['H'] - old['G']), abs=1e-9)
+
+
+@pytest.mark.parametrize('crank, link_5', [(0.85, 0.025), (1.25, 0.025), (0.85, 0.029),
+                                           (1.25, 0.021), (1.0, 0.025)])
+def test_link_8_as_a_share_of_the_crank_keeps_the_parallelogram(crank, link_5) -> None:
+    base = optimize_spec.load_spec(_spec())['_base']
+    assert optimize_spec.shipped_value(optimize_spec.LINK_8_SHARE, base) == pytest.approx(1.0)
+    values = {'linkage.crank_scale': crank, 'linkage.link_5': link_5}
+    setup, problem = optimize_spec.design_setup({**values, optimize_spec.LINK_8_SHARE: 1.0},
+                                                base)
+    assert problem is None and optimize_spec.assembly(setup['sim']) is None
+    p = _points(setup['sim'])
+    # O-E-F-Q a parallelogram: QF equal and parallel to OE, OQ to EF.
+    np.testing.assert_allclose(p['F'] - p['Q'], p['E'] - p['O'], atol=1e-12)
+    np.testing.assert_allclose(p['Q'] - p['O'], p['F'] - p['E'], atol=1e-12)
+    assert np.hypot(*(p['E'] - p['O'])) == pytest.approx(crank * 0.0978652, rel=1e-5)
+    # A share is of the crank as scaled: 3 % longer than |OE|, whatever the crank.
+    longer, _ = optimize_spec.design_setup({**values, optimize_spec.LINK_8_SHARE: 1.03}, base)
+    q = _points(longer['sim'])
+    assert np.hypot(*(q['F'] - q['Q'])) == pytest.approx(1.03 * np.hypot(*(q['E'] - q['O'])),
+                                                         rel=1e-12)
+    if crank < 1.0:
+        # The shipped |QF| as an absolute length with a shorter crank locks the loop.
+        fixed, _ = optimize_spec.design_setup({**values, 'linkage.link_8': 0.0978652}, base)
+        assert 'links 5 and 8' in optimize_spec.assembly(fixed['sim'])
+
+
+def test_the_full_spec_locks_fewer_designs_with_link_8_as_a_share() -> None:
+    """Draws within the full spec's bounds: link 8 by share locks fewer than by length."""
+    spec = optimize_spec.load_spec(ROOT / 'config' / 'optimize' / 'full.yaml')
+    base, rng = spec['_base'], np.random.default_rng(3)
+
+    def locked(variables) -> int:
+        count = 0
+        for _ in range(40):
+            values = {v.name: rng.uniform(v.low, v.high) for v in variables}
+            setup, problem = optimize_spec.design_setup(values, base)
+            count += problem is not None or optimize_spec.assembly(setup['sim']) is not None
+        return count
+    by_length = [v if v.name != optimize_spec.LINK_8_SHARE else optimize_spec.Variable(
+        'linkage.link_8', 0.094, 0.102) for v in spec['variables']]
+    share, length = locked(spec['variables']), locked(by_length)
+    assert share < length / 2, (share, length)
 
 
 def test_stop_position_moves_the_linkage_and_infeasible_designs_say_why() -> None:

@@ -20,6 +20,12 @@ Variables (SI units):
   its direction in the shipped open pose: B, F and G at their lengths from E, Q at link 8's from
   F, and H where links 6 and 7 meet (the intersection nearest the shipped H; none: the design
   does not assemble). The rubber plate moves rigidly with link 6;
+- ``linkage.link_8_share``: link 8's length |QF| as a share of the crank's |OE| (after
+  ``linkage.crank_scale``; the shipped design: 1). At 1 the loop O-E-F-Q stays the
+  parallelogram of the shipped design whatever the crank's and link 5's lengths, so the group
+  translates without turning; an absolute ``linkage.link_8`` that differs from |OE| by a few
+  per cent locks the loop within the stroke (links 5 and 8 stop meeting). Not with
+  ``linkage.link_8``;
 - ``linkage.stop_x``: the basing stop S moved along the guide toward the linkage by this much,
   m (the linkage and its plate move by as much toward -X in the frame whose origin is S).
 """
@@ -41,8 +47,10 @@ import numpy as np
 LINKS = {'linkage.link_4': ('E', 'G'), 'linkage.link_5': ('E', 'F'),
          'linkage.link_6': ('G', 'H'), 'linkage.link_7': ('F', 'H'),
          'linkage.link_8': ('F', 'Q'), 'linkage.link_9': ('E', 'B')}
+#: Link 8's length as a share of the crank's |OE| (the parallelogram O-E-F-Q at 1).
+LINK_8_SHARE = 'linkage.link_8_share'
 #: Variables of this module (the others are the sweep engine's parameters).
-OWN_VARIABLES = tuple(LINKS) + ('linkage.stop_x',)
+OWN_VARIABLES = tuple(LINKS) + (LINK_8_SHARE, 'linkage.stop_x')
 #: Objectives: name -> direction.
 OBJECTIVES = {'mean_time': 'minimize', 'worst_time': 'minimize',
               'envelope_width': 'maximize'}
@@ -92,6 +100,11 @@ def set_links(sim: dict, values: dict) -> 'str | None':
     old = {k: v.copy() for k, v in points.items()}
     lengths = {name: float(np.hypot(*(points[b] - points[a]))) for name, (a, b) in LINKS.items()}
     lengths.update({k: float(v) for k, v in values.items() if k in LINKS})
+    if LINK_8_SHARE in values:
+        if 'linkage.link_8' in values:
+            return f'{LINK_8_SHARE} and linkage.link_8 both set the length of link 8: give one'
+        lengths['linkage.link_8'] = float(values[LINK_8_SHARE]) * float(
+            np.hypot(*(points['E'] - points['O'])))
     for name, length in lengths.items():
         if not length > 0:
             return f'{name} must be longer than 0, got {length:g} m'
@@ -206,6 +219,10 @@ def shipped_value(name: str, base: dict) -> float:
         return float(np.hypot(*(points[end] - points[start])))
     if name == 'linkage.stop_x':
         return 0.0
+    if name == LINK_8_SHARE:
+        points = {k: np.asarray(v, dtype=float) for k, v in base['linkage']['points'].items()}
+        return float(np.hypot(*(points['F'] - points['Q']))
+                     / np.hypot(*(points['E'] - points['O'])))
     if name == 'linkage.crank_scale':
         return 1.0
     setup = point_setup({'parameters': {}}, base)
@@ -412,6 +429,9 @@ def load_spec(source: 'str | Path | dict', origin: 'str | None' = None) -> dict:
     clash = sorted({v.name for v in variables} & set(fixed))
     if clash:
         raise OptimizeError(f'fixed: {", ".join(clash)} is also a variable')
+    if {LINK_8_SHARE, 'linkage.link_8'} <= {v.name for v in variables} | set(fixed):
+        raise OptimizeError(f'variables: {LINK_8_SHARE} and linkage.link_8 both set the '
+                            'length of link 8: give one')
     objectives = spec.get('objectives', ['mean_time'])
     objectives = objectives if isinstance(objectives, list) else [objectives]
     if not objectives or len(set(objectives)) != len(objectives) or not set(

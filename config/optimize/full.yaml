@@ -7,6 +7,8 @@
 # joint B free) and loses C (40 mm, joint B locked), and no trial of 32 located all 24 grasps of
 # 20, 30 and 40 mm (docs/sim/optimize.md). 16 grasps a trial plus 24 for the envelope: about an
 # hour on two cores for 64 trials.
+# Link 8 is given as a share of the crank |OE| (linkage.link_8_share): at 1 the loop O-E-F-Q is
+# the shipped parallelogram whatever the crank; an absolute |QF| locked 12 of 32 trials.
 # Run: adaptive-gripper optimize config/optimize/full.yaml --out runs/full [--scheduler ...]
 description: adaptive gripper, full study (links, springs, stop, drive; Table I family)
 design: adaptive
@@ -21,7 +23,7 @@ variables:
   linkage.link_5: {low: 0.021, high: 0.029}                      # m |EF| (shipped 25 mm)
   linkage.link_6: {low: 0.021, high: 0.029}                      # m |GH| (shipped 25 mm)
   linkage.link_7: {low: 0.025, high: 0.035}                      # m |FH| (shipped 30 mm)
-  linkage.link_8: {low: 0.094, high: 0.102}                      # m |QF| (shipped 97.9 mm)
+  linkage.link_8_share: {low: 0.98, high: 1.02}                  # |QF| / |OE| (shipped 1)
   linkage.link_9: {low: 0.030, high: 0.040}                      # m |BE| (shipped 35 mm)
   sim.linkage.springs.joint_b.stiffness: {low: 0.25, high: 1.0}  # N m/rad (shipped 0.5)
   sim.linkage.springs.joint_f.stiffness: {low: 0.5, high: 2.0}   # N m/rad (shipped 1.0)
