@@ -21,10 +21,10 @@ STAMP_PKG := $(VENV)/.stamp-package
 IFACE_SRC := $(shell find adaptive_gripper_interfaces -type f \( -name '*.msg' -o -name '*.srv' \
 	-o -name '*.action' -o -name '*.txt' -o -name '*.xml' -o -name '*.toml' -o -name '*.cmake' \))
 
-# One process by default: `make test PYTEST_ARGS='-n 2 --dist loadfile'` runs the suite on two
-# cores (pytest-xdist; each worker its own ROS domains), faster, but two of its timing-sensitive
-# ROS tests have failed that way.
-PYTEST_ARGS ?=
+# The suite on the machine's cores, at most two (pytest-xdist), each test file in one worker (its
+# module fixtures, such as a shared bring-up, start once); each worker has its own ROS domains.
+# `make test PYTEST_ARGS=` runs it in one process.
+PYTEST_ARGS ?= -n auto --maxprocesses=2 --dist loadfile
 
 # Python 3.12: python3.12 on PATH if it runs, else pyenv's 3.12.
 VENV312 := .venv312
