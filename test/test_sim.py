@@ -7,6 +7,10 @@ The eight preset grasps run once per test session (about 8 s of simulated time).
 import gc
 import json
 import math
+import os
+import signal
+import subprocess
+import sys
 
 from adaptive_gripper.cli.main import main
 from adaptive_gripper.experiments.run import run_grasp
@@ -247,3 +251,26 @@ def test_simulate_plots_the_timeline(tmp_path, capsys) -> None:
     assert picture.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and picture.stat().st_size > 20000
     assert main(['simulate', '--part', 'T1', '--plot', str(tmp_path / 'timeline.jpg')]) == 2
     assert 'must end in .png' in capsys.readouterr().err
+
+
+KILLED = """
+from adaptive_gripper.sim.backend import create_simulation
+gripper = create_simulation('adaptive')
+gripper.reset()
+print('ready', flush=True)
+input()
+"""
+
+
+def test_a_killed_simulation_leaves_no_file_behind(tmp_path) -> None:
+    # The URDF is on disk only while pybullet loads it (a SIGKILL cannot clean up after it).
+    process = subprocess.Popen([sys.executable, '-c', KILLED], stdin=subprocess.PIPE,
+                               stdout=subprocess.PIPE, text=True,
+                               env=dict(os.environ, TMPDIR=str(tmp_path)))
+    try:
+        assert process.stdout.readline().strip() == 'ready'
+        assert list(tmp_path.iterdir()) == []
+    finally:
+        process.send_signal(signal.SIGKILL)
+        process.wait(10)
+    assert list(tmp_path.iterdir()) == []

@@ -160,7 +160,7 @@ def load_config(path: 'str | Path | None' = None, design: str = 'adaptive',
     # The stroke the controller drives over lies within the mechanism's end stops.
     ends = (mechanism.get('linkage') or {}).get('motor_range')
     if ends is not None and not ends[0] <= config.stroke[0] < config.stroke[1] <= ends[1]:
-        raise ValueError(f'{file}: stroke {list(config.stroke)} rad leaves the design\'s motor '
+        raise ValueError(f"{file}: stroke {list(config.stroke)} rad leaves the design's motor "
                          f'range {list(ends)} rad (linkage.motor_range)')
     return config
 

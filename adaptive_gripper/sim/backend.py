@@ -75,9 +75,13 @@ class SimulatedGripper(GripperHardware, SimulationControls):
     def _build(self) -> None:
         """(Re)load everything into the client, in one fixed order (same ids, same results)."""
         self._dt = self.model.settings.time_step
-        if self._urdf_path is None:
-            self._urdf_path = write_urdf(self.model.urdf)
-        self.scene = Scene(self._client, self.model, self._urdf_path)
+        # The URDF is on disk only while it loads: a process killed later leaves no file.
+        self._urdf_path = write_urdf(self.model.urdf, self._urdf_path)
+        try:
+            self.scene = Scene(self._client, self.model, self._urdf_path)
+        finally:
+            with contextlib.suppress(OSError):
+                os.unlink(self._urdf_path)
         self._drive = Drive(self._client, self.scene, self.motor)
         self._faults = FaultLog()
         # The part of the loop's periods not yet stepped, s (a fresh scene owes none).
@@ -277,14 +281,11 @@ class SimulatedGripper(GripperHardware, SimulationControls):
             self._faults.watch_blocked(self.steps * self._dt, self.motor.voltage_command)
 
     def close(self) -> None:
-        """Disconnect the pybullet client and remove its URDF file (idempotent)."""
+        """Disconnect the pybullet client (idempotent; its URDF file is gone since it loaded)."""
         # Once disconnected, a BulletClient holds no id (so its __del__ leaves it alone).
         if self._client.isConnected():
             self._client.disconnect()
-        if self._urdf_path is not None:
-            with contextlib.suppress(OSError):
-                os.unlink(self._urdf_path)
-            self._urdf_path = None
+        self._urdf_path = None
 
     # --- state --------------------------------------------------------------------------------
 

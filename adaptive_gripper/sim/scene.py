@@ -23,14 +23,22 @@ from numpy.typing import NDArray
 PART_GROUP, SURFACE_GROUP, CLAMP_GROUP = 1, 2, 4
 
 
-def write_urdf(text: str) -> str:
+def write_urdf(text: str, path: 'str | None' = None) -> str:
     """
-    Write a URDF to a new temporary file and return its path (the caller removes it).
+    Write a URDF to a temporary file and return its path (the caller removes it).
 
-    One file per gripper, written once: pybullet keeps what it read from a file path for the
-    life of the client, so a new path at every reset would grow it by ~7 kB a grasp.
+    One path per gripper: pybullet keeps what it read from a file path for the life of the
+    client, so a new path at every reset would grow it by ~7 kB a grasp. The file need only
+    exist while pybullet loads it: ``path`` writes it again under the gripper's path (a new
+    one should another process have taken that name meanwhile).
     """
-    handle, path = tempfile.mkstemp(suffix='.urdf', prefix='adaptive_gripper_')
+    if path is not None:
+        try:
+            handle = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+        except FileExistsError:
+            return write_urdf(text)
+    else:
+        handle, path = tempfile.mkstemp(suffix='.urdf', prefix='adaptive_gripper_')
     with os.fdopen(handle, 'w', encoding='utf-8') as stream:
         stream.write(text)
     return path
