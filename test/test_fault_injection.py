@@ -86,13 +86,16 @@ def test_each_fault_ends_the_grasp_with_its_code_and_reset_recovers(client, faul
     assert 0.2 - 1e-6 <= result.total_time <= 0.4 + 1e-6, result.total_time
     ended = seconds(result.final_state.header.stamp)
 
-    def after_end():
-        return [m for m in client.motor if seconds(m.header.stamp) > ended]
+    def faulted():
+        # Samples from the tick the grasp ended on that show the fault: at factor 0 the
+        # simulated clock stands still once nothing moves, so a motor that stopped in that tick
+        # is sampled at its stamp from then on.
+        return [m for m in client.motor if seconds(m.header.stamp) >= ended and m.fault]
     # The motor is cut: the applied voltage reaches 0 V and stays there; the fault shows.
-    assert client.spin_until(lambda: any(m.voltage == 0.0 for m in after_end()), 10.0)
-    assert client.spin_until(lambda: len(after_end()) > 10, 10.0)
-    assert after_end()[-1].voltage == 0.0
-    assert all(m.fault for m in after_end())
+    assert client.spin_until(lambda: any(m.voltage == 0.0 for m in faulted()), 10.0)
+    assert client.spin_until(lambda: len(faulted()) > 10, 10.0)
+    assert faulted()[-1].voltage == 0.0
+    assert all(m.fault for m in client.motor if seconds(m.header.stamp) > ended)
     client.diagnostics.clear()
     assert client.spin_until(lambda: client.diagnostics, 5.0)
     values = {kv.key: kv.value for kv in client.diagnostics[-1].status[0].values}
