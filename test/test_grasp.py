@@ -162,6 +162,35 @@ def test_stall_in_contact_before_the_stop_is_stalled() -> None:
     assert status.error == 'stalled' and status.error_code == ERROR_STALLED
 
 
+@dataclass
+class Sensed:
+    """What the contacts say: only whether a clamping surface touches the part."""
+
+    clamp_touching: bool
+
+
+@dataclass
+class SensedLocating(Locating):
+    observation: Sensed = field(default_factory=lambda: Sensed(True))
+
+
+@pytest.mark.parametrize('off_ticks, jaw_off', [(40, True), (20, False), (0, False)])
+def test_a_stall_with_the_jaw_off_the_part_says_so(off_ticks: int, jaw_off: bool) -> None:
+    # The part was pushed out past the contact link: the motor stalls at its end stop with no
+    # clamping contact over the whole stall window (0.3 s). Not so when the link touched the
+    # part within the window (its contacts come and go) or touches it still.
+    run = Run()
+    run.controller.start()
+    run.ticks(5, SensedLocating(ADAPTING))
+    run.hardware.velocity, run.hardware.limiting = 0.0, True
+    run.ticks(40 - off_ticks, SensedLocating(LOCATING))
+    status = run.ticks(off_ticks, SensedLocating(LOCATING, observation=Sensed(False)))
+    status = status or run.controller.status
+    assert status.done and status.error == 'stalled' and status.error_code == ERROR_STALLED
+    assert ('jaw off the part' in status.message) == jaw_off
+    assert ('before the stop' in status.message) != jaw_off
+
+
 @pytest.mark.parametrize('locating, error', [(Locating(LOCATING, 0, 0), 'part_lost'),
                                              (Locating(LOCATING, 2, 2), 'tipped')])
 def test_part_lost_or_tipped(locating: Locating, error: str) -> None:

@@ -17,8 +17,10 @@ push the part off S again, and the grasp ends:
   until ``confirm_limit`` after the hold began, then ERROR_STALLED ('stalled');
 - or with a named failure, after which the motor is at 0 V: no contact within reach (the stroke
   ended, stalled at its end stop, before the contact link touched the part), stalled before the
-  stop (the motor stalled in contact, but the part never reached the stop), part lost or tipped
-  (no contact, or no longer resting on a face of the guide), timeout, canceled.
+  stop (the motor stalled in contact, but the part never reached the stop), stalled with the
+  jaw off the part (no clamping contact over the stall window: the part was knocked over or
+  pushed out past the contact link), part lost or tipped (no contact, or no longer resting on a
+  face of the guide), timeout, canceled.
 
 Location time (Table I) runs from the contact link's first contact with the part until the part
 is located (the start of the hold that was confirmed).
@@ -195,6 +197,9 @@ class GraspController:
         self._located_since: Optional[float] = None
         self._off_stop_since: Optional[float] = None
         self._lost_since: Optional[float] = None
+        #: When the sensed contacts last had a clamping surface on the part (None: not yet,
+        #: or a locating state that does not say).
+        self._clamp_seen: Optional[float] = None
         #: The drive's hold once the part is located (None: closing).
         self.hold: Optional[PositionHold] = None
         self._hold_start = 0.0
@@ -342,6 +347,17 @@ class GraspController:
                    f'still be {where} from S (a jam, or another part than the goal says); '
                    'check the part and its placement')
 
+    def _jaw_left_part(self, stamp: float, locating: Any) -> bool:
+        """
+        Whether the sensed contacts had no clamping surface on the part over the stall window.
+
+        A stall with the jaw off the part pushes nothing: the part left the jaws (False when
+        the locating state does not say what touches the part, a message over ROS).
+        """
+        observation = getattr(locating, 'observation', None)
+        return (observation is not None and self._clamp_seen is not None
+                and has_elapsed(self._clamp_seen, stamp, self.config.stall_time))
+
     def _fail(self, stamp: float, code: int, error: str, message: str) -> None:
         self.hardware.set_voltage(0.0)
         self.status = replace(self.status, active=False, done=True, success=False,
@@ -372,6 +388,9 @@ class GraspController:
             return self.status
         if stage >= ADAPTING and self._contact_time is None:
             self._contact_time = stamp
+        observation = getattr(locating, 'observation', None)
+        if observation is not None and observation.clamp_touching:
+            self._clamp_seen = stamp
         if self.hold is None:
             if is_located(stage) and _located_now(locating):
                 self._start_hold(stamp, state.motor.position)
@@ -406,6 +425,12 @@ class GraspController:
                            f'stalled on the stop S but not located: the supports leave '
                            f'{6 - int(locating.rank)} free motion(s); check the shape and size '
                            'of the part in the goal')
+            elif self._jaw_left_part(stamp, locating):
+                self._fail(stamp, ERROR_STALLED, 'stalled',
+                           'stalled with the jaw off the part: the contact link no longer '
+                           'touches it (it was knocked over or pushed out past the link after '
+                           'the first contact) and it is not on the stop S; open the jaws and '
+                           'place the part again')
             else:
                 self._fail(stamp, ERROR_STALLED, 'stalled',
                            'stalled before the stop: the motor stalled in contact but the part '
