@@ -9,6 +9,7 @@ from adaptive_gripper.control.grasp import (ERROR_CANCELED, ERROR_HARDWARE,
 from adaptive_gripper.hardware.interface import (Capabilities, DriveCommand, GripperHardware,
                                                  HardwareState, MotorReading, UnsupportedCommand)
 from adaptive_gripper.locating.stages import ADAPTING, APPROACH, CLAMPED, LOCATED, LOCATING
+import numpy as np
 import pytest
 
 
@@ -164,9 +165,13 @@ def test_stall_in_contact_before_the_stop_is_stalled() -> None:
 
 @dataclass
 class Sensed:
-    """What the contacts say: only whether a clamping surface touches the part."""
+    """What the contacts say: whether a clamping surface touches the part, and the supports."""
 
     clamp_touching: bool
+    located: bool = False
+    on_stop: bool = False
+    support_bodies: tuple = ('guide', 'wall')
+    free_motions: np.ndarray = field(default_factory=lambda: np.eye(6)[[0]])
 
 
 @dataclass
@@ -189,6 +194,25 @@ def test_a_stall_with_the_jaw_off_the_part_says_so(off_ticks: int, jaw_off: bool
     assert status.done and status.error == 'stalled' and status.error_code == ERROR_STALLED
     assert ('jaw off the part' in status.message) == jaw_off
     assert ('before the stop' in status.message) != jaw_off
+
+
+@pytest.mark.parametrize('wall, motion, off_wall', [(False, 1, True), (True, 1, False),
+                                                  (False, 0, False)])
+def test_a_part_held_on_the_stop_but_off_the_wall_is_named(wall: bool, motion: int,
+                                                           off_wall: bool) -> None:
+    # Located, then held on S short of full rank for confirm_limit (1 s): the message names a
+    # part off the wall (no support on it, its one free motion along its axis, Y) as such.
+    run = Run(config=GraspConfig(timeout=5.0))
+    run.controller.start()
+    run.ticks(5, SensedLocating(ADAPTING))
+    run.ticks(1, SensedLocating(LOCATED, 6, observation=Sensed(True, True, True)))
+    bodies = ('guide', 'stop', 'wall') if wall else ('guide', 'stop')
+    short = Sensed(True, False, True, bodies, np.eye(6)[[motion]])
+    status = run.ticks(110, SensedLocating(LOCATED, 5, observation=short))
+    assert status.done and status.error == 'stalled' and status.error_code == ERROR_STALLED
+    assert status.message.startswith('on the stop S but not located')
+    assert ('off the wall' in status.message) == off_wall
+    assert ('shape and size' in status.message) != off_wall
 
 
 @pytest.mark.parametrize('locating, error', [(Locating(LOCATING, 0, 0), 'part_lost'),

@@ -136,6 +136,8 @@ def test_the_probe_tells_of_the_placed_part_and_of_none_without_one(gripper) -> 
     assert probe.part == preset('T1') and probe.body == gripper.part_body
     assert probe.gap() == pytest.approx(0.02, abs=1e-3)
     assert probe.stop_truth() == (False, pytest.approx(probe.gap() - 0.001, abs=1e-3))
+    # Placed with its end face on the wall: the engine has it touching, its gap nought.
+    assert probe.wall_truth() == (True, pytest.approx(0.0, abs=3e-4))
     assert probe.symmetry() is None
     gripper.reset()
     with pytest.raises(HardwareError, match='no part'):

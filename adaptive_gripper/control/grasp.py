@@ -87,6 +87,25 @@ def _on_stop(locating: Any) -> bool:
     return getattr(locating, 'distance_to_stop', math.nan) == 0.0
 
 
+def _short_of_rank_advice(locating: Any) -> str:
+    """
+    Return what to check of a part on S short of full rank, from the sample's supports.
+
+    A part whose end face left the wall (no support on it, its one free motion a slide along its
+    axis, Y) is off the wall: nothing in the jaws pushes it back. Else, or when the locating
+    state does not say (a message over ROS), the goal's shape and size are the likely cause.
+    """
+    observation = getattr(locating, 'observation', None)
+    motions = getattr(observation, 'free_motions', None)
+    if (observation is not None and 'wall' not in observation.support_bodies
+            and getattr(motions, 'shape', None) == (1, 6) and abs(motions[0][1]) > 0.99):
+        return ('the part is off the wall: its end face does not touch it and its free motion '
+                'slides it along its axis, which nothing in the jaws pushes back (a turned part '
+                'can slide off the wall as S squares it); open the jaws and place it again, '
+                'square to S')
+    return 'check the shape and size of the part in the goal'
+
+
 def scheme_code(scheme: Union[str, int]) -> int:
     """Return the scheme constant for 'basic' / 'joint_b_fixed' or 0 / 1 (ValueError otherwise)."""
     if isinstance(scheme, str):
@@ -299,8 +318,7 @@ class GraspController:
                 self._fail(stamp, ERROR_STALLED, 'stalled',
                            f'on the stop S but not located: the supports leave '
                            f'{6 - int(locating.rank)} free motion(s) for '
-                           f'{config.confirm_limit:g} s; check the shape and size of the part '
-                           'in the goal')
+                           f'{config.confirm_limit:g} s; ' + _short_of_rank_advice(locating))
                 return True
             return False
         if self._off_stop_since is None:
@@ -423,8 +441,8 @@ class GraspController:
             elif getattr(locating, 'distance_to_stop', math.nan) == 0.0:
                 self._fail(stamp, ERROR_STALLED, 'stalled',
                            f'stalled on the stop S but not located: the supports leave '
-                           f'{6 - int(locating.rank)} free motion(s); check the shape and size '
-                           'of the part in the goal')
+                           f'{6 - int(locating.rank)} free motion(s); '
+                           + _short_of_rank_advice(locating))
             elif self._jaw_left_part(stamp, locating):
                 self._fail(stamp, ERROR_STALLED, 'stalled',
                            'stalled with the jaw off the part: the contact link no longer '

@@ -112,6 +112,8 @@ class PlacedPart:
         if own_margin is not None:
             client.changeDynamics(self.body, -1, collisionMargin=own_margin)
         self.mass = mass
+        #: Where the wall the part's end face is placed on lies, y in m.
+        self.wall_y = wall_y
         #: How far the collision shape lies outside the outline, m (0 with true_size).
         self.outside = 0.0 if model.settings.true_size else hull_margin
         self._vertices = vertices

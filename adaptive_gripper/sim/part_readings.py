@@ -69,7 +69,21 @@ class PartProbe:
             with, 0 with true_size)
         """
         placed = self._placed
-        touching = any(self._surface_of.get((point[2], point[4])) == 'stop'
-                       and point[8] <= self._tolerance
-                       for point in self._client.getContactPoints(bodyA=placed.body))
-        return touching, placed.gap() - placed.outside
+        return self._touches('stop'), placed.gap() - placed.outside
+
+    def wall_truth(self) -> tuple[bool, float]:
+        """
+        Return the simulator's truth about the part and the wall its end face was placed on.
+
+        :return: (whether the engine has the part's collision shape touching the wall; the gap
+            between that shape and the wall, m, as :meth:`stop_truth` measures it)
+        """
+        placed = self._placed
+        gap = float(placed.vertices()[:, 1].min()) - placed.wall_y - placed.outside
+        return self._touches('wall'), gap
+
+    def _touches(self, surface: str) -> bool:
+        """Whether the engine has the part's collision shape touching the named surface."""
+        return any(self._surface_of.get((point[2], point[4])) == surface
+                   and point[8] <= self._tolerance
+                   for point in self._client.getContactPoints(bodyA=self._placed.body))
