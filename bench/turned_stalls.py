@@ -12,9 +12,9 @@ angle and current. The failures are then counted in two kinds: on S with the end
 wall (the free motion along the part's axis is real), and off S after having been on it.
 """
 
+from collections import Counter
 import math
 import sys
-from collections import Counter
 
 from adaptive_gripper.experiments.run import run_grasp
 from adaptive_gripper.parts import preset
@@ -93,8 +93,9 @@ def main() -> int:
           f'{max((r["wall_gap"] for r in off_wall), default=math.nan) * 1e3:.1f} mm), '
           f'{len(left)} off S after having reached it, '
           f'{len(failed) - len(on_s) - len(left)} never on S')
-    print('failures by outcome: ' + ', '.join(
-        f'{name} {count}' for name, count in sorted(Counter(r['outcome'] for r in failed).items())))
+    kinds = Counter(row['outcome'] for row in failed)
+    print('failures by outcome: '
+          + ', '.join(f'{name} {count}' for name, count in sorted(kinds.items())))
     for row in failed:
         print(f"  {row['part']} {row['scheme']} {row['a'] * 1e3:.0f} mm {row['psi']:g} rad: "
               f"{row['message']}")

@@ -196,8 +196,8 @@ def test_a_stall_with_the_jaw_off_the_part_says_so(off_ticks: int, jaw_off: bool
     assert ('before the stop' in status.message) != jaw_off
 
 
-@pytest.mark.parametrize('wall, motion, off_wall', [(False, 1, True), (True, 1, False),
-                                                  (False, 0, False)])
+@pytest.mark.parametrize('wall, motion, off_wall',
+                         [(False, 1, True), (True, 1, False), (False, 0, False)])
 def test_a_part_held_on_the_stop_but_off_the_wall_is_named(wall: bool, motion: int,
                                                            off_wall: bool) -> None:
     # Located, then held on S short of full rank for confirm_limit (1 s): the message names a
