@@ -17,8 +17,10 @@ push the part off S again, and the grasp ends:
   until ``confirm_limit`` after the hold began, then ERROR_STALLED ('stalled');
 - or with a named failure, after which the motor is at 0 V: no contact within reach (the stroke
   ended, stalled at its end stop, before the contact link touched the part), stalled before the
-  stop (the motor stalled in contact, but the part never reached the stop), part lost or tipped
-  (no contact, or no longer resting on a face of the guide), timeout, canceled.
+  stop (the motor stalled in contact, but the part never reached the stop), stalled with the
+  jaw off the part (no clamping contact over the stall window: the part was knocked over or
+  pushed out past the contact link), part lost or tipped (no contact, or no longer resting on a
+  face of the guide), timeout, canceled.
 
 Location time (Table I) runs from the contact link's first contact with the part until the part
 is located (the start of the hold that was confirmed).
@@ -83,6 +85,25 @@ def _on_stop(locating: Any) -> bool:
     if observation is not None:
         return bool(observation.on_stop)
     return getattr(locating, 'distance_to_stop', math.nan) == 0.0
+
+
+def _short_of_rank_advice(locating: Any) -> str:
+    """
+    Return what to check of a part on S short of full rank, from the sample's supports.
+
+    A part whose end face left the wall (no support on it, its one free motion a slide along its
+    axis, Y) is off the wall: nothing in the jaws pushes it back. Else, or when the locating
+    state does not say (a message over ROS), the goal's shape and size are the likely cause.
+    """
+    observation = getattr(locating, 'observation', None)
+    motions = getattr(observation, 'free_motions', None)
+    if (observation is not None and 'wall' not in observation.support_bodies
+            and getattr(motions, 'shape', None) == (1, 6) and abs(motions[0][1]) > 0.99):
+        return ('the part is off the wall: its end face does not touch it and its free motion '
+                'slides it along its axis, which nothing in the jaws pushes back (a turned part '
+                'can slide off the wall as S squares it); open the jaws and place it again, '
+                'square to S')
+    return 'check the shape and size of the part in the goal'
 
 
 def scheme_code(scheme: Union[str, int]) -> int:
@@ -195,6 +216,9 @@ class GraspController:
         self._located_since: Optional[float] = None
         self._off_stop_since: Optional[float] = None
         self._lost_since: Optional[float] = None
+        #: When the sensed contacts last had a clamping surface on the part (None: not yet,
+        #: or a locating state that does not say).
+        self._clamp_seen: Optional[float] = None
         #: The drive's hold once the part is located (None: closing).
         self.hold: Optional[PositionHold] = None
         self._hold_start = 0.0
@@ -294,8 +318,7 @@ class GraspController:
                 self._fail(stamp, ERROR_STALLED, 'stalled',
                            f'on the stop S but not located: the supports leave '
                            f'{6 - int(locating.rank)} free motion(s) for '
-                           f'{config.confirm_limit:g} s; check the shape and size of the part '
-                           'in the goal')
+                           f'{config.confirm_limit:g} s; ' + _short_of_rank_advice(locating))
                 return True
             return False
         if self._off_stop_since is None:
@@ -342,6 +365,17 @@ class GraspController:
                    f'still be {where} from S (a jam, or another part than the goal says); '
                    'check the part and its placement')
 
+    def _jaw_left_part(self, stamp: float, locating: Any) -> bool:
+        """
+        Whether the sensed contacts had no clamping surface on the part over the stall window.
+
+        A stall with the jaw off the part pushes nothing: the part left the jaws (False when
+        the locating state does not say what touches the part, a message over ROS).
+        """
+        observation = getattr(locating, 'observation', None)
+        return (observation is not None and self._clamp_seen is not None
+                and has_elapsed(self._clamp_seen, stamp, self.config.stall_time))
+
     def _fail(self, stamp: float, code: int, error: str, message: str) -> None:
         self.hardware.set_voltage(0.0)
         self.status = replace(self.status, active=False, done=True, success=False,
@@ -372,6 +406,9 @@ class GraspController:
             return self.status
         if stage >= ADAPTING and self._contact_time is None:
             self._contact_time = stamp
+        observation = getattr(locating, 'observation', None)
+        if observation is not None and observation.clamp_touching:
+            self._clamp_seen = stamp
         if self.hold is None:
             if is_located(stage) and _located_now(locating):
                 self._start_hold(stamp, state.motor.position)
@@ -404,8 +441,14 @@ class GraspController:
             elif getattr(locating, 'distance_to_stop', math.nan) == 0.0:
                 self._fail(stamp, ERROR_STALLED, 'stalled',
                            f'stalled on the stop S but not located: the supports leave '
-                           f'{6 - int(locating.rank)} free motion(s); check the shape and size '
-                           'of the part in the goal')
+                           f'{6 - int(locating.rank)} free motion(s); '
+                           + _short_of_rank_advice(locating))
+            elif self._jaw_left_part(stamp, locating):
+                self._fail(stamp, ERROR_STALLED, 'stalled',
+                           'stalled with the jaw off the part: the contact link no longer '
+                           'touches it (it was knocked over or pushed out past the link after '
+                           'the first contact) and it is not on the stop S; open the jaws and '
+                           'place the part again')
             else:
                 self._fail(stamp, ERROR_STALLED, 'stalled',
                            'stalled before the stop: the motor stalled in contact but the part '
