@@ -58,6 +58,7 @@ def test_subcommand_help(name):
      "--namespace 'bad-ns': namespace must not contain characters other than"),
     (('monitor', '--namespace', '/gripper//left'), 'must not contain repeated'),
     (('experiment', '--namespace', '/1st'), 'must not have a token that starts with a number'),
+    (('experiment', '--discovery-wait', 'nan'), '--discovery-wait must be within [0, 60] s'),
     (('simulate', '--part', 'T1', '--yaw', '-1e-3', '--offset', '-1e-3'),
      'offset -0.001 m is outside'),
 ])

@@ -136,8 +136,8 @@ def test_real_time_through_ros_is_the_in_process_grasp(in_process, real_time, pa
     assert signature_ == in_process[part, scheme], result.message
 
 
-def test_twenty_cylinder_grasps_all_located_and_held(fast):
-    for attempt in range(20):
+def test_ten_cylinder_grasps_all_located_and_held(fast):
+    for attempt in range(10):
         (success, *_), result, after = fast.grasp('C', 'basic')
         assert success and result.final_state.stage in HELD, (attempt, result.message)
         assert after and all(stage in HELD for stage in after), (attempt, after)

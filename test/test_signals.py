@@ -133,7 +133,8 @@ def test_the_driver_executable_stops_on_sigterm_with_a_goal_in_flight(ros_domain
 # --- one driver per gripper, and the bring-up's stop ---------------------------------------------
 
 def test_a_second_bringup_refuses_to_start_and_the_first_stops_on_sigterm(ros_domain_id):
-    first = BringupProcess(real_time_factor=1.0).start()
+    # (the DDS look of a default start is exercised by test_two_hosts' bring-up)
+    first = BringupProcess(real_time_factor=1.0, discovery_wait=0.0).start()
     try:
         with client_session('duplicate_client') as client:
             # experiment first, the moment the driver is up: it looks as long as a bring-up does
@@ -254,7 +255,8 @@ def test_monitor_exits_with_the_status_of_its_signal(bringup, signum, status):
 
 @pytest.mark.parametrize('signum', [signal.SIGTERM, signal.SIGKILL])
 def test_experiment_takes_its_bringup_down(ros_domain_id, signum):
-    with running('experiment', '--json', stderr=subprocess.PIPE) as process:
+    with running('experiment', '--json', '--discovery-wait', '0',
+                 stderr=subprocess.PIPE) as process:
         assert 'starting the simulated bring-up' in process.stderr.readline()
         assert wait_until(lambda: children(process.pid), 30.0)
         (child,) = children(process.pid)

@@ -23,7 +23,7 @@ from adaptive_gripper.cli.common import CliError, print_json
 from adaptive_gripper.control.grasp import SCHEMES
 from adaptive_gripper.ros.client import (client_session, DriverGone, ERROR_NAMES, GripperClient,
                                          make_goal, preset_part)
-from adaptive_gripper.ros.presence import running_driver
+from adaptive_gripper.ros.presence import DISCOVERY_WAIT, running_driver
 
 HELP = "the paper's Table I in simulation through ROS"
 
@@ -70,6 +70,11 @@ def add_experiment_arguments(parser: argparse.ArgumentParser) -> None:
                         help='use the driver already running (same ROS_DOMAIN_ID) instead of '
                              'starting a private bring-up')
     parser.add_argument('--namespace', default='/gripper', help='the driver namespace')
+    parser.add_argument('--discovery-wait', type=float, default=DISCOVERY_WAIT, metavar='S',
+                        help='with ROS_DOMAIN_ID set, how long to look over DDS for a driver '
+                             'already running there before starting the bring-up, s (default '
+                             f'{DISCOVERY_WAIT:g}; 0: only the drivers of this host, found at '
+                             'once)')
 
 
 def mean(values: 'list[float]') -> float:
@@ -186,6 +191,9 @@ def run_experiment(args: argparse.Namespace, progress: Callable[[str], None]) ->
         raise CliError(f'--offset must be within [0, 1] m, got {args.offset}')
     if not (math.isfinite(args.timeout) and args.timeout >= 0.0):
         raise CliError(f'--timeout must be finite and >= 0 s, got {args.timeout}')
+    wait = args.discovery_wait
+    if not (math.isfinite(wait) and 0.0 <= wait <= 60.0):
+        raise CliError(f'--discovery-wait must be within [0, 60] s, got {wait}')
     record = getattr(args, 'record', None)
     if record is not None and not (record and Path(record).is_dir()):
         raise CliError(f'--record {record!r}: no such folder')
@@ -199,7 +207,7 @@ def run_experiment(args: argparse.Namespace, progress: Callable[[str], None]) ->
             if not args.attach:
                 if user_domain is not None:
                     # As long as a bring-up looks before it starts its own driver.
-                    running = running_driver(client.node.context, client.namespace)
+                    running = running_driver(client.node.context, client.namespace, wait)
                     if running is not None:
                         raise CliError(f'{running}; or pass --attach to use it')
                 progress(f'starting the simulated bring-up (ROS_DOMAIN_ID {domain}, as fast as '
