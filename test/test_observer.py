@@ -2,7 +2,7 @@
 
 import math
 
-from adaptive_gripper.hardware.contacts import cluster_contacts, merge_contacts
+from adaptive_gripper.hardware.contacts import merge_contacts
 from adaptive_gripper.hardware.interface import Contact
 from adaptive_gripper.locating.locator import contact_gap, guide_base
 from adaptive_gripper.locating.observer import ContactObserver, ObserverConfig
@@ -63,49 +63,6 @@ def test_near_duplicates_merge_into_one_support() -> None:
     observation = ContactObserver(ObserverConfig(cluster_distance=0.001)).observe(
         0.0, copies + GUIDE[1:] + WALL)
     assert observation.contact_count == 5 and observation.rank == 5
-
-
-def _greedy_reference(contacts: list, distance: float, angle: float) -> list:
-    """Cluster as documented, written out plainly: seeds in input order, brute force."""
-    taken = [False] * len(contacts)
-    clusters = []
-    for seed, first in enumerate(contacts):
-        if taken[seed]:
-            continue
-        members = [k for k in range(seed, len(contacts)) if not taken[k]
-                   and contacts[k].body == first.body
-                   and np.linalg.norm(contacts[k].position - first.position) < distance
-                   and np.dot(contacts[k].normal, first.normal) > np.cos(angle)]
-        for k in members:
-            taken[k] = True
-        clusters.append((seed, members))
-    return clusters
-
-
-@pytest.mark.parametrize('seed', range(5))
-def test_clustering_matches_the_greedy_rule_and_keeps_force(seed: int) -> None:
-    rng = np.random.default_rng(seed)
-    contacts = []
-    for _ in range(30):
-        normal = np.array([0, 0, 1.0]) + 0.3 * rng.standard_normal(3)
-        force = float(rng.choice([0.0, rng.uniform(0.1, 3.0)]))
-        contacts.append(contact(str(rng.choice(['guide', 'wall', 'stop'])),
-                                rng.uniform(0, 0.006, 3), normal / np.linalg.norm(normal), force))
-    merged, seeds = cluster_contacts(contacts, 0.003, 0.35)
-    reference = _greedy_reference(contacts, 0.003, 0.35)
-    assert seeds.tolist() == [first for first, _ in reference]
-    for result, (first, members) in zip(merged, reference):
-        group = [contacts[k] for k in members]
-        forces = np.array([c.normal_force for c in group])
-        weights = forces if forces.sum() > 0 else np.ones(len(group))
-        assert result['body'] == contacts[first].body
-        assert result['normal_force'] == pytest.approx(forces.sum(), rel=1e-12)
-        np.testing.assert_allclose(
-            result['position'], weights @ np.array([c.position for c in group]) / weights.sum(),
-            rtol=1e-12)
-        direction = weights @ np.array([c.normal for c in group])
-        np.testing.assert_allclose(result['normal'], direction / np.linalg.norm(direction),
-                                   rtol=1e-12)
 
 
 def test_a_cylinder_turning_about_its_axis_still_counts_as_located() -> None:

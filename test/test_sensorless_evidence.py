@@ -213,6 +213,20 @@ class Drive:
         return snapshots
 
 
+def closing(locked: bool = True, until: float = 0.12, load: float = 0.03, **switch):
+    """
+    Return a model started on T1 and its drive, run free to 0.05 rad, then to ``until``.
+
+    ``load``: A above free running on the second run; ``switch``: the switch reading of both.
+    """
+    model = ModelLocator()
+    model.start(0.0, preset('T1'))
+    drive = Drive(model, locked=locked)
+    drive.run(0.05, 0.0, **switch)
+    drive.run(until, load, **switch)
+    return model, drive
+
+
 def stop_angle(model: ModelLocator, scheme: str) -> float:
     """Return the motor angle at which the model predicts the part on S (its nominal ratio)."""
     angle = model.contact_angle
@@ -222,11 +236,7 @@ def stop_angle(model: ModelLocator, scheme: str) -> float:
 
 
 def test_a_load_step_where_the_first_contact_says_s_is_located():
-    model = ModelLocator()
-    model.start(0.0, preset('T1'))
-    drive = Drive(model)
-    drive.run(0.05, 0.0)
-    drive.run(0.12, 0.03)
+    model, drive = closing()
     assert model.contact_angle is not None
     target = stop_angle(model, 'joint_b_fixed')
     drive.run(target, 0.03)
@@ -237,11 +247,7 @@ def test_a_load_step_where_the_first_contact_says_s_is_located():
 
 
 def test_a_load_step_far_from_s_is_stopped_short_with_its_gap_held():
-    model = ModelLocator()
-    model.start(0.0, preset('T1'))
-    drive = Drive(model)
-    drive.run(0.05, 0.0)
-    drive.run(0.12, 0.03)
+    model, drive = closing()
     predicted = model._gaps(0.12, 'joint_b_fixed')[0]
     assert predicted > 0.01
     snapshots = drive.run(0.125, 0.5) + drive.hold(0.2, 0.5)
@@ -251,11 +257,7 @@ def test_a_load_step_far_from_s_is_stopped_short_with_its_gap_held():
 
 
 def test_the_switch_locates_and_its_opening_unlocates_at_once():
-    model = ModelLocator()
-    model.start(0.0, preset('T1'))
-    drive = Drive(model, locked=False)
-    drive.run(0.05, 0.0, switch=False)
-    drive.run(0.15, 0.01, switch=False)
+    model, drive = closing(locked=False, until=0.15, load=0.01, switch=False)
     assert model.contact_angle is not None
     target = stop_angle(model, 'basic')
     drive.run(target, 0.01, switch=False)
@@ -272,11 +274,7 @@ def test_the_switch_locates_and_its_opening_unlocates_at_once():
 def test_joint_b_locked_with_the_switch_the_step_that_seats_the_part_dates_it():
     onsets = {}
     for step in (True, False):
-        model = ModelLocator()
-        model.start(0.0, preset('T1'))
-        drive = Drive(model)
-        drive.run(0.05, 0.0, switch=False)
-        drive.run(0.12, 0.03, switch=False)
+        model, drive = closing(switch=False)
         target = stop_angle(model, 'joint_b_fixed')
         drive.run(target, 0.03, switch=False)
         closed = drive.stamp + 0.004
@@ -363,11 +361,7 @@ def step_once(drive: Drive, load: float):
 
 
 def test_a_first_contact_is_dated_where_its_load_began_to_rise():
-    model = ModelLocator()
-    model.start(0.0, preset('T1'))
-    drive = Drive(model)
-    drive.run(0.05, 0.0)
-    drive.run(0.3, 0.0)
+    model, drive = closing(until=0.3, load=0.0)
     # Flat, then a load that creeps past the threshold (6 mA) two samples after it rose above
     # half of it.
     step_once(drive, 0.001)
@@ -383,11 +377,7 @@ def test_a_first_contact_is_dated_where_its_load_began_to_rise():
 
 
 def test_a_step_at_s_is_dated_where_its_rise_began_not_in_the_slow_ramp_before_it():
-    model = ModelLocator()
-    model.start(0.0, preset('T1'))
-    drive = Drive(model)
-    drive.run(0.05, 0.0)
-    drive.run(0.12, 0.03)
+    model, drive = closing()
     target = stop_angle(model, 'joint_b_fixed')
     drive.run(target - 0.01, 0.03)
     # A slow ramp (1 mA a sample, as the contour conforms) and then the step.

@@ -419,15 +419,16 @@ def test_dask_cluster_gives_the_same_csv_and_survives_a_lost_worker(reference,
         stop_processes(processes)
 
 
-def stop_processes(processes: list) -> None:
-    """Stop child processes, last started first: SIGTERM, then SIGKILL after 10 s."""
+def stop_processes(processes: list, grace: float = 10.0) -> None:
+    """Stop child processes, last started first: SIGTERM, then SIGKILL after ``grace`` s."""
     for process in reversed(processes):
         if process.poll() is None:
             process.send_signal(signal.SIGTERM)
             try:
-                process.wait(10)
+                process.wait(grace)
             except subprocess.TimeoutExpired:
                 process.kill()
+                process.wait(5)
 
 
 # --- pictures -----------------------------------------------------------------------------------

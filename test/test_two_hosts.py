@@ -13,12 +13,12 @@ without it the test is skipped, saying so.
 import os
 from pathlib import Path
 import shutil
-import signal
 import subprocess
 import sys
 import time
 
 import pytest
+from test_sweep import stop_processes
 import yaml
 
 TOP = Path(__file__).resolve().parents[1]
@@ -87,14 +87,8 @@ def on(namespace: str, command: list, **options) -> subprocess.Popen:
 
 
 def stop(process: subprocess.Popen) -> None:
-    """Stop a process started with :func:`on` (SIGTERM, then SIGKILL)."""
-    if process.poll() is None:
-        process.send_signal(signal.SIGTERM)
-        try:
-            process.wait(15)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait(5)
+    """Stop a process started with :func:`on` (SIGTERM, then SIGKILL after 15 s)."""
+    stop_processes([process], grace=15.0)
 
 
 def test_two_hosts_task_code_grasps_through_the_link(hosts, ros_domain_id, tmp_path):
