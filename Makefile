@@ -1,7 +1,9 @@
 # adaptive_gripper: one-command set-up, demo and test. See README.md.
 #
 #   make demo    set up (if needed) and run the demo
-#   make test    set up (if needed), run the whole test suite, lint, and the colcon and pip builds
+#   make test    set up (if needed), run the whole test suite and its lint checks
+#   make packaging-check  both packages built with colcon and the interfaces by an isolated pip
+#                build (CI runs it after make test)
 #   make test-py312  the same set-up in .venv312 under Python 3.12 (Ubuntu 24.04's, what apt users
 #                of Jazzy have), then the tests that are not marked slow: the quick core and the
 #                ROS tests across processes (CI runs it after make test)
@@ -30,7 +32,7 @@ PYTEST_ARGS ?= -n auto --maxprocesses=2 --dist loadfile
 VENV312 := .venv312
 PYTHON312 ?= $(shell for p in python3.12 $$(ls -d $${PYENV_ROOT:-$$HOME/.pyenv}/versions/3.12*/bin/python3.12 2>/dev/null); do $$p -c '' 2>/dev/null && { echo $$p; break; }; done)
 
-.PHONY: setup demo test test-py312 lint colcon-check pip-build-check bench pictures parameters constraints clean
+.PHONY: setup demo test test-py312 lint packaging-check colcon-check pip-build-check bench pictures parameters constraints clean
 
 setup: $(STAMP_PKG)
 
@@ -56,7 +58,9 @@ demo: setup
 
 test: setup
 	$(PY) -m pytest $(PYTEST_ARGS)
-	$(MAKE) --no-print-directory colcon-check pip-build-check
+
+# The builds a user of colcon and a user of pip make, from clean copies (about 2 minutes).
+packaging-check: colcon-check pip-build-check
 
 test-py312:
 	@test -n "$(PYTHON312)" || { echo 'make test-py312: no python3.12 found (Ubuntu 24.04: apt install python3.12-venv; elsewhere: pyenv install 3.12)'; exit 1; }
