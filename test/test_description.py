@@ -1,13 +1,14 @@
 """The published names and joint states, without ROS: the URDF renamed, joint_states built."""
 
 import math
+from pathlib import Path
 from xml.etree import ElementTree
 
 from adaptive_gripper.hardware.design import load_config
 from adaptive_gripper.hardware.interface import HardwareState, MotorReading
 from adaptive_gripper.ros.conversions import joint_state_to_msg
 from adaptive_gripper.ros.description import joint_limits, renamed_description
-from adaptive_gripper.sim.model import build_model, description_urdf
+from adaptive_gripper.sim.model import build_model, description_urdf, design_description
 import pytest
 from std_msgs.msg import Header
 
@@ -15,6 +16,16 @@ from std_msgs.msg import Header
 @pytest.fixture(scope='module')
 def urdf():
     return description_urdf(build_model(load_config(None, 'adaptive'), 'adaptive'))
+
+
+def test_a_design_files_description_is_its_model_and_follows_the_file(urdf, tmp_path):
+    assert design_description('adaptive') == urdf
+    assert design_description('rigid') == description_urdf(build_model(design='rigid'))
+    # another design file (the optimiser's small study's best): other links
+    best = Path(__file__).resolve().parents[1] / 'docs/sim/optimize_small/best_design.yaml'
+    assert design_description('adaptive', str(best)) != urdf
+    with pytest.raises(ValueError):
+        design_description('adaptive', str(tmp_path / 'missing.yaml'))
 
 
 def test_the_description_takes_the_frame_and_the_prefix(urdf):
@@ -27,9 +38,10 @@ def test_the_description_takes_the_frame_and_the_prefix(urdf):
         assert after.get('name') == 'left_' + before.get('name')
         for end in ('parent', 'child'):
             assert after.find(end).get('link') in links
-    # the defaults leave it as it was
-    assert ElementTree.tostring(ElementTree.fromstring(renamed_description(urdf))) == \
-        ElementTree.tostring(original)
+    # the closed loops' comment stays, naming the renamed links
+    assert '[left_link_8 - left_link_5 at (' in renamed_description(urdf, 'left_gripper', 'left_')
+    # the defaults leave it as it was, comment and all
+    assert renamed_description(urdf) == urdf
     with pytest.raises(ValueError, match='root link'):
         renamed_description('<robot name="x"><link name="base"/></robot>')
 

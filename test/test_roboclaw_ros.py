@@ -11,14 +11,20 @@ success needs the sensorless (model) estimator: the RoboClaw senses no contacts.
 """
 
 import re
+from xml.etree import ElementTree
 
 from adaptive_gripper.cli.bringup_process import BringupProcess
 from adaptive_gripper.documents import read_document
 from adaptive_gripper.files import config_path
 from adaptive_gripper.ros.client import client_session, make_goal, preset_part
+from adaptive_gripper.ros.description import joint_limits
+from adaptive_gripper.sim.model import design_description
 from adaptive_gripper_interfaces.action import Grasp
 from emulator_process import EmulatorProcess
 import pytest
+from rclpy.qos import DurabilityPolicy, QoSProfile
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
 from test_roboclaw import LENIENT
 import yaml
 
@@ -108,6 +114,25 @@ class TestOneRig:
         assert '/gripper/sim/inject_fault' not in listed
         assert not client.spawn_client.service_is_ready()
         assert not client.inject_client.service_is_ready()
+
+    def test_the_design_files_description_is_published_and_joint_states_stay_inside_it(
+            self, rig):
+        client, _, _ = rig
+        node = client.node
+        descriptions, joints = [], []
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        node.create_subscription(String, '/gripper/robot_description', descriptions.append,
+                                 latched)
+        node.create_subscription(JointState, '/gripper/joint_states', joints.append, 10)
+        assert client.spin_until(lambda: descriptions and joints, 20.0)
+        # The serial backend describes nothing itself: the URDF is the design file's, the one
+        # the simulated driver publishes for the same design.
+        assert descriptions[0].data == design_description('adaptive')
+        robot = ElementTree.fromstring(descriptions[0].data)
+        assert {'joint_o', 'joint_b', 'joint_f'} <= {j.get('name') for j in robot.iter('joint')}
+        lower, upper = joint_limits(descriptions[0].data)['joint_o']
+        assert list(joints[-1].name) == ['joint_o']
+        assert lower <= joints[-1].position[0] <= upper
 
     @pytest.mark.parametrize('mode', ['drop', 'crc', 'hangup'])
     def test_a_line_fault_ends_the_grasp_with_error_hardware_and_reset_recovers(self, rig, mode):

@@ -60,6 +60,7 @@ from adaptive_gripper.ros.goals import max_offset, max_yaw
 from adaptive_gripper.ros.parameters import declare_all, values
 from adaptive_gripper.ros.presence import claim_driver, DISCOVERY_WAIT
 from adaptive_gripper.ros.spin import spin_node
+from adaptive_gripper.sim.model import design_description
 from adaptive_gripper.theory.jaw_design import load_params
 from adaptive_gripper_interfaces.action import Grasp
 from adaptive_gripper_interfaces.srv import InjectFault, Locate, SpawnPart
@@ -127,8 +128,13 @@ class GripperDriver(Node):
 
         self._wake = threading.Event()
         prefix = self._param('joint_prefix')
+        # The backend's own description (the simulation's), else the design file's (a real
+        # drive knows its motor, not its links).
+        describe = getattr(backend, 'robot_description', None)
+        description = (describe() if describe is not None
+                       else design_description(backend.design, self._param('design_file')))
         self.topics = DriverTopics(self, self.estimator, backend, self._param('frame_id'),
-                                   prefix, clock.simulated)
+                                   prefix, clock.simulated, description)
         self.requests = DriverRequests(self.loop, self.topics, self._wake.set,
                                        self.get_logger(), self.pace, rigid_params)
         requests = self.requests

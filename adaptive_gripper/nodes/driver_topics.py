@@ -35,14 +35,16 @@ class DriverTopics:
     :param node: the driver node (the publishers are its)
     :param estimator: the node that publishes ``locating_state`` and ``locating_markers``
     :param backend: the hardware backend (its capabilities name the motor joint and its
-        torque per ampere; a backend with ``robot_description()`` has it published, latched)
+        torque per ampere)
+    :param description: the gripper's URDF, published latched as ``robot_description`` under
+        this driver's names (None: none is published)
     :param frame: the frame of every header (parameter ``frame_id``)
     :param prefix: the joint names' prefix (parameter ``joint_prefix``)
     :param simulated: the loop runs on the simulated clock: ``/clock`` is published
     """
 
     def __init__(self, node: Node, estimator: Any, backend: GripperHardware, frame: str,
-                 prefix: str, simulated: bool) -> None:
+                 prefix: str, simulated: bool, description: 'str | None' = None) -> None:
         """Create the publishers; publish ``robot_description`` once."""
         self.estimator = estimator
         self.frame = frame
@@ -58,14 +60,13 @@ class DriverTopics:
         self._joint_limits: dict = {}
         self._joint_stamp: 'float | None' = None
         self._published: deque = deque(maxlen=256)
-        describe = getattr(backend, 'robot_description', None)
-        if describe is not None:
-            # The backend's names (root 'gripper', joint_o, ...) become this driver's.
-            urdf = describe()
-            self._joint_limits = joint_limits(urdf)
+        if description is not None:
+            # The description's names (root 'gripper', joint_o, ...) become this driver's.
+            self._joint_limits = joint_limits(description)
             latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
             self.description_pub = node.create_publisher(String, 'robot_description', latched)
-            self.description_pub.publish(String(data=renamed_description(urdf, frame, prefix)))
+            self.description_pub.publish(
+                String(data=renamed_description(description, frame, prefix)))
 
     def header(self, state: HardwareState) -> Header:
         """Return the header of a state: its stamp (the loop's time), the driver's frame."""

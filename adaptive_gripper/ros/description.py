@@ -9,6 +9,7 @@ as ``joint_states`` does. Pure (no rclpy): the XML is rewritten with ElementTree
 """
 
 import math
+import re
 from xml.etree import ElementTree
 
 #: The root link of a backend's description: the gripper frame.
@@ -25,7 +26,9 @@ def renamed_description(urdf: str, frame_id: str = ROOT_LINK, prefix: str = '') 
     :raises ValueError: the text is not URDF, or its root link is not ``gripper``
     """
     try:
-        robot = ElementTree.fromstring(urdf)
+        # The comments stay: the description lists its closed loops in one.
+        parser = ElementTree.XMLParser(target=ElementTree.TreeBuilder(insert_comments=True))
+        robot = ElementTree.fromstring(urdf, parser)
     except ElementTree.ParseError as error:
         raise ValueError(f'robot description is not XML: {error}') from None
     links = {link.get('name') for link in robot.iter('link') if link.get('name')}
@@ -37,6 +40,11 @@ def renamed_description(urdf: str, frame_id: str = ROOT_LINK, prefix: str = '') 
 
     for link in robot.findall('link'):
         link.set('name', link_name(link.get('name')))
+    for comment in robot.iter(ElementTree.Comment):
+        # A closed loop's pin, '[link_8 - link_5 at (x, y, z) m]', names its links.
+        comment.text = re.sub(r'\[(\w+) - (\w+) at',
+                              lambda m: f'[{link_name(m[1])} - {link_name(m[2])} at',
+                              comment.text)
     for joint in robot.findall('joint'):
         joint.set('name', prefix + joint.get('name'))
         for end in ('parent', 'child'):
