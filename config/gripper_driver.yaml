@@ -21,7 +21,7 @@
     clock: auto  # the control loop's time, which stamps and decides everything: simulated (one control period a tick while anything moves, published on /clock: a simulation, or a RoboClaw on an emulator in lockstep), steady (wall time: a real drive), or auto (simulated for a simulated backend, else steady) (read-only) [auto, simulated, steady]
     tick_watchdog: 0.1  # a grasp tick later than this after the previous one ends the grasp (ERROR_CONTROL_STUCK), s of the loop's time [0.02 .. 10]
     idle_rate: 10.0  # rate of joint_states, motor_state and locating_state while nothing is commanded and nothing moves, Hz (wall time) (read-only) [1 .. 250]
-    close_voltage: 12.0  # motor voltage while closing and clamping, V (at most the supply: the design file's drive.supply_voltage) [0.5 .. 48]
+    close_voltage: 0.0  # motor voltage while closing and clamping, V (0: the supply, the design file's drive.supply_voltage; at most that supply) [0 .. 48]
     default_current: 2.0  # current limit of a goal that asks for 0 A, A [0.05 .. 100]
     max_current: 10.0  # largest current limit a goal may ask for, A (the paper's prototype: 10 A) [0.05 .. 100]
     default_timeout: 30.0  # timeout of a goal that asks for 0 s, s (backend time) [0.1 .. 3600]

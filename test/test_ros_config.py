@@ -92,6 +92,14 @@ def test_an_integer_is_taken_for_a_double_at_run_time(left):
     response = left.call(service, SetParameters.Request(
         parameters=[Parameter(name='goal_policy', value=integer)]))
     assert not response.results[0].successful
+    # a closing voltage above the design's 12 V supply is refused, and the value stays
+    above = ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=12.5)
+    response = left.call(service, SetParameters.Request(
+        parameters=[Parameter(name='close_voltage', value=above)]))
+    assert not response.results[0].successful
+    assert "above the drive's supply of 12 V" in response.results[0].reason
+    assert get_parameters(left, '/left/gripper_driver', ['close_voltage']) == {
+        'close_voltage': 11.0}
 
 
 def test_names_follow_the_prefix_and_the_frame(left):

@@ -30,8 +30,8 @@ class DriverSettings:
     The driver's settings (the ``gripper_driver`` parameters of the same names, SI units).
 
     :param control_rate: control ticks per second of backend time, Hz
-    :param close_voltage: motor voltage while closing and clamping, V (the supply is the
-        design's ``drive.supply_voltage``)
+    :param close_voltage: motor voltage while closing and clamping, V (0: the drive's supply,
+        the design's ``drive.supply_voltage``)
     :param default_current: current limit of a goal asking for 0 A, A
     :param max_current: the largest current limit a goal may ask for (and the opening's), A
     :param default_timeout: timeout of a goal asking for 0 s, s of backend time
@@ -47,8 +47,8 @@ class DriverSettings:
     """
 
     control_rate: float = 250.0
-    # The grasp executor's own defaults: one source for both.
-    close_voltage: float = GraspConfig.close_voltage
+    # The grasp executor's own defaults: one source for both; the voltage is the design's.
+    close_voltage: float = 0.0
     default_current: float = GraspConfig.current_limit
     max_current: float = 10.0
     default_timeout: float = GraspConfig.timeout
@@ -71,9 +71,19 @@ class DriverSettings:
         """Return the control period in s."""
         return 1.0 / self.control_rate
 
-    def grasp_config(self) -> GraspConfig:
-        """Return the grasp executor's configuration of these settings."""
-        return GraspConfig(close_voltage=self.close_voltage, current_limit=self.default_current,
+    def grasp_config(self, supply_voltage: float = math.nan) -> GraspConfig:
+        """
+        Return the grasp executor's configuration of these settings.
+
+        :param supply_voltage: the drive's supply, V: the closing voltage when
+            ``close_voltage`` is 0
+        :raises ValueError: ``close_voltage`` is 0 and the supply is not a positive voltage
+        """
+        voltage = self.close_voltage or supply_voltage
+        if not (math.isfinite(voltage) and voltage > 0):
+            raise ValueError('close_voltage 0 closes at the supply voltage, and the drive gives '
+                             f'none ({supply_voltage})')
+        return GraspConfig(close_voltage=voltage, current_limit=self.default_current,
                            timeout=self.default_timeout, stall_time=self.stall_window)
 
     @classmethod

@@ -618,7 +618,8 @@ class DriverLoop:
     # -- helpers -------------------------------------------------------------------------------
 
     def _grasp_config(self) -> GraspConfig:
-        return self.grasp_config or self.settings.grasp_config()
+        return self.grasp_config or self.settings.grasp_config(
+            self.hardware.capabilities.supply_voltage)
 
     def _count(self, name: str) -> None:
         with self._counts_lock:

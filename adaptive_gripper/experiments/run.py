@@ -161,7 +161,7 @@ def run_grasp(gripper: SimulatedGripper, part: PartSpec, scheme: Union[str, int]
         made.append(build())
         return made[-1]
     loop = DriverLoop(gripper, settings, locator_factory=tracked, grasp_config=config)
-    grasp_config = config or settings.grasp_config()
+    grasp_config = config or settings.grasp_config(gripper.capabilities.supply_voltage)
     if fault:
         check_sim_fault(fault, 0.0)
         if not (math.isfinite(fault_after) and 0.0 <= fault_after <= 3600.0):

@@ -162,9 +162,10 @@ def run_point(task: dict, gripper: Any = None) -> dict:
 
     try:
         settings = replace(driver_settings(), **setup['driver'])
-        config = replace(settings.grasp_config(), **setup['grasp'])
         part = make_part(**part_args(task['part'], task['parameters']))
         gripper = gripper or _simulation(task['design'], setup['sim'], setup['motor'])
+        config = replace(settings.grasp_config(gripper.capabilities.supply_voltage),
+                         **setup['grasp'])
         last['gripper'] = gripper
         run = run_grasp(gripper, part, task['scheme'], task['offset'], task['yaw'],
                         config=config, settings=settings, on_progress=keep_rank,
@@ -237,8 +238,8 @@ def check_tasks(work: list[dict]) -> None:
         seen.add(key)
         try:
             settings = replace(base, **setup['driver'])
-            replace(settings.grasp_config(), **setup['grasp'])
-            MotorParams(**setup['motor'])
+            motor = MotorParams(**setup['motor'])
+            replace(settings.grasp_config(motor.supply_voltage), **setup['grasp'])
             build_model(setup['sim'], task['design'])
             make_part(**part_args(task['part'], task['parameters']))
         except (TypeError, ValueError) as exc:

@@ -78,7 +78,7 @@ def main(argv: 'list[str] | None' = None) -> int:
     motor = design_motor(load_design(None, 'adaptive'))
     if args.gear_ratio is not None:
         motor = replace(motor, gear_ratio=args.gear_ratio)
-    config = driver_settings().grasp_config()
+    config = driver_settings().grasp_config(motor.supply_voltage)
     if args.close_voltage is not None:
         config = replace(config, close_voltage=args.close_voltage)
     if args.timeout is not None:

@@ -118,8 +118,8 @@ class GripperDriver(Node):
         rigid_params = (load_params(design['params_file'] or None)
                         if backend.design == 'rigid' else None)
         self.add_on_set_parameters_callback(self._check_against_backend)
-        reason = self._backend_reason({name: self._param(name)
-                                       for name in ('sim.default_offset', 'sim.default_yaw')})
+        reason = self._backend_reason({name: self._param(name) for name in (
+            'sim.default_offset', 'sim.default_yaw', 'close_voltage')})
         if reason is not None:
             backend.close()
             self.estimator.destroy_node()
@@ -184,9 +184,15 @@ class GripperDriver(Node):
         return DriverSettings.from_values(values(self, PARAMETERS))
 
     def _backend_reason(self, values: dict) -> 'str | None':
-        """Return why spawn defaults are beyond what the backend takes, or None."""
+        """Return why a closing voltage or spawn defaults are beyond the backend, or None."""
         backend = self.loop.hardware if hasattr(self, 'loop') else None
-        if backend is None or not hasattr(backend, 'spawn_part'):
+        if backend is None:
+            return None
+        voltage, supply = values.get('close_voltage'), backend.capabilities.supply_voltage
+        if voltage is not None and voltage > supply:
+            return (f"close_voltage {voltage:g} V is above the drive's supply of {supply:g} V "
+                    "(the design file's drive.supply_voltage; 0 closes at the supply)")
+        if not hasattr(backend, 'spawn_part'):
             return None
         offset, yaw = values.get('sim.default_offset'), values.get('sim.default_yaw')
         reach = max_offset(backend)

@@ -54,9 +54,9 @@ PARAMETERS = [
                   'while nothing is commanded and nothing moves, Hz (wall time)', minimum=1.0,
                   maximum=250.0, read_only=True),
     ParameterSpec('close_voltage', DEFAULTS.close_voltage,
-                  'motor voltage while closing and clamping, V (at most the supply: the '
-                  "design file's drive.supply_voltage)",
-                  minimum=0.5, maximum=48.0),
+                  'motor voltage while closing and clamping, V (0: the supply, the design '
+                  "file's drive.supply_voltage; at most that supply)",
+                  minimum=0.0, maximum=48.0),
     ParameterSpec('default_current', DEFAULTS.default_current,
                   'current limit of a goal that asks for 0 A, A',
                   minimum=0.05, maximum=100.0),
