@@ -108,6 +108,27 @@ def test_each_fault_ends_the_grasp_with_its_code_and_reset_recovers(client, faul
     assert client.trigger('release', 30.0).success
 
 
+def test_a_part_jam_through_the_service_is_never_located_and_reset_frees_the_part(client):
+    assert client.trigger('reset').success
+    assert client.spawn(preset_part('T1'), 0.03).success
+    answer = client.inject_fault(InjectFault.Request.FAULT_PART_JAM, after=0.2)
+    assert answer.success and 'armed' in answer.message, answer.message
+    client.states.clear()
+    result = client.grasp(make_goal(preset_part('T1'), 'joint_b_fixed', timeout=3.0),
+                          timeout=60.0)
+    # Wedged 0.2 s into the closing, short of S: the drive reports nothing (no drive fault), and
+    # the grasp ends on what its source sees, a stall or the time limit, never located.
+    assert not result.success, result.message
+    assert result.error_code in (RESULT.ERROR_STALLED, RESULT.ERROR_TIMEOUT), result.message
+    assert not any(located(state) for state in client.states)
+    assert result.final_state.distance_to_stop > 0.005, result.final_state.distance_to_stop
+    # reset frees the part: the next grasp of it is located
+    assert client.trigger('reset').success
+    again = client.grasp(make_goal(preset_part('T1'), 'joint_b_fixed'), timeout=60.0)
+    assert again.success, again.message
+    assert client.trigger('release', 30.0).success
+
+
 def located(state: LocatingState) -> bool:
     """Return whether the state's stage is LOCATED or CLAMPED."""
     return state.stage in (state.STAGE_LOCATED, state.STAGE_CLAMPED)
