@@ -7,8 +7,9 @@ from xml.etree import ElementTree
 from adaptive_gripper.hardware.design import load_config
 from adaptive_gripper.hardware.interface import HardwareState, MotorReading
 from adaptive_gripper.ros.conversions import joint_state_to_msg
-from adaptive_gripper.ros.description import joint_limits, renamed_description
-from adaptive_gripper.sim.model import build_model, description_urdf, design_description
+from adaptive_gripper.ros.description import (design_description, joint_limits,
+                                              renamed_description)
+from adaptive_gripper.sim.model import build_model, description_urdf
 import pytest
 from std_msgs.msg import Header
 

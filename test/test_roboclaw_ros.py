@@ -17,8 +17,7 @@ from adaptive_gripper.cli.bringup_process import BringupProcess
 from adaptive_gripper.documents import read_document
 from adaptive_gripper.files import config_path
 from adaptive_gripper.ros.client import client_session, make_goal, preset_part
-from adaptive_gripper.ros.description import joint_limits
-from adaptive_gripper.sim.model import design_description
+from adaptive_gripper.ros.description import design_description, joint_limits
 from adaptive_gripper_interfaces.action import Grasp
 from emulator_process import EmulatorProcess
 import pytest

@@ -56,11 +56,11 @@ from adaptive_gripper.nodes.driver_topics import DriverTopics
 from adaptive_gripper.nodes.estimator import LocatingEstimator
 from adaptive_gripper.nodes.gripper_command import (control_msgs_actions, DriverSide,
                                                     GripperCommandServers)
+from adaptive_gripper.ros.description import design_description
 from adaptive_gripper.ros.goals import max_offset, max_yaw
 from adaptive_gripper.ros.parameters import declare_all, values
 from adaptive_gripper.ros.presence import claim_driver, DISCOVERY_WAIT
 from adaptive_gripper.ros.spin import spin_node
-from adaptive_gripper.sim.model import design_description
 from adaptive_gripper.theory.jaw_design import load_params
 from adaptive_gripper_interfaces.action import Grasp
 from adaptive_gripper_interfaces.srv import InjectFault, Locate, SpawnPart

@@ -6,11 +6,19 @@ the backend's state does (``joint_o``, ``joint_b``, ...). Two grippers in one TF
 own names, so the driver renames: the root link becomes ``frame_id`` (the frame of contacts,
 locating states and markers), every other link and every joint gets ``joint_prefix`` in front,
 as ``joint_states`` does. Pure (no rclpy): the XML is rewritten with ElementTree.
+
+A backend that describes nothing itself (a real drive knows its motor, not its links) has its
+design file's URDF published: :func:`design_description` generates it with the model of
+:mod:`adaptive_gripper.sim.model`, the pure geometry-to-URDF half of the simulation package (no
+engine, no pybullet), the same document the simulation publishes for that design.
 """
 
 import math
 import re
 from xml.etree import ElementTree
+
+from adaptive_gripper.hardware.design import load_config
+from adaptive_gripper.sim.model import build_model, description_urdf
 
 #: The root link of a backend's description: the gripper frame.
 ROOT_LINK = 'gripper'
@@ -73,3 +81,16 @@ def joint_limits(urdf: str) -> dict[str, tuple[float, float]]:
         if math.isfinite(lower) and math.isfinite(upper) and lower <= upper:
             limits[joint.get('name')] = (lower, upper)
     return limits
+
+
+def design_description(design: str = 'adaptive', design_file: 'str | None' = None) -> str:
+    """
+    Return the URDF of a design file for viewers, rooted at the link ``gripper``.
+
+    The geometry, masses and joint ranges are the design file's; the design's packaged engine
+    file only completes the model (its settings shape no link).
+
+    :param design_file: the design file (None or '': config/design/<design>.yaml)
+    :raises ValueError: the file is unreadable or does not describe a design
+    """
+    return description_urdf(build_model(load_config(None, design, design_file or None), design))

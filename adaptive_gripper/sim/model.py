@@ -392,17 +392,3 @@ def description_urdf(model: GripperModel) -> str:
     root.insert(1, gripper)
     root.insert(2, joint)
     return ElementTree.tostring(root, encoding='unicode')
-
-
-def design_description(design: str = 'adaptive', design_file: 'str | None' = None) -> str:
-    """
-    Return the URDF of a design file for viewers, as :func:`description_urdf` gives it.
-
-    For a backend that describes nothing itself (a real drive): the geometry, masses and joint
-    ranges are the design file's; the packaged engine file of the design only completes the
-    model (its settings shape no link).
-
-    :param design_file: the design file (None or '': config/design/<design>.yaml)
-    :raises ValueError: the file is unreadable or does not describe a design
-    """
-    return description_urdf(build_model(load_config(None, design, design_file or None), design))
