@@ -51,7 +51,7 @@ def main() -> None:
                         help="the parts' collision margin, m (default: pybullet's 1 mm)")
     args = parser.parse_args()
     print(f'{os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f} at the start')
-    print(f'{"case":50} {"kind":6} {"on model":>13} {"on cont.":>9} {"lt model":>8} '
+    print(f'{"case":50} {"kind":10} {"on model":>13} {"on cont.":>9} {"lt model":>8} '
           f'{"lt cont":>7} {"agree":>6} {"resid":>6} evidence')
     config = load_config(None, 'adaptive')
     if args.true_size:
@@ -74,7 +74,7 @@ def main() -> None:
             residual = '' if math.isnan(result.residual) else f'{result.residual:6.3f}'
             outcome = {name: 'located' if ok else result.error[name]
                        for name, ok in result.success.items()}
-            print(f'{case.label[:50]:50} {case.kind:6} {outcome["model"]:>13} '
+            print(f'{case.label[:50]:50} {case.kind:10} {outcome["model"]:>13} '
                   f'{outcome["contacts"]:>9} {_time(result.location_time["model"]):>8} '
                   f'{_time(result.location_time["contacts"]):>7} {result.agreement:6.3f} '
                   f'{residual:>6} {result.evidence}', flush=True)

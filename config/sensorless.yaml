@@ -15,7 +15,7 @@ sensorless:
     joint_b_fixed: [1.0, 1.2, 1.45]
   gap_tolerance: 0.004       # m: a load event is the part on S within this of the predicted gap
   residual_window:           # rad: ... and when the measured minus predicted stop angle is inside
-    basic: [-0.21, 0.12]     # (joint B free: the switch; wide, the travel ratio varies with shape)
+    basic: [-0.21, 0.2]      # (joint B free: the switch; wide, the travel ratio varies with shape)
     joint_b_fixed: [-0.06, 0.04]
   end_margin: 0.05           # rad: a load this close to the motor's end stop is the end stop
   knee: 1.5                  # no contact is read where free running draws 1.5 x its median current

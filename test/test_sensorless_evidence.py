@@ -19,7 +19,7 @@ from adaptive_gripper.hardware.design import load_config
 from adaptive_gripper.hardware.interface import DriveCommand
 from adaptive_gripper.locating.model import ModelLocator
 from adaptive_gripper.locating.model_tuning import ModelConfig
-from adaptive_gripper.locating.stages import is_located, LOCATED, LOCATING
+from adaptive_gripper.locating.stages import ADAPTING, is_located, LOCATED, LOCATING
 from adaptive_gripper.parts import preset
 from adaptive_gripper.sim.backend import create_simulation
 import pytest
@@ -392,3 +392,52 @@ def test_a_step_at_s_is_dated_where_its_rise_began_not_in_the_slow_ramp_before_i
     assert held[-1].stage == LOCATED and held[-1].evidence == 'load_step'
     assert model.machine.located_time == pytest.approx(rise[0], abs=1e-9)
     assert model.machine.located_time > last_flat
+
+
+def test_the_model_is_locating_from_the_sample_its_contact_angle_was_read_on():
+    # The part is dragged from the contact angle on: Stage 2 begins on the sample that angle
+    # was read on, not contact_time later, when the load has lasted long enough to be a contact.
+    model = ModelLocator()
+    model.start(0.0, preset('T1'))
+    drive = Drive(model)
+    drive.run(0.05, 0.0)
+    angles = {}
+    while model.contact_angle is None:
+        drive.run(drive.angle + 0.0032, 0.03)
+        angles[round(drive.stamp, 6)] = drive.angle
+    read = drive.stamp
+    drive.run(0.2, 0.03)
+    onsets = {stage: t for t, stage in model.machine.history}
+    assert model.contact_angle == angles[round(model.moving_onset, 6)]
+    assert read - model.moving_onset >= model.config.contact_time - 1e-9
+    assert onsets[LOCATING] == pytest.approx(model.moving_onset, abs=1e-9)
+    assert onsets[ADAPTING] <= onsets[LOCATING]
+    assert model.machine.stage == LOCATING
+
+
+def test_the_validation_counts_jams_misses_and_wrong_part_goals_apart():
+    from adaptive_gripper.experiments.sensorless import cases, Comparison, summary, TRAPS
+
+    def result(located, on_s, residual, goal_other=False):
+        return Comparison(label='', scheme='basic', success={'model': located, 'contacts': True},
+                          error={'model': '', 'contacts': ''},
+                          location_time={'model': 0.3, 'contacts': 0.3}, agreement=1.0,
+                          agreement_merged=1.0, ticks=10, cost={'model': 0.0, 'contacts': 0.0},
+                          residual=residual, refusal='', truth_on_stop=on_s,
+                          goal_other=goal_other)
+    results = [result(True, True, -0.05), result(True, True, 0.02),        # true grasps
+               result(True, True, 0.11, True), result(False, True, 0.4, True),  # wrong part
+               result(True, False, -0.3),                                    # a jam located
+               result(False, False, math.nan)]                               # a miss
+    kinds = ['random', 'table', 'wrong_part', 'wrong_part', 'jam', 'miss']
+    numbers = summary(results, kinds)
+    assert numbers['jams'] == 4 and numbers['false_located'] == 2
+    assert numbers['jams_and_misses'] == {'wrong_part': 2, 'miss': 1, 'jam': 1}
+    assert numbers['jams_and_misses_located'] == 1 and numbers['wrong_part_located'] == 1
+    assert numbers['false_located_by_kind'] == {'wrong_part': 1, 'miss': 0, 'jam': 1}
+    assert numbers['wrong_part_residuals'] == [0.11]
+    assert numbers['true_residual_range'] == [-0.05, 0.02]
+    assert numbers['false_located_off_s'] == 1
+    # The validation's own cases: 16 wrong-part goals, 4 out of reach, 8 wedged.
+    made = [case.kind for case in cases(0, 8)]
+    assert {kind: made.count(kind) for kind in TRAPS} == {'wrong_part': 16, 'miss': 4, 'jam': 8}

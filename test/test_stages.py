@@ -123,3 +123,26 @@ def test_stage_names_match_the_contract() -> None:
 def test_bad_stage_configuration_is_refused(kwargs: dict) -> None:
     with pytest.raises(ValueError):
         StageConfig(**kwargs)
+
+
+def test_a_moving_onset_dates_locating_back_but_not_before_adapting() -> None:
+    machine = StageMachine()
+    machine.start(0.0)
+    feed(machine, [Obs()] * 10)                     # approach until 0.10 s
+    # The contact is known at 0.11 s, begun at 0.08 s; the part has moved since 0.09 s.
+    sliding = [Obs(True, 5, False, 0.03 - 0.0005 * k) for k in range(1, 10)]
+    stamp = 0.10
+    for obs in sliding:
+        stamp += 0.01
+        machine.update(stamp, obs, contact_onset=0.08, moving_onset=0.09)
+    assert [(round(t, 6), s) for t, s in machine.history] == [
+        (0.0, APPROACH), (0.08, ADAPTING), (0.09, LOCATING)]
+    # A moving onset before the contact began is held to the contact.
+    early = StageMachine()
+    early.start(0.0)
+    stamp = 0.0
+    for obs in [Obs()] * 10 + sliding:
+        stamp += 0.01
+        early.update(stamp, obs, contact_onset=0.08 if obs.clamp_touching else None,
+                     moving_onset=0.01 if obs.clamp_touching else None)
+    assert [round(t, 6) for t, s in early.history if s == LOCATING] == [0.08]

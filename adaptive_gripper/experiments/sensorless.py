@@ -91,6 +91,13 @@ class Comparison:
     :param truth_on_stop: the simulator's truth as the model's grasp answered: the part
         touches S (for validation only)
     :param goal_other: the goal names another part than the one held
+    :param stage_runs: the runs of samples of the model's grasp on which the sources give
+        different stages: [[contact stage, model stage, first sample, samples], ...]
+    :param ranks: each source's rank on the last sample of the model's grasp
+    :param arrival_tick: the sample of the model's grasp on which the part first touched S by
+        the simulator's truth (None: never; for validation only)
+    :param contact: the model's first contact and stop: {'angle': rad, 'onset': s since the
+        start, 'gap': the estimated initial gap m, 'stop_angle': rad} (None: not read)
     :param arrival_lag: each source's located onset less the instant the part first touched
         S by the simulator's truth, in the grasp that decided on it, s (None: not located or
         never on S; for validation only)
@@ -111,6 +118,10 @@ class Comparison:
     truth_on_stop: bool = False
     goal_other: bool = False
     arrival_lag: dict = field(default_factory=dict)
+    stage_runs: list = field(default_factory=list)
+    ranks: dict = field(default_factory=dict)
+    arrival_tick: 'int | None' = None
+    contact: dict = field(default_factory=dict)
 
     def as_dict(self) -> dict:
         """Return the fields as plain JSON values."""
@@ -173,6 +184,11 @@ def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme
                     + runs['contacts'][1].cost['primary']) / total
     model = locator.primary
     last = locator.samples[-1][1] if locator.samples else None
+    arrival = runs['model'][2]
+    arrival_tick = (None if arrival is None else
+                    next((k for k, (stamp, _, _) in enumerate(locator.samples)
+                          if stamp >= arrival - 1e-9), None))
+    shadow_last = locator.samples[-1][2] if locator.samples else None
     return Comparison(
         label=label, scheme=scheme,
         success={source: one.success for source, (one, _, _) in runs.items()},
@@ -182,7 +198,33 @@ def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme
         ticks=len(locator.samples), cost={'model': model_cost, 'contacts': contact_cost},
         residual=float(model.residual), refusal=model.refusal,
         evidence=getattr(last, 'evidence', ''), truth_on_stop=bool(run.truth['on_stop']),
-        goal_other=not same_part(goal, spawned), arrival_lag=lags)
+        goal_other=not same_part(goal, spawned), arrival_lag=lags,
+        stage_runs=_disagreements(pairs), arrival_tick=arrival_tick,
+        contact={'angle': model.contact_angle, 'gap': model.initial_gap,
+                 'stop_angle': model.stop_angle,
+                 'onset': (None if model.contact_onset is None
+                           else model.contact_onset - model.machine.history[0][0])},
+        ranks={'model': getattr(last, 'rank', None),
+               'contacts': getattr(shadow_last, 'rank', None)})
+
+
+def _disagreements(pairs: list[tuple[int, int]]) -> list[list]:
+    """Return the runs of (model, contact) stage pairs that differ: [[contact, model, first, n]]."""
+    runs: list[list] = []
+    for k, (model, contact) in enumerate(pairs):
+        if model == contact:
+            continue
+        names = [stage_name(contact), stage_name(model)]
+        if runs and runs[-1][:2] == names and runs[-1][2] + runs[-1][3] == k:
+            runs[-1][3] += 1
+        else:
+            runs.append(names + [k, 1])
+    return runs
+
+
+#: The kinds of the jam-and-miss cases: a goal naming another part than the one held, a part
+#: out of reach, a part wedged short of S. None may end located.
+TRAPS = ('wrong_part', 'miss', 'jam')
 
 
 @dataclass(frozen=True)
@@ -225,9 +267,10 @@ def cases(count: int = 40, seed: int = 8) -> list[Case]:
     """
     Return the validation grasps: Table I, ``count`` randomized parts, jams and misses.
 
-    Jams and misses (kind 'jam'): a goal naming another part than the one in the gripper (each
-    preset for another), parts out of the contact link's reach, and parts wedged where they lie
-    short of the stop (the ``part_jam`` fault); none of them may end located.
+    Jams and misses, three kinds (:data:`TRAPS`): 'wrong_part', a goal naming another part than
+    the one in the gripper (each preset for another); 'miss', parts out of the contact link's
+    reach; 'jam', parts wedged where they lie short of the stop (the ``part_jam`` fault). None
+    of them may end located.
     """
     presets = {name: make_part(name) for name in ('T1', 'T2', 'C', 'P')}
     schemes = ('basic', 'joint_b_fixed')
@@ -247,11 +290,11 @@ def cases(count: int = 40, seed: int = 8) -> list[Case]:
     for goal, spawned in pairs:
         for scheme in schemes:
             jams.append(Case(f'goal {goal}, holds {spawned}, {scheme}', presets[goal],
-                             presets[spawned], scheme, 0.03, 'jam'))
+                             presets[spawned], scheme, 0.03, 'wrong_part'))
     for name in ('T2', 'P'):
         for scheme in schemes:
             jams.append(Case(f'{name} out of reach (a 110 mm), {scheme}', presets[name],
-                             presets[name], scheme, 0.11, 'jam'))
+                             presets[name], scheme, 0.11, 'miss'))
     for name, offset in (('T1', 0.03), ('T2', 0.015), ('C', 0.03), ('P', 0.045)):
         for scheme in schemes:
             jams.append(Case(f'{name} jammed at a {offset * 1e3:.0f} mm, {scheme}',
@@ -272,8 +315,12 @@ def summary(results: list[Comparison], kinds: list[str]) -> dict:
     misses: ``false_located``, grasps on the model that succeed, split into
     ``false_located_other_part_on_s`` (the goal names another part and the part held was on S
     as the grasp answered: the place is true, the part is not the goal's) and
-    ``false_located_off_s`` (the part held was not on S). ``cost_ratio``: model / contacts
-    per sample. ``by_scheme``: the same per scheme.
+    ``false_located_off_s`` (the part held was not on S), and by kind (:data:`TRAPS`):
+    ``jams_and_misses_located`` (wedged short of S or out of reach: the issue's target, 0) and
+    ``wrong_part_located`` (a goal naming another part), ``false_located_by_kind``, with
+    ``wrong_part_residuals`` (the model's residuals of those) beside ``true_residual_range``
+    (the residuals of the grasps located with the part truly on S). ``cost_ratio``: model /
+    contacts per sample. ``by_scheme``: the same per scheme.
     """
     period = 1.0 / driver_settings().control_rate
     cost = {name: sum(r.cost[name] for r in results) / max(1, len(results))
@@ -290,8 +337,10 @@ def summary(results: list[Comparison], kinds: list[str]) -> dict:
 
 def _counts(results: list[Comparison], kinds: list[str], period: float) -> dict:
     """Return the counts of :func:`summary` over ``results``."""
-    normal = [r for r, kind in zip(results, kinds) if kind != 'jam']
-    jams = [r for r, kind in zip(results, kinds) if kind == 'jam']
+    normal = [r for r, kind in zip(results, kinds) if kind not in TRAPS]
+    jams = [r for r, kind in zip(results, kinds) if kind in TRAPS]
+    located = {trap: [r for r, kind in zip(results, kinds) if kind == trap and r.success['model']]
+               for trap in TRAPS}
     both = [r for r in normal if r.success['model'] and r.success['contacts']]
 
     def within(ticks: int) -> int:
@@ -318,9 +367,21 @@ def _counts(results: list[Comparison], kinds: list[str], period: float) -> dict:
         'stage_agreement': share('agreement'), 'stage_agreement_merged': share('agreement_merged'),
         'arrival_within_2_ticks': {source: arrived(source) for source in ('model', 'contacts')},
         'false_located': len(false),
+        'jams_and_misses': {trap: sum(kind == trap for kind in kinds) for trap in TRAPS},
+        'jams_and_misses_located': len(located['jam']) + len(located['miss']),
+        'wrong_part_located': len(located['wrong_part']),
+        'false_located_by_kind': {trap: len(rows) for trap, rows in located.items()},
+        'wrong_part_residuals': sorted(round(r.residual, 3) for r in located['wrong_part']),
+        'true_residual_range': _range([r.residual for r in normal if r.success['model']
+                                       and r.truth_on_stop and math.isfinite(r.residual)]),
         'false_located_other_part_on_s': sum(r.goal_other and r.truth_on_stop for r in false),
         'false_located_off_s': sum(not r.truth_on_stop for r in false),
         'jam_errors': sorted({r.error['model'] for r in jams if not r.success['model']})}
+
+
+def _range(values: list[float]) -> list:
+    """Return [least, most] of ``values`` rounded to 1 mrad ([] for none)."""
+    return [round(min(values), 3), round(max(values), 3)] if values else []
 
 
 def record_trace(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,

@@ -174,6 +174,7 @@ class ModelLocator:
         self._half_since: Optional[float] = None
         self._load_seen = 0.0
         self._load_angle = 0.0
+        self._load_stamp = 0.0
         self._start_angle: Optional[float] = None
         # The stamp of the stroke's first sample (None before it).
         self._first_stamp: Optional[float] = None
@@ -186,6 +187,9 @@ class ModelLocator:
         self.contact_angle: Optional[float] = None
         #: When the first contact began, s (None before it is known).
         self.contact_onset: Optional[float] = None
+        #: Since when the part is taken as dragged toward S: the sample the contact angle was
+        #: read on, s (None before the contact is known).
+        self.moving_onset: Optional[float] = None
         #: Estimated initial gap a, m (None before contact).
         self.initial_gap: Optional[float] = None
         self._contact_x = 0.0
@@ -330,7 +334,8 @@ class ModelLocator:
             gap = math.nan
         observation = self._observation(gap, on_stop, angle)
         stage = self.machine.update(stamp, observation, contact_onset=self.contact_onset,
-                                    located_onset=self._stop_onset if on_stop else None)
+                                    located_onset=self._stop_onset if on_stop else None,
+                                    moving_onset=self.moving_onset)
         return snapshot_of(stamp, stage, observation, 'model', self.residual, self.evidence)
 
     def _found(self, angle: float, residual: float, evidence: str) -> None:
@@ -470,9 +475,13 @@ class ModelLocator:
                                 else rise)
             self._load_seen = stamp
             self._load_angle = self._start_angle if first else angle
+            self._load_stamp = self._first_stamp if first else float(stamp)
         if stamp - self._load_seen >= config.contact_time - 1e-9:
             self.contact_angle = self._load_angle
             self.contact_onset = self._load_since
+            # The part is dragged from the contact angle on (Stage 2): it has moved since the
+            # sample that angle was read on.
+            self.moving_onset = self._load_stamp
             gap = self.geometry.touch_gap(self._load_angle, self._outline)
             self.initial_gap = gap
             self._contact_x = float(self.geometry.carrier(self._load_angle)[0])

@@ -159,7 +159,8 @@ class StageMachine:
         return ADAPTING
 
     def update(self, stamp: float, observation: Any, contact_onset: Optional[float] = None,
-               located_onset: Optional[float] = None) -> int:
+               located_onset: Optional[float] = None,
+               moving_onset: Optional[float] = None) -> int:
         """
         Feed one observation (at time ``stamp`` in s); return the stage.
 
@@ -171,6 +172,9 @@ class StageMachine:
         :param located_onset: when the evidence that the part is located began, s, if before
             ``stamp`` (the model: the current began to rise before its step was read as one);
             None: at ``stamp``
+        :param moving_onset: when the part began to move toward the stop, s, if before
+            ``stamp`` (the model: its part is dragged from the angle of its first contact, read
+            ``contact_time`` later); None: at ``stamp``
         """
         if self.stage in (IDLE, RELEASING, FAILED):
             return self.stage
@@ -199,9 +203,11 @@ class StageMachine:
             del self._onsets[level]
         for level in range(self.stage + 1, candidate + 1):
             onset = stamp
-            if level >= LOCATED and located_onset is not None:
+            earlier = located_onset if level >= LOCATED else (
+                moving_onset if level == LOCATING else None)
+            if earlier is not None:
                 # Not before the stage below it began.
-                onset = max(min(located_onset, stamp), self._onsets.get(level - 1, -math.inf),
+                onset = max(min(earlier, stamp), self._onsets.get(level - 1, -math.inf),
                             self.history[-1][0] if self.history else -math.inf)
             self._onsets.setdefault(level, onset)
         for level in range(self.stage + 1, candidate + 1):
