@@ -271,7 +271,7 @@ def test_the_switch_locates_and_its_opening_unlocates_at_once():
     assert again[-1].stage == LOCATED and again[-1].evidence == 'stop_switch'
 
 
-def test_joint_b_locked_with_the_switch_the_step_that_seats_the_part_dates_it():
+def test_joint_b_locked_with_the_switch_the_step_confirms_the_part_on_s_since_the_switch():
     onsets = {}
     for step in (True, False):
         model, drive = closing(switch=False)
@@ -285,11 +285,12 @@ def test_joint_b_locked_with_the_switch_the_step_that_seats_the_part_dates_it():
         held = drive.hold(0.2, 0.3 if step else 0.03, switch=True)
         assert held[-1].stage == LOCATED and held[-1].evidence == 'stop_switch'
         onsets[step] = model.machine.located_time
-        assert onsets[step] == pytest.approx(pressed if step else closed, abs=1e-9)
-        # With no step the switch decides after seat_time, dated to when it closed.
-        if not step:
-            first = next(s for s in held if s.evidence == 'stop_switch')
-            assert first.stamp == pytest.approx(closed + model.config.seat_time, abs=0.0041)
+        # Located since the switch closed, as the contacts' supports reach full rank on touch.
+        assert onsets[step] == pytest.approx(closed, abs=1e-9)
+        first = next(s for s in held if s.evidence == 'stop_switch')
+        # The step decides at once, its absence after seat_time.
+        assert first.stamp == pytest.approx(pressed if step else closed + model.config.seat_time,
+                                            abs=0.0041)
 
 
 def read_in_steps(step: float):
@@ -424,7 +425,8 @@ def test_the_validation_counts_jams_misses_and_wrong_part_goals_apart():
                           location_time={'model': 0.3, 'contacts': 0.3}, agreement=1.0,
                           agreement_merged=1.0, ticks=10, cost={'model': 0.0, 'contacts': 0.0},
                           residual=residual, refusal='', truth_on_stop=on_s,
-                          goal_other=goal_other)
+                          goal_other=goal_other,
+                          stage_runs=[['CLAMPED', 'LOCATED', 7, 2], ['LOCATING', 'ADAPTING', 3, 1]])
     results = [result(True, True, -0.05), result(True, True, 0.02),        # true grasps
                result(True, True, 0.11, True), result(False, True, 0.4, True),  # wrong part
                result(True, False, -0.3),                                    # a jam located
@@ -438,6 +440,8 @@ def test_the_validation_counts_jams_misses_and_wrong_part_goals_apart():
     assert numbers['wrong_part_residuals'] == [0.11]
     assert numbers['true_residual_range'] == [-0.05, 0.02]
     assert numbers['false_located_off_s'] == 1
+    # Only over the true grasps: 2 x 2 and 2 x 1 samples.
+    assert numbers['stage_disagreement'] == {'CLAMPED / LOCATED': 4, 'LOCATING / ADAPTING': 2}
     # The validation's own cases: 16 wrong-part goals, 4 out of reach, 8 wedged.
     made = [case.kind for case in cases(0, 8)]
     assert {kind: made.count(kind) for kind in TRAPS} == {'wrong_part': 16, 'miss': 4, 'jam': 8}

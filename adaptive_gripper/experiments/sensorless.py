@@ -319,8 +319,9 @@ def summary(results: list[Comparison], kinds: list[str]) -> dict:
     ``jams_and_misses_located`` (wedged short of S or out of reach: the issue's target, 0) and
     ``wrong_part_located`` (a goal naming another part), ``false_located_by_kind``, with
     ``wrong_part_residuals`` (the model's residuals of those) beside ``true_residual_range``
-    (the residuals of the grasps located with the part truly on S). ``cost_ratio``: model /
-    contacts per sample. ``by_scheme``: the same per scheme.
+    (the residuals of the grasps located with the part truly on S). ``stage_disagreement``:
+    the samples on which the sources give different stages, by 'contact stage / model stage'.
+    ``cost_ratio``: model / contacts per sample. ``by_scheme``: the same per scheme.
     """
     period = 1.0 / driver_settings().control_rate
     cost = {name: sum(r.cost[name] for r in results) / max(1, len(results))
@@ -365,6 +366,7 @@ def _counts(results: list[Comparison], kinds: list[str], period: float) -> dict:
         'both_located': len(both), 'time_within_2_ticks': within(2),
         'time_within_10_ticks': within(10),
         'stage_agreement': share('agreement'), 'stage_agreement_merged': share('agreement_merged'),
+        'stage_disagreement': _pairs(normal),
         'arrival_within_2_ticks': {source: arrived(source) for source in ('model', 'contacts')},
         'false_located': len(false),
         'jams_and_misses': {trap: sum(kind == trap for kind in kinds) for trap in TRAPS},
@@ -377,6 +379,16 @@ def _counts(results: list[Comparison], kinds: list[str], period: float) -> dict:
         'false_located_other_part_on_s': sum(r.goal_other and r.truth_on_stop for r in false),
         'false_located_off_s': sum(not r.truth_on_stop for r in false),
         'jam_errors': sorted({r.error['model'] for r in jams if not r.success['model']})}
+
+
+def _pairs(results: list[Comparison]) -> dict:
+    """Return the samples on which the sources differ, by 'contact stage / model stage'."""
+    counts: dict = {}
+    for result in results:
+        for contact, model, _, samples in result.stage_runs:
+            key = f'{contact} / {model}'
+            counts[key] = counts.get(key, 0) + samples
+    return dict(sorted(counts.items(), key=lambda item: -item[1]))
 
 
 def _range(values: list[float]) -> list:

@@ -292,7 +292,7 @@ class ModelLocator:
             # In a scheme whose stop is a current step (joint B locked) the switch closes as the
             # part touches S, and the step comes as the contour presses it on: the switch says
             # the part is on S, the step (or a stall, or a load the open switch refused just
-            # before) when it is seated, as the contacts say.
+            # before) confirms it is seated there, since the switch closed.
             # A part that rests on S with no step (a cylinder the plate rolls on) is seated
             # once the switch has stayed closed for ``seat_time``, since it closed.
             if not stop_switch:
@@ -306,7 +306,9 @@ class ModelLocator:
             if stop_switch and seated:
                 self._switch_event(angle, predicted, least, most, scheme)
                 if self.stop_angle is not None:
-                    self._stop_onset = self._step_onset(scheme) if loaded else self._switch_since
+                    # On S since the switch closed (the contact source's supports reach full
+                    # rank as the part touches S, not when the contour presses it on).
+                    self._stop_onset = self._switch_since
             elif loaded and not stop_switch:
                 self._load_event(angle, predicted, least, most, scheme,
                                  switch_open=stop_switch is not None)
