@@ -426,7 +426,8 @@ def test_the_validation_counts_jams_misses_and_wrong_part_goals_apart():
                           agreement_merged=1.0, ticks=10, cost={'model': 0.0, 'contacts': 0.0},
                           residual=residual, refusal='', truth_on_stop=on_s,
                           goal_other=goal_other,
-                          stage_runs=[['CLAMPED', 'LOCATED', 7, 2], ['LOCATING', 'ADAPTING', 3, 1]])
+                          stage_runs=[['CLAMPED', 'LOCATED', 7, 2],
+                                      ['LOCATING', 'ADAPTING', 3, 1]])
     results = [result(True, True, -0.05), result(True, True, 0.02),        # true grasps
                result(True, True, 0.11, True), result(False, True, 0.4, True),  # wrong part
                result(True, False, -0.3),                                    # a jam located

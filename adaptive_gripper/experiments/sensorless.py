@@ -209,7 +209,7 @@ def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme
 
 
 def _disagreements(pairs: list[tuple[int, int]]) -> list[list]:
-    """Return the runs of (model, contact) stage pairs that differ: [[contact, model, first, n]]."""
+    """Return the runs of (model, contact) stage pairs that differ: [[contact, model, k, n]]."""
     runs: list[list] = []
     for k, (model, contact) in enumerate(pairs):
         if model == contact:
