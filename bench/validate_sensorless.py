@@ -6,10 +6,13 @@ Run: ``.venv/bin/python bench/validate_sensorless.py [--count N] [--seed S] [--j
 Every grasp decides on the model (the motor alone); the contact source runs beside it on the
 same samples. Prints one line per grasp and then the issue's numbers: Table I and ``--count``
 randomized custom parts and offsets (located exactly when the contact source locates; the
-location times within 2 control periods; the share of samples with the same stage), jams and
-misses (a goal naming another part than the one held, parts out of reach, parts pinned short
-of the stop: none may end located; split by the simulator's truth into a goal naming another
-part with the part held on S, and the part held not on S), the located onsets within 2 periods
+location times within 2 control periods; the share of samples with the same stage, and the
+samples on which they differ by stage pair), jams and misses (kinds ``wrong_part``: a goal
+naming another part than the one held; ``miss``: parts out of reach; ``jam``: parts pinned
+short of the stop: none may end located; counted apart, ``jams_and_misses_located`` for the
+last two and ``wrong_part_located`` with those grasps' residuals beside the true grasps'
+range, and split by the simulator's truth into the part held on S or not), the located onsets
+within 2 periods
 of the part's arrival at S (the simulator's truth, each source), and the cost per sample of each
 source (wall clock; the machine is shared), overall and per scheme. ``--quantize`` reads the
 drive as a RoboClaw reports it (the current in 10 mA steps, read 2 ms after the encoder: the
