@@ -60,6 +60,7 @@ from adaptive_gripper.ros.goals import max_offset, max_yaw
 from adaptive_gripper.ros.parameters import declare_all, values
 from adaptive_gripper.ros.presence import claim_driver, DISCOVERY_WAIT
 from adaptive_gripper.ros.spin import spin_node
+from adaptive_gripper.sim.model import design_description
 from adaptive_gripper.theory.jaw_design import load_params
 from adaptive_gripper_interfaces.action import Grasp
 from adaptive_gripper_interfaces.srv import InjectFault, Locate, SpawnPart
@@ -117,8 +118,8 @@ class GripperDriver(Node):
         rigid_params = (load_params(design['params_file'] or None)
                         if backend.design == 'rigid' else None)
         self.add_on_set_parameters_callback(self._check_against_backend)
-        reason = self._backend_reason({name: self._param(name)
-                                       for name in ('sim.default_offset', 'sim.default_yaw')})
+        reason = self._backend_reason({name: self._param(name) for name in (
+            'sim.default_offset', 'sim.default_yaw', 'close_voltage')})
         if reason is not None:
             backend.close()
             self.estimator.destroy_node()
@@ -127,8 +128,13 @@ class GripperDriver(Node):
 
         self._wake = threading.Event()
         prefix = self._param('joint_prefix')
+        # The backend's own description (the simulation's), else the design file's (a real
+        # drive knows its motor, not its links).
+        describe = getattr(backend, 'robot_description', None)
+        description = (describe() if describe is not None
+                       else design_description(backend.design, self._param('design_file')))
         self.topics = DriverTopics(self, self.estimator, backend, self._param('frame_id'),
-                                   prefix, clock.simulated)
+                                   prefix, clock.simulated, description)
         self.requests = DriverRequests(self.loop, self.topics, self._wake.set,
                                        self.get_logger(), self.pace, rigid_params)
         requests = self.requests
@@ -178,9 +184,15 @@ class GripperDriver(Node):
         return DriverSettings.from_values(values(self, PARAMETERS))
 
     def _backend_reason(self, values: dict) -> 'str | None':
-        """Return why spawn defaults are beyond what the backend takes, or None."""
+        """Return why a closing voltage or spawn defaults are beyond the backend, or None."""
         backend = self.loop.hardware if hasattr(self, 'loop') else None
-        if backend is None or not hasattr(backend, 'spawn_part'):
+        if backend is None:
+            return None
+        voltage, supply = values.get('close_voltage'), backend.capabilities.supply_voltage
+        if voltage is not None and voltage > supply:
+            return (f"close_voltage {voltage:g} V is above the drive's supply of {supply:g} V "
+                    "(the design file's drive.supply_voltage; 0 closes at the supply)")
+        if not hasattr(backend, 'spawn_part'):
             return None
         offset, yaw = values.get('sim.default_offset'), values.get('sim.default_yaw')
         reach = max_offset(backend)
