@@ -224,7 +224,7 @@ class Unmoving(GripperHardware):
 
     design = 'adaptive'
     time_step = 0.004
-    capabilities = Capabilities(senses_contacts=False)
+    capabilities = Capabilities(senses_contacts=False, supply_voltage=12.0)
 
     def write(self, command: DriveCommand) -> None:
         if command.voltage is not None:
