@@ -174,6 +174,7 @@ class ModelLocator:
         self._half_since: Optional[float] = None
         self._load_seen = 0.0
         self._load_angle = 0.0
+        self._load_stamp = 0.0
         self._start_angle: Optional[float] = None
         # The stamp of the stroke's first sample (None before it).
         self._first_stamp: Optional[float] = None
@@ -186,6 +187,9 @@ class ModelLocator:
         self.contact_angle: Optional[float] = None
         #: When the first contact began, s (None before it is known).
         self.contact_onset: Optional[float] = None
+        #: Since when the part is taken as dragged toward S: the sample the contact angle was
+        #: read on, s (None before the contact is known).
+        self.moving_onset: Optional[float] = None
         #: Estimated initial gap a, m (None before contact).
         self.initial_gap: Optional[float] = None
         self._contact_x = 0.0
@@ -288,7 +292,7 @@ class ModelLocator:
             # In a scheme whose stop is a current step (joint B locked) the switch closes as the
             # part touches S, and the step comes as the contour presses it on: the switch says
             # the part is on S, the step (or a stall, or a load the open switch refused just
-            # before) when it is seated, as the contacts say.
+            # before) confirms it is seated there, since the switch closed.
             # A part that rests on S with no step (a cylinder the plate rolls on) is seated
             # once the switch has stayed closed for ``seat_time``, since it closed.
             if not stop_switch:
@@ -302,7 +306,9 @@ class ModelLocator:
             if stop_switch and seated:
                 self._switch_event(angle, predicted, least, most, scheme)
                 if self.stop_angle is not None:
-                    self._stop_onset = self._step_onset(scheme) if loaded else self._switch_since
+                    # On S since the switch closed (the contact source's supports reach full
+                    # rank as the part touches S, not when the contour presses it on).
+                    self._stop_onset = self._switch_since
             elif loaded and not stop_switch:
                 self._load_event(angle, predicted, least, most, scheme,
                                  switch_open=stop_switch is not None)
@@ -330,7 +336,8 @@ class ModelLocator:
             gap = math.nan
         observation = self._observation(gap, on_stop, angle)
         stage = self.machine.update(stamp, observation, contact_onset=self.contact_onset,
-                                    located_onset=self._stop_onset if on_stop else None)
+                                    located_onset=self._stop_onset if on_stop else None,
+                                    moving_onset=self.moving_onset)
         return snapshot_of(stamp, stage, observation, 'model', self.residual, self.evidence)
 
     def _found(self, angle: float, residual: float, evidence: str) -> None:
@@ -470,9 +477,13 @@ class ModelLocator:
                                 else rise)
             self._load_seen = stamp
             self._load_angle = self._start_angle if first else angle
+            self._load_stamp = self._first_stamp if first else float(stamp)
         if stamp - self._load_seen >= config.contact_time - 1e-9:
             self.contact_angle = self._load_angle
             self.contact_onset = self._load_since
+            # The part is dragged from the contact angle on (Stage 2): it has moved since the
+            # sample that angle was read on.
+            self.moving_onset = self._load_stamp
             gap = self.geometry.touch_gap(self._load_angle, self._outline)
             self.initial_gap = gap
             self._contact_x = float(self.geometry.carrier(self._load_angle)[0])
