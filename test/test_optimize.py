@@ -40,7 +40,9 @@ SMALL = {
     'fixed': {'grasp.timeout': 2.0}, 'family': ['T1'], 'schemes': ['joint_b_fixed'],
     'placements': {'offsets': [0.02, 0.03]}, 'held_out': {'offsets': [0.025]},
     'objectives': ['mean_time', 'envelope_width'],
-    'envelope': {'offsets': [0.01, 0.02]}, 'table1': {'parts': ['T1'], 'offset': 0.03}}
+    'envelope': {'offsets': [0.01, 0.02]}, 'table1': {'parts': ['T1'], 'offset': 0.03},
+    # A tuning placement again: the report's robustness rows at no grasp more.
+    'robustness': {'offsets': [0.02]}}
 
 
 def _cli(*args: str, timeout: float = 120.0) -> subprocess.CompletedProcess:
@@ -310,6 +312,8 @@ def test_two_local_workers_give_the_same_trials_and_best_design(reference, small
         assert (out / picture).read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
     report = (out / 'report.md').read_text()
     assert 'held-out placements' in report and 'Table I' in report and 'Envelope' in report
+    assert '| beyond the envelope (robustness) | best |' in report
+    assert 'robustness' in done.stdout
     trials = _rows(out / 'trials.csv')
     assert len(trials) == 6 and [t['generation'] for t in trials] == ['0'] * 3 + ['1'] * 3
     assert 'generation 2/2 told' in done.stderr

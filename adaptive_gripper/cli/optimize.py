@@ -115,6 +115,11 @@ def run(args: argparse.Namespace) -> int:
         print(f'held-out placements: mean location time {held[0].mean_time:.3f} s '
               f'({held[0].located}/{held[0].grasps} located) against {held[1].mean_time:.3f} s '
               f'({held[1].located}/{held[1].grasps}) for the shipped design')
+        if 'robustness' in final['best']:
+            beyond = final['best']['robustness'], final['shipped']['robustness']
+            print(f'beyond the envelope (robustness): {beyond[0].located}/{beyond[0].grasps} '
+                  f'located against {beyond[1].located}/{beyond[1].grasps} for the shipped '
+                  'design')
     print(f'design file: {Path(args.out) / "best_design.yaml"}; report: '
           f'{Path(args.out) / "report.md"}')
     return 0

@@ -545,7 +545,12 @@ def optimize(spec: dict, out: 'str | Path', trials: 'int | None' = None, workers
 
 
 def _final(spec: dict, best: 'Trial | None', runner: _Runner) -> dict:
-    """Evaluate the shipped and the best design on the held-out set, Table I, the envelope."""
+    """
+    Evaluate the shipped and the best design on the held-out set, Table I, the envelope.
+
+    And on the robustness set when the spec has one (placements beyond the envelope, compared
+    only).
+    """
     table1 = [spec['table1']['offset'], 0.0]
     from adaptive_gripper.experiments.sweep_spec import load_spec as load_sweep_spec
     table1_parts = load_sweep_spec({'parts': spec['table1']['parts']},
@@ -555,6 +560,8 @@ def _final(spec: dict, best: 'Trial | None', runner: _Runner) -> dict:
             'held_out': (spec['held_out'], spec['family'], schemes),
             'table1': ([tuple(table1)], table1_parts, ['basic', 'joint_b_fixed']),
             'envelope': (spec['envelope'], spec['family'], schemes)}
+    if spec.get('robustness'):
+        sets['robustness'] = (spec['robustness'], spec['family'], schemes)
     designs = {'shipped': {}}
     if best is not None:
         designs['best'] = best.values

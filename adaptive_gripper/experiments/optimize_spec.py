@@ -57,7 +57,7 @@ OBJECTIVES = {'mean_time': 'minimize', 'worst_time': 'minimize',
 #: Top-level keys a specification may have.
 SPEC_KEYS = {'description', 'design', 'config', 'design_file', 'seed', 'trials', 'batch',
              'sampler', 'variables', 'fixed', 'family', 'schemes', 'placements', 'held_out',
-             'objectives', 'envelope', 'table1', 'start_from_shipped'}
+             'objectives', 'envelope', 'table1', 'start_from_shipped', 'robustness'}
 SAMPLERS = ('auto', 'tpe', 'nsga2', 'random')
 #: Sweep names that are placements or the part, not the design.
 _NOT_DESIGN = ('offset', 'yaw', 'part.radius', 'part.length')
@@ -379,8 +379,10 @@ def load_spec(source: 'str | Path | dict', origin: 'str | None' = None) -> dict:
     :return: the specification with defaults: ``design``, ``config``, ``seed``, ``trials``,
         ``batch``, ``sampler``, ``variables`` (list of :class:`Variable`), ``fixed`` (sweep
         name -> value), ``family`` (part mappings), ``schemes``, ``placements`` and
-        ``held_out`` ((offset m, yaw rad) pairs), ``objectives`` (names), ``envelope``
-        (``offsets``, ``yaws``), ``table1`` (``parts``, ``offset``); ``_base`` is the base
+        ``held_out`` ((offset m, yaw rad) pairs), ``robustness`` (pairs, maybe none:
+        placements beyond the envelope, where the best and the shipped design are only
+        compared), ``objectives`` (names), ``envelope`` (``offsets``, ``yaws``), ``table1``
+        (``parts``, ``offset``); ``_base`` is the base
         configuration and ``identity`` the hash of what decides the trials
     :raises OptimizeError: naming the entry that is wrong; also when no design within the
         bounds has a linkage that assembles over the stroke
@@ -452,6 +454,8 @@ def load_spec(source: 'str | Path | dict', origin: 'str | None' = None) -> dict:
         family=probe['parts'], schemes=probe['schemes'],
         placements=_placements('placements', spec.get('placements', {'offsets': [0.03]})),
         held_out=_placements('held_out', spec.get('held_out', {'offsets': [0.025, 0.035]})),
+        robustness=(_placements('robustness', spec['robustness'])
+                    if spec.get('robustness') is not None else []),
         objectives=objectives,
         envelope=sorted(_placements('envelope', envelope)), table1=table1, _base=base)
     start = spec.get('start_from_shipped', False)

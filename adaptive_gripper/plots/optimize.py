@@ -143,9 +143,12 @@ def report(spec: dict, outcome: Any) -> str:
               "located by the success rule (and on S by the simulator's truth).", '',
               '| set | design | mean, s | worst, s | located | stalled |',
               '|---|---|---|---|---|---|']
-    for key, title in (('tuning', 'tuning placements'), ('held_out', 'held-out placements')):
+    sets = [('tuning', 'tuning placements'), ('held_out', 'held-out placements')]
+    if spec.get('robustness'):
+        sets.append(('robustness', 'beyond the envelope (robustness)'))
+    for key, title in sets:
         for name in ('shipped', 'best'):
-            if name in final and final[name]['problem'] is None:
+            if name in final and final[name]['problem'] is None and key in final[name]:
                 lines.append(f'| {title} | {name} | {_summary(final[name][key])} |')
     for name, result in final.items():
         if result['problem'] is not None:
@@ -158,6 +161,12 @@ def report(spec: dict, outcome: Any) -> str:
                       f'is {abs(change):.1f} % {"lower" if change >= 0 else "higher"} than the '
                       f"shipped design's ({b.located}/{b.grasps} located against "
                       f'{s.located}/{s.grasps}).']
+        if 'robustness' in final['best'] and 'robustness' in final['shipped']:
+            s, b = final['shipped']['robustness'], final['best']['robustness']
+            lines += ['', 'Beyond the envelope (the robustness placements, not a target): '
+                      f'{b.located}/{b.grasps} located for the best design, {s.located}/'
+                      f'{s.grasps} for the shipped; failures of the best: '
+                      + ('; '.join(b.failures) or 'none') + '.']
     lines += ['', f'## Table I (a = {spec["table1"]["offset"] * 1e3:g} mm), location time, s',
               '', '| part | shipped, basic | best, basic | shipped, joint B fixed | '
               'best, joint B fixed |', '|---|---|---|---|---|']
