@@ -6,8 +6,8 @@ paper's example and of ``rigid_jaw_large.yaml``), the labelled linkage and the F
 (docs/sim), the eight Table I timelines (docs/ros/timelines), and the sweep pictures (design
 study, working envelope, the step at S by joint B's spring, rigid-jaw area) from their CSVs in
 docs/sim (resumed: a sweep runs only the points its CSV lacks, so a first run of the rigid-area
-grids takes a while), and the small design optimisation's history and Pareto front from its
-record in docs/sim/optimize_small (resumed the same way). It writes
+grids takes a while), and the design optimisations' history and Pareto front from their
+records in docs/sim/optimize_small and docs/sim/optimize_table1 (resumed the same way). It writes
 ``docs/pictures.json``: per picture, what makes it and the numbers drawn on it.
 ``test/test_pictures.py`` recomputes those numbers from the code (the grasps in process, the
 sweep numbers from the CSVs) and fails when a picture no longer matches: then run this again.
@@ -221,19 +221,24 @@ def optimize_numbers(trials_csv: Path) -> dict:
             'pareto': [int(row['trial']) for row in rows if row['pareto'] == 'true']}
 
 
+#: The design optimisations of docs/sim/optimize.md: (specification, record folder).
+OPTIMISATIONS = (('config/optimize/small.yaml', 'docs/sim/optimize_small'),
+                 ('config/optimize/table1_held.yaml', 'docs/sim/optimize_table1'))
+
+
 def optimize(workers: int) -> dict:
-    """Run (resume) the small design optimisation of docs/sim/optimize.md and draw it."""
+    """Run (resume) the design optimisations of docs/sim/optimize.md and draw them."""
     import subprocess
-    out = DOCS / 'sim' / 'optimize_small'
-    subprocess.run([sys.executable, '-m', 'adaptive_gripper.cli.main', 'optimize',
-                    'config/optimize/small.yaml', '--out', str(out.relative_to(ROOT)),
-                    '--workers', str(workers)], check=True, cwd=ROOT,
-                   stdout=subprocess.DEVNULL)
-    numbers = optimize_numbers(out / 'trials.csv')
-    made_by = ('adaptive-gripper optimize config/optimize/small.yaml --out '
-               'docs/sim/optimize_small')
-    return {f'docs/sim/optimize_small/{name}.png': {'made_by': made_by, 'numbers': numbers}
-            for name in ('history', 'pareto')}
+    entries = {}
+    for spec, out in OPTIMISATIONS:
+        subprocess.run([sys.executable, '-m', 'adaptive_gripper.cli.main', 'optimize', spec,
+                        '--out', out, '--workers', str(workers)], check=True, cwd=ROOT,
+                       stdout=subprocess.DEVNULL)
+        numbers = optimize_numbers(ROOT / out / 'trials.csv')
+        made_by = f'adaptive-gripper optimize {spec} --out {out}'
+        entries.update({f'{out}/{name}.png': {'made_by': made_by, 'numbers': numbers}
+                        for name in ('history', 'pareto')})
+    return entries
 
 
 def main() -> int:

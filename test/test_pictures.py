@@ -72,7 +72,8 @@ def test_the_sweep_pictures_show_their_csvs():
 
 def test_the_optimisation_pictures_show_its_trials():
     pictures = bench()
-    trials = ROOT / 'docs' / 'sim' / 'optimize_small' / 'trials.csv'
-    for name in ('history', 'pareto'):
-        entry = MANIFEST[f'docs/sim/optimize_small/{name}.png']
-        assert entry['numbers'] == pictures.optimize_numbers(trials), (name, HINT)
+    for _, out in pictures.OPTIMISATIONS:
+        for name in ('history', 'pareto'):
+            entry = MANIFEST[f'{out}/{name}.png']
+            assert entry['numbers'] == pictures.optimize_numbers(ROOT / out / 'trials.csv'), (
+                out, name, HINT)
