@@ -2,7 +2,7 @@
 The shipped design's placement envelope in turn: up to which |psi| every grasp is located.
 
 Run: ``nice -n 10 .venv/bin/python bench/turn_envelope.py [--workers 2]`` (616 grasps, about
-8 minutes on two shared cores; resumes ``--out``). The shipped design grasps the family of an
+6 minutes on two shared cores; resumes ``--out``). The shipped design grasps the family of an
 optimisation specification (default ``config/optimize/table1_held.yaml``: T1, T2, C, P) under
 its schemes, with its fixed settings (the 3 s time limit), at the initial gaps a = 25 to 40 mm
 in 2.5 mm steps and the initial turns psi = 0, +-0.005, +-0.01, +-0.015, +-0.02, +-0.03 rad, as
