@@ -74,6 +74,8 @@ def test_an_unknown_fault_is_refused_in_words_and_the_driver_goes_on(client):
 @pytest.mark.parametrize('fault, code, words', FAULTS)
 def test_each_fault_ends_the_grasp_with_its_code_and_reset_recovers(client, fault, code, words):
     assert client.trigger('reset').success
+    # This test's samples only: a look over the module's would fall behind the callbacks.
+    client.motor.clear()
     assert client.spawn(preset_part('P'), 0.03).success
     answer = client.inject_fault(fault, after=0.2)
     assert answer.success and 'armed' in answer.message, answer.message

@@ -94,12 +94,17 @@ def assert_motor_cut(client, before, result):
     """
     recorder = client.recorder
     before = max(before, stamp_key(result.final_state))
+    # The recorder holds the module's samples (tens of thousands at factor 0): each look reads
+    # only those received since the last, or the looks, one per callback, fall behind.
+    later, looked = [], [0]
 
     def after_request():
-        return [message.voltage for message in sorted(recorder.motor, key=stamp_key)
-                if stamp_key(message) > before]
-    assert client.spin_until(lambda: len(after_request()) > 16, 10.0)
-    after = after_request()
+        new = recorder.motor[looked[0]:]
+        looked[0] += len(new)
+        later.extend(message for message in new if stamp_key(message) > before)
+        return later
+    assert client.spin_until(lambda: len(after_request()) > 16, 30.0), len(later)
+    after = [message.voltage for message in sorted(later, key=stamp_key)]
     falling = after[1:12]
     assert all(b <= a + 1e-9 for a, b in zip(falling, falling[1:])), after[:12]
     assert all(voltage == 0.0 for voltage in after[12:]), after[:16]
