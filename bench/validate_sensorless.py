@@ -13,7 +13,11 @@ short of the stop: none may end located; counted apart, ``jams_and_misses_locate
 last two and ``wrong_part_located`` with those grasps' residuals beside the true grasps'
 range, and split by the simulator's truth into the part held on S or not), the located onsets
 within 2 periods
-of the part's arrival at S (the simulator's truth, each source), and the cost per sample of each
+of the part's arrival at S (the simulator's truth, each source), the grasps located on S short
+of the part's full rank by the simulator's truth (``model_located_short_of_full_rank``: the
+rank of the part's supports in the engine as the grasp answered, ``truth_rank`` and
+``truth_full`` of each result; the column ``truth``: S on S, that rank / the full rank; the
+same of the contact source as a check), and the cost per sample of each
 source (wall clock; the machine is shared), overall and per scheme. ``--quantize`` reads the
 drive as a RoboClaw reports it (the current in 10 mA steps, read 2 ms after the encoder: the
 simulation's
@@ -55,7 +59,7 @@ def main() -> None:
     args = parser.parse_args()
     print(f'{os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f} at the start')
     print(f'{"case":50} {"kind":10} {"on model":>13} {"on cont.":>9} {"lt model":>8} '
-          f'{"lt cont":>7} {"agree":>6} {"resid":>6} evidence')
+          f'{"lt cont":>7} {"agree":>6} {"resid":>6} {"truth":>5} evidence')
     config = load_config(None, 'adaptive')
     if args.true_size:
         config['simulation']['true_size'] = True
@@ -75,12 +79,15 @@ def main() -> None:
             results.append(result)
             kinds.append(case.kind)
             residual = '' if math.isnan(result.residual) else f'{result.residual:6.3f}'
+            # The truth of the model's grasp as it answered: on S or not, rank of full rank.
+            truth = (f'{"S" if result.truth_on_stop else "-"}'
+                     f'{result.truth_rank.get("model")}/{result.full_rank}')
             outcome = {name: 'located' if ok else result.error[name]
                        for name, ok in result.success.items()}
             print(f'{case.label[:50]:50} {case.kind:10} {outcome["model"]:>13} '
                   f'{outcome["contacts"]:>9} {_time(result.location_time["model"]):>8} '
                   f'{_time(result.location_time["contacts"]):>7} {result.agreement:6.3f} '
-                  f'{residual:>6} {result.evidence}', flush=True)
+                  f'{residual:>6} {truth:>5} {result.evidence}', flush=True)
     finally:
         gripper.close()
     numbers = summary(results, kinds)

@@ -16,6 +16,7 @@ from typing import Any
 from adaptive_gripper.control.clock import SimulatedClock
 from adaptive_gripper.experiments.run import driver_settings, run_grasp
 from adaptive_gripper.locating.linkage import LinkageGeometry
+from adaptive_gripper.locating.observer import ContactObserver
 from adaptive_gripper.locating.sources import CompareLocator, factory
 from adaptive_gripper.locating.stages import LOCATED, stage_name
 from adaptive_gripper.parts import make_part, PartSpec, same_part
@@ -101,6 +102,14 @@ class Comparison:
     :param arrival_lag: each source's located onset less the instant the part first touched
         S by the simulator's truth, in the grasp that decided on it, s (None: not located or
         never on S; for validation only)
+    :param truth_on_stop_contacts: :attr:`truth_on_stop` of the grasp that decided on the
+        contacts
+    :param truth_rank: the simulator's truth as each source's grasp answered: the rank of the
+        support matrix of the part's supports (its contacts with the guide, the wall and S
+        in the engine; None: no part; see :func:`support_truth`; for validation only)
+    :param truth_full: ... whether that is the part's full rank: 6, or 5 with the one free
+        motion the part's own symmetry (a cylinder's turn about its axis)
+    :param full_rank: the part's full rank, 6 (5 for a cylinder)
     """
 
     label: str
@@ -122,6 +131,10 @@ class Comparison:
     ranks: dict = field(default_factory=dict)
     arrival_tick: 'int | None' = None
     contact: dict = field(default_factory=dict)
+    truth_on_stop_contacts: bool = False
+    truth_rank: dict = field(default_factory=dict)
+    truth_full: dict = field(default_factory=dict)
+    full_rank: int = 6
 
     def as_dict(self) -> dict:
         """Return the fields as plain JSON values."""
@@ -130,13 +143,17 @@ class Comparison:
 
 def _grasp(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
            offset: float, source: str, timeout: float, pinned: bool = False,
-           model_config: Any = None) -> tuple[Any, CompareLocator, 'float | None']:
+           model_config: Any = None
+           ) -> tuple[Any, CompareLocator, 'float | None', dict]:
     """
-    Grasp once deciding on ``source`` with the other beside it; return (run, locator, arrival).
+    Grasp once deciding on ``source`` with the other beside it.
 
     ``pinned``: the part is wedged where it lies from the grasp's first control period on (the
-    ``part_jam`` fault of ``sim/inject_fault``). ``arrival``: the first control period's stamp
-    on which the simulator's truth has the part touch S (None: never; validation only).
+    ``part_jam`` fault of ``sim/inject_fault``).
+
+    :return: (the run, the locator, ``arrival``: the first control period's stamp on which the
+        simulator's truth has the part touch S (None: never), the truth of the part's supports
+        as the grasp answered (:func:`support_truth`)); the truths for validation only
     """
     made: list[CompareLocator] = []
     arrival: list[float] = []
@@ -153,7 +170,33 @@ def _grasp(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme:
     run = run_grasp(gripper, spawned, scheme, offset, timeout=timeout, locator_factory=tracked,
                     goal_part=None if same_part(goal, spawned) else goal,
                     fault='part_jam' if pinned else '', on_progress=watch)
-    return run, made[-1], arrival[0] if arrival else None
+    # Nothing has stepped the simulation since the grasp answered.
+    return run, made[-1], arrival[0] if arrival else None, support_truth(gripper)
+
+
+def support_truth(gripper: SimulatedGripper) -> dict:
+    """
+    Return the simulator's truth of the part's supports now (validation only: no source reads it).
+
+    The part's contacts in the engine (as the contact source reads them, without its memory of
+    the recent past) analysed as the contact source does (:class:`~adaptive_gripper.locating.
+    observer.ContactObserver`), with the part's true pose: its true gap to S and, for a
+    cylinder, its true axis.
+
+    :return: {'rank': the rank of the support matrix of the supports on the guide, the wall and
+        S (None: no part in the gripper), 'full_rank': the part's full rank, 6 or 5 for a
+        cylinder, 'full': the rank is full: 6, or 5 with the one free motion the cylinder's
+        turn about its own axis}
+    """
+    if gripper.part_body is None:
+        return {'rank': None, 'full_rank': 6, 'full': False}
+    probe = gripper.probe
+    symmetry = probe.symmetry()
+    observation = ContactObserver().observe(
+        gripper.state.stamp, gripper.scene.contacts(gripper.part_body),
+        max(0.0, probe.stop_truth()[1]), symmetry=symmetry)
+    return {'rank': observation.rank, 'full_rank': 6 if symmetry is None else 5,
+            'full': observation.rank == 6 or observation.symmetric_free}
 
 
 def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
@@ -170,14 +213,15 @@ def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme
                            model_config)
             for source in ('contacts', 'model')}
     times = {source: locator.primary.machine.location_time
-             for source, (_, locator, _) in runs.items()}
+             for source, (_, locator, _, _) in runs.items()}
     lags = {source: (None if arrival is None or locator.primary.machine.located_time is None
                      else locator.primary.machine.located_time - arrival)
-            for source, (_, locator, arrival) in runs.items()}
-    run, locator, _ = runs['model']
+            for source, (_, locator, arrival, _) in runs.items()}
+    run, locator, _, _ = runs['model']
+    truths = {source: truth for source, (_, _, _, truth) in runs.items()}
     pairs = [(a.stage, b.stage) for _, a, b in locator.samples if b is not None]
     merged = [(min(a, LOCATED), min(b, LOCATED)) for a, b in pairs]
-    ticks = {source: max(1, len(one.samples)) for source, (_, one, _) in runs.items()}
+    ticks = {source: max(1, len(one.samples)) for source, (_, one, _, _) in runs.items()}
     total = sum(ticks.values())
     model_cost = (runs['model'][1].cost['primary'] + runs['contacts'][1].cost['shadow']) / total
     contact_cost = (runs['model'][1].cost['shadow']
@@ -191,8 +235,8 @@ def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme
     shadow_last = locator.samples[-1][2] if locator.samples else None
     return Comparison(
         label=label, scheme=scheme,
-        success={source: one.success for source, (one, _, _) in runs.items()},
-        error={source: one.error for source, (one, _, _) in runs.items()}, location_time=times,
+        success={source: one.success for source, (one, _, _, _) in runs.items()},
+        error={source: one.error for source, (one, _, _, _) in runs.items()}, location_time=times,
         agreement=sum(a == b for a, b in pairs) / len(pairs) if pairs else math.nan,
         agreement_merged=sum(a == b for a, b in merged) / len(merged) if merged else math.nan,
         ticks=len(locator.samples), cost={'model': model_cost, 'contacts': contact_cost},
@@ -205,7 +249,11 @@ def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme
                  'onset': (None if model.contact_onset is None
                            else model.contact_onset - model.machine.history[0][0])},
         ranks={'model': getattr(last, 'rank', None),
-               'contacts': getattr(shadow_last, 'rank', None)})
+               'contacts': getattr(shadow_last, 'rank', None)},
+        truth_on_stop_contacts=bool(runs['contacts'][0].truth['on_stop']),
+        truth_rank={source: truth['rank'] for source, truth in truths.items()},
+        truth_full={source: truth['full'] for source, truth in truths.items()},
+        full_rank=truths['model']['full_rank'])
 
 
 def _disagreements(pairs: list[tuple[int, int]]) -> list[list]:
@@ -321,7 +369,13 @@ def summary(results: list[Comparison], kinds: list[str]) -> dict:
     ``wrong_part_residuals`` (the model's residuals of those) beside ``true_residual_range``
     (the residuals of the grasps located with the part truly on S). ``stage_disagreement``:
     the samples on which the sources give different stages, by 'contact stage / model stage'.
-    ``cost_ratio``: model / contacts per sample. ``by_scheme``: the same per scheme.
+    ``model_located_short_of_full_rank``: of Table I and the randomized parts, the grasps on
+    the model that succeed with the part on S but its supports short of its full rank by the
+    simulator's truth (:func:`support_truth`), false by the success rule as
+    ``model_located_off_s`` are; ``model_located_false``, the two together;
+    ``contacts_located_short_of_full_rank``, the same of the grasps on the contacts (a check
+    of the truth: the contact source locates at full rank). ``cost_ratio``: model / contacts
+    per sample. ``by_scheme``: the same per scheme.
     """
     period = 1.0 / driver_settings().control_rate
     cost = {name: sum(r.cost[name] for r in results) / max(1, len(results))
@@ -353,6 +407,11 @@ def _counts(results: list[Comparison], kinds: list[str], period: float) -> dict:
                    and -1e-9 <= r.arrival_lag[source] <= 2 * period + 1e-9 for r in both)
     false = [r for r in jams if r.success['model']]
     samples = sum(r.ticks for r in normal)
+    # Located on S short of full rank by the truth (a result without the truth: not counted).
+    short = {'model': [r for r in normal if r.success['model'] and r.truth_on_stop
+                       and r.truth_full.get('model') is False],
+             'contacts': [r for r in normal if r.success['contacts'] and r.truth_on_stop_contacts
+                          and r.truth_full.get('contacts') is False]}
 
     def share(attribute: str) -> float:
         return (sum(getattr(r, attribute) * r.ticks for r in normal) / samples if samples
@@ -363,6 +422,10 @@ def _counts(results: list[Comparison], kinds: list[str], period: float) -> dict:
         'contacts_located': sum(r.success['contacts'] for r in normal),
         'model_located': sum(r.success['model'] for r in normal),
         'model_located_off_s': sum(r.success['model'] and not r.truth_on_stop for r in normal),
+        'model_located_short_of_full_rank': len(short['model']),
+        'model_located_false': sum(r.success['model'] and not r.truth_on_stop
+                                   for r in normal) + len(short['model']),
+        'contacts_located_short_of_full_rank': len(short['contacts']),
         'both_located': len(both), 'time_within_2_ticks': within(2),
         'time_within_10_ticks': within(10),
         'stage_agreement': share('agreement'), 'stage_agreement_merged': share('agreement_merged'),
