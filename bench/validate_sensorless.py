@@ -16,8 +16,9 @@ within 2 periods
 of the part's arrival at S (the simulator's truth, each source), the grasps located on S short
 of the part's full rank by the simulator's truth (``model_located_short_of_full_rank``: the
 rank of the part's supports in the engine as the grasp answered, ``truth_rank`` and
-``truth_full`` of each result; the column ``truth``: S on S, that rank / the full rank; the
-same of the contact source as a check), and the cost per sample of each
+``truth_full`` of each result; the column ``truth``: S on S, that rank, = at or < short of
+the full rank (a cylinder's 5 is full only with the turn about its axis free); the same of
+the contact source as a check), and the cost per sample of each
 source (wall clock; the machine is shared), overall and per scheme. ``--quantize`` reads the
 drive as a RoboClaw reports it (the current in 10 mA steps, read 2 ms after the encoder: the
 simulation's
@@ -80,8 +81,8 @@ def main() -> None:
             kinds.append(case.kind)
             residual = '' if math.isnan(result.residual) else f'{result.residual:6.3f}'
             # The truth of the model's grasp as it answered: on S or not, rank of full rank.
-            truth = (f'{"S" if result.truth_on_stop else "-"}'
-                     f'{result.truth_rank.get("model")}/{result.full_rank}')
+            truth = (f'{"S" if result.truth_on_stop else "-"}{result.truth_rank.get("model")}'
+                     f'{"=" if result.truth_full.get("model") else "<"}{result.full_rank}')
             outcome = {name: 'located' if ok else result.error[name]
                        for name, ok in result.success.items()}
             print(f'{case.label[:50]:50} {case.kind:10} {outcome["model"]:>13} '

@@ -446,3 +446,53 @@ def test_the_validation_counts_jams_misses_and_wrong_part_goals_apart():
     # The validation's own cases: 16 wrong-part goals, 4 out of reach, 8 wedged.
     made = [case.kind for case in cases(0, 8)]
     assert {kind: made.count(kind) for kind in TRAPS} == {'wrong_part': 16, 'miss': 4, 'jam': 8}
+
+
+def test_the_validation_counts_located_on_s_short_of_full_rank_by_the_truth():
+    from adaptive_gripper.experiments.sensorless import Comparison, summary
+
+    def result(scheme, located, on_s, full, contacts=(True, True, True)):
+        return Comparison(label='', scheme=scheme,
+                          success={'model': located, 'contacts': contacts[0]},
+                          error={'model': '', 'contacts': ''},
+                          location_time={'model': 0.3, 'contacts': 0.3}, agreement=1.0,
+                          agreement_merged=1.0, ticks=10, cost={'model': 0.0, 'contacts': 0.0},
+                          residual=0.0, refusal='', truth_on_stop=on_s,
+                          truth_on_stop_contacts=contacts[1],
+                          truth_rank={'model': 6 if full else 5,
+                                      'contacts': 6 if contacts[2] else 5},
+                          truth_full={'model': full, 'contacts': contacts[2]})
+    results = [result('basic', True, True, True),              # located at full rank
+               result('basic', True, True, False),             # on S, a support missing
+               result('joint_b_fixed', True, True, False),     # the same with joint B locked
+               result('joint_b_fixed', True, False, False),    # off S: counted as off S only
+               result('basic', False, True, False),            # not located: no claim
+               # The contact source located short of full rank: its check counts it.
+               result('basic', True, True, True, contacts=(True, True, False)),
+               # A jam located on S short of full rank is a false located, not a grasp.
+               result('basic', True, True, False)]
+    numbers = summary(results, ['random'] * 6 + ['jam'])
+    assert numbers['model_located_short_of_full_rank'] == 2
+    assert numbers['model_located_off_s'] == 1 and numbers['model_located_false'] == 3
+    assert numbers['contacts_located_short_of_full_rank'] == 1
+    schemes = numbers['by_scheme']
+    assert schemes['basic']['model_located_short_of_full_rank'] == 1
+    assert schemes['joint_b_fixed']['model_located_short_of_full_rank'] == 1
+    assert schemes['joint_b_fixed']['model_located_false'] == 2
+    # A result without the truth of its rank (an older record) is not counted short.
+    older = [dict(result('basic', True, True, True).__dict__, truth_full={})]
+    assert summary([Comparison(**older[0])], ['table'])['model_located_short_of_full_rank'] == 0
+
+
+@pytest.mark.parametrize('name, full', [('T1', 6), ('C', 5)])
+def test_the_truth_of_the_rank_is_full_on_s_and_short_of_it_before_the_grasp(plain, name, full):
+    from adaptive_gripper.experiments.sensorless import support_truth
+    plain.spawn_part(preset(name), 0.03)
+    # Lying on the guide and the wall, 30 mm from S: the motion toward S is free (the faceted
+    # hull of a cylinder lies on a facet: rank 5, but its free motion is no turn about its axis).
+    lying = support_truth(plain)
+    assert lying['full_rank'] == full and not lying['full'] and lying['rank'] <= 5
+    run = run_grasp(plain, preset(name), 'joint_b_fixed', 0.03, source='contacts')
+    assert run.success and run.truth['on_stop']
+    held = support_truth(plain)
+    assert held == {'rank': full, 'full_rank': full, 'full': True}
