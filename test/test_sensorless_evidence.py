@@ -494,5 +494,8 @@ def test_the_truth_of_the_rank_is_full_on_s_and_short_of_it_before_the_grasp(pla
     assert lying['full_rank'] == full and not lying['full'] and lying['rank'] <= 5
     run = run_grasp(plain, preset(name), 'joint_b_fixed', 0.03, source='contacts')
     assert run.success and run.truth['on_stop']
+    assert lying['supports']['stop'] == 0 and lying['supports']['guide'] > 0
     held = support_truth(plain)
-    assert held == {'rank': full, 'full_rank': full, 'full': True}
+    assert {k: held[k] for k in ('rank', 'full_rank', 'full')} == {
+        'rank': full, 'full_rank': full, 'full': True}
+    assert held['supports']['stop'] > 0

@@ -110,6 +110,7 @@ class Comparison:
     :param truth_full: ... whether that is the part's full rank: 6, or 5 with the one free
         motion the part's own symmetry (a cylinder's turn about its axis)
     :param full_rank: the part's full rank, 6 (5 for a cylinder)
+    :param truth_supports: ... the number of the part's supports on the guide, the wall and S
     """
 
     label: str
@@ -135,6 +136,7 @@ class Comparison:
     truth_rank: dict = field(default_factory=dict)
     truth_full: dict = field(default_factory=dict)
     full_rank: int = 6
+    truth_supports: dict = field(default_factory=dict)
 
     def as_dict(self) -> dict:
         """Return the fields as plain JSON values."""
@@ -186,17 +188,20 @@ def support_truth(gripper: SimulatedGripper) -> dict:
     :return: {'rank': the rank of the support matrix of the supports on the guide, the wall and
         S (None: no part in the gripper), 'full_rank': the part's full rank, 6 or 5 for a
         cylinder, 'full': the rank is full: 6, or 5 with the one free motion the cylinder's
-        turn about its own axis}
+        turn about its own axis, 'supports': the number of supports on each of the guide, the
+        wall and S}
     """
     if gripper.part_body is None:
-        return {'rank': None, 'full_rank': 6, 'full': False}
+        return {'rank': None, 'full_rank': 6, 'full': False, 'supports': {}}
     probe = gripper.probe
     symmetry = probe.symmetry()
     observation = ContactObserver().observe(
         gripper.state.stamp, gripper.scene.contacts(gripper.part_body),
         max(0.0, probe.stop_truth()[1]), symmetry=symmetry)
+    bodies = observation.support_bodies
     return {'rank': observation.rank, 'full_rank': 6 if symmetry is None else 5,
-            'full': observation.rank == 6 or observation.symmetric_free}
+            'full': observation.rank == 6 or observation.symmetric_free,
+            'supports': {name: bodies.count(name) for name in ('guide', 'wall', 'stop')}}
 
 
 def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
@@ -253,7 +258,8 @@ def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme
         truth_on_stop_contacts=bool(runs['contacts'][0].truth['on_stop']),
         truth_rank={source: truth['rank'] for source, truth in truths.items()},
         truth_full={source: truth['full'] for source, truth in truths.items()},
-        full_rank=truths['model']['full_rank'])
+        full_rank=truths['model']['full_rank'],
+        truth_supports={source: truth['supports'] for source, truth in truths.items()})
 
 
 def _disagreements(pairs: list[tuple[int, int]]) -> list[list]:
