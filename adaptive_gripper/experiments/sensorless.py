@@ -111,6 +111,7 @@ class Comparison:
         motion the part's own symmetry (a cylinder's turn about its axis)
     :param full_rank: the part's full rank, 6 (5 for a cylinder)
     :param truth_supports: ... the number of the part's supports on the guide, the wall and S
+    :param truth_free: ... the motions they leave free (rows [vx, vy, vz, wx, wy, wz])
     """
 
     label: str
@@ -137,6 +138,7 @@ class Comparison:
     truth_full: dict = field(default_factory=dict)
     full_rank: int = 6
     truth_supports: dict = field(default_factory=dict)
+    truth_free: dict = field(default_factory=dict)
 
     def as_dict(self) -> dict:
         """Return the fields as plain JSON values."""
@@ -189,10 +191,12 @@ def support_truth(gripper: SimulatedGripper) -> dict:
         S (None: no part in the gripper), 'full_rank': the part's full rank, 6 or 5 for a
         cylinder, 'full': the rank is full: 6, or 5 with the one free motion the cylinder's
         turn about its own axis, 'supports': the number of supports on each of the guide, the
-        wall and S}
+        wall and S, 'free': the motions the supports leave free, rows [vx, vy, vz, wx, wy, wz]
+        about S rounded to 0.01 (a part tipping about its edge on S: wy with vx; off the
+        wall: vy)}
     """
     if gripper.part_body is None:
-        return {'rank': None, 'full_rank': 6, 'full': False, 'supports': {}}
+        return {'rank': None, 'full_rank': 6, 'full': False, 'supports': {}, 'free': []}
     probe = gripper.probe
     symmetry = probe.symmetry()
     observation = ContactObserver().observe(
@@ -201,7 +205,8 @@ def support_truth(gripper: SimulatedGripper) -> dict:
     bodies = observation.support_bodies
     return {'rank': observation.rank, 'full_rank': 6 if symmetry is None else 5,
             'full': observation.rank == 6 or observation.symmetric_free,
-            'supports': {name: bodies.count(name) for name in ('guide', 'wall', 'stop')}}
+            'supports': {name: bodies.count(name) for name in ('guide', 'wall', 'stop')},
+            'free': np.round(observation.free_motions, 2).tolist()}
 
 
 def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme: str,
@@ -259,7 +264,8 @@ def compare(gripper: SimulatedGripper, goal: PartSpec, spawned: PartSpec, scheme
         truth_rank={source: truth['rank'] for source, truth in truths.items()},
         truth_full={source: truth['full'] for source, truth in truths.items()},
         full_rank=truths['model']['full_rank'],
-        truth_supports={source: truth['supports'] for source, truth in truths.items()})
+        truth_supports={source: truth['supports'] for source, truth in truths.items()},
+        truth_free={source: truth['free'] for source, truth in truths.items()})
 
 
 def _disagreements(pairs: list[tuple[int, int]]) -> list[list]:
