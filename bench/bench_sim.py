@@ -71,7 +71,6 @@ PIECES = [('the control tick, all of it', DriverLoop, 'tick'),
           ('    state read', SimulatedGripper, '_read_state'),
           ('      contacts and their merging', Scene, 'contacts'),
           ('  locator', ContactLocator, 'update'),
-          ('    support memory (move, match, merge)', ContactLocator, '_remembered'),
           ('    observer (merge, support matrix, reactions)', ContactObserver, 'observe')]
 
 

@@ -9,13 +9,12 @@ runs it (the same settings, locator and sequence on one simulation as ``python -
 adaptive_gripper.experiments.table1``: the location times are the same), and keeps the loop
 ticking ``--hold`` s into the hold. At the tick the grasp answers, and 0.1 s and 0.3 s later:
 
-- ``truth@F``: the engine's contacts without the source's memory, analysed with the true gap
+- ``truth@F``: the engine's contacts, analysed with the true gap
   and axis as :func:`~adaptive_gripper.experiments.sensorless.support_truth` does, at each
   ``--min-force`` F of the observer: rank, F(ull) or s(hort), supports on guide/wall/S (the
   line ``support_truth()`` is the library function itself, the free motions follow when short);
-- ``present``: the contact source's own contacts of that tick without its 0.2 s memory (its
-  gap estimate, its nominal axis): rank, L when located, supports;
-- ``source``: what the source answered (stage, rank, its supports, memory included);
+- ``source``: what the source answered from that tick's contacts (its gap estimate, its
+  nominal axis): stage, rank, L when its observation has the part located, supports;
 - ``geometry``: the collision shape (as the simulation builds it) against the guide, the wall
   and S, mm (negative: into the surface): its lowest point; both ends of its section's edge
   lowest on the guide (the far end: how far that face is lifted; a cylinder's is a facet of
@@ -23,7 +22,7 @@ ticking ``--hold`` s into the hold. At the tick the grasp answers, and 0.1 s and
   its nearest point to S; its turn about Y since placed and its axis's angle to +Y, deg;
 - ``engine``: the engine's contact points per surface, their normal force and least distance.
 
-``--trace`` prints every 10th tick of one grasp (truth, present, gaps, tilt).
+``--trace`` prints every 10th tick of one grasp (truth, source, gaps, tilt).
 
 Validation only: nothing here feeds a source.
 """
@@ -60,7 +59,7 @@ def _free(observation) -> str:
 
 
 def truth(gripper, min_force: float) -> dict:
-    """Return the engine's supports now (no memory; true gap and axis) at a threshold (N)."""
+    """Return the engine's supports now (true gap and axis) at a threshold (N)."""
     probe = gripper.probe
     symmetry = probe.symmetry()
     observation = ContactObserver(ObserverConfig(min_force=min_force)).observe(
@@ -139,28 +138,24 @@ def engine(gripper) -> dict:
 
 
 class RecordingLocator(ContactLocator):
-    """The default contact source, recording the truth and its memory-free view at each tick."""
+    """The default contact source, recording the truth beside its own view at each tick."""
 
     def __init__(self, gripper, min_forces) -> None:
         """Record ``gripper``'s truth at each of ``min_forces`` (N)."""
         super().__init__()
         self.gripper = gripper
         self.min_forces = min_forces
-        self.present_observer = ContactObserver()
         self.records: list[dict] = []
 
     def step(self, state):
         """Step the source as the loop does, then record."""
         snapshot = super().step(state)
         gripper = self.gripper
-        present = self.present_observer.observe(state.stamp, state.contacts, self._gap,
-                                                symmetry=self._symmetry)
         observation = snapshot.observation
         self.records.append({
             'stamp': state.stamp, 'stage': snapshot.stage_name, 'rank': snapshot.rank,
             'source_supports': _counts(observation.support_bodies),
-            'present': {'rank': present.rank, 'supports': _counts(present.support_bodies),
-                        'located': present.located, 'free': _free(present)},
+            'source_located': bool(observation.located),
             'engine': engine(gripper), 'library': support_truth(gripper),
             'truth': {force: truth(gripper, force) for force in self.min_forces},
             'geometry': geometry(gripper, gripper.probe.part)})
@@ -223,18 +218,17 @@ def _mm(value: float) -> str:
 def _trace(result: dict) -> None:
     records = result['records']
     start = records[0]['stamp']
-    print('    t (s)  stage      truth  present  S mm   guide edge mm (deg)    wall far mm'
+    print('    t (s)  stage      truth  source S mm   guide edge mm (deg)    wall far mm'
           '  roll')
     for k, record in enumerate(records):
         if k % 10 and k != result['answer']:
             continue
         geo = record['geometry']
         first = next(iter(record['truth'].values()))
-        present = record['present']
         mark = ' <- answer' if k == result['answer'] else ''
         print(f'    {record["stamp"] - start:6.3f} {record["stage"]:10} '
               f'{first["rank"]}{"F" if first["full"] else "s"} {first["supports"]:6} '
-              f'{present["rank"]}{"L" if present["located"] else "-"} {_mm(geo["stop"])} '
+              f'{record["rank"]}{"L" if record["source_located"] else "-"}    {_mm(geo["stop"])} '
               f'{_mm(geo["edge_near"])}..{_mm(geo["edge_far"])} ({geo["edge_deg"]:5.1f}) '
               f'{_mm(geo["wall_far"])} {geo["roll_deg"]:7.1f}{mark}')
 
@@ -255,11 +249,11 @@ def main() -> None:
     forces = tuple(args.min_force)
     gripper = create_simulation('adaptive')
     print(f'control rate {settings.control_rate:g} Hz; a = {1000 * args.offset:g} mm; '
-          f'the source: ContactLocator (memory 0.2 s, observer min_force '
+          f'the source: ContactLocator (observer min_force '
           f'{ObserverConfig().min_force:g} N); gaps of the collision shape, mm '
           '(negative: into the surface)')
-    print('truth/present: rank F(ull)/s(hort) (present: L located), supports guide/wall/S; '
-          'source: its stage, rank, supports (its memory included)')
+    print('truth: rank F(ull)/s(hort), supports guide/wall/S; '
+          'source: its stage, rank (L: located), supports')
     try:
         for name in PARTS:
             for scheme in SCHEMES:
@@ -280,10 +274,8 @@ def main() -> None:
                     truths = '  '.join(
                         f'truth@{force:g}N {t["rank"]}{"F" if t["full"] else "s"} '
                         f'{t["supports"]}' for force, t in record['truth'].items())
-                    present = record['present']
-                    print(f'  {label:>6} {truths}  present {present["rank"]}'
-                          f'{"L" if present["located"] else "-"} {present["supports"]}  '
-                          f'source {record["stage"]} {record["rank"]} '
+                    print(f'  {label:>6} {truths}  source {record["stage"]} {record["rank"]}'
+                          f'{"L" if record["source_located"] else "-"} '
                           f'{record["source_supports"]}')
                     print(f'         geometry: guide {_mm(geo["guide_low"])}, lowest edge '
                           f'{_mm(geo["edge_near"])} ..{_mm(geo["edge_far"])} '

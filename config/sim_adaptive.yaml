@@ -5,8 +5,9 @@ design: adaptive
 design_file: ''               # the mechanism simulated ('': config/design/adaptive.yaml)
 simulation:
   time_step: 0.001            # s, fixed physics step (1 kHz)
-  solver_iterations: 60
-  solver_residual: 0.0001      # the solver stops iterating below this residual
+  solver_iterations: 200      # enough for the clamp: a part held with joint B fixed sinks at most
+                              # 0.2 mm into the guide (60 let T2 sink 2-3 mm and turn off the wall)
+  solver_residual: 0.0001     # the solver stops iterating below this residual
   gravity: 9.81               # m/s^2
   tilt: 0.35                  # rad: the gripper is turned about X so the part's weight presses its
                               # end face on the wall (back plate): the 3-2-1 scheme's loading

@@ -1,12 +1,9 @@
-"""A sample's contacts as one array: conversion, merging, clamping wrench, the memory's match."""
+"""A sample's contacts as one array: conversion, merging, clamping wrench."""
 
 import math
-import statistics
 
-from adaptive_gripper.hardware.contacts import (cluster_contacts, join_contacts, merge_contacts,
-                                                on_surfaces)
+from adaptive_gripper.hardware.contacts import cluster_contacts, merge_contacts, on_surfaces
 from adaptive_gripper.hardware.interface import BODY_LENGTH, Contact, contact_array, CONTACT_DTYPE
-from adaptive_gripper.locating.locator import ContactLocator
 from adaptive_gripper.locating.observer import clamp_wrench
 import numpy as np
 import pytest
@@ -41,7 +38,6 @@ def test_contacts_become_one_array_exactly() -> None:
             assert element[name].tolist() == getattr(contact, name).tolist()
     assert contact_array(array) is array
     assert contact_array(None).shape == (0,) and contact_array([]).dtype == CONTACT_DTYPE
-    np.testing.assert_array_equal(join_contacts(array[:5], array[5:]), array)
     assert on_surfaces(array, ('stop',)).tolist() == [c.body == 'stop' for c in contacts]
 
 
@@ -125,37 +121,3 @@ def test_the_clamping_wrench_is_the_sum_of_forces_and_moments() -> None:
             expected = np.concatenate([forces.sum(axis=0),
                                        np.cross(positions, forces).sum(axis=0)])
         np.testing.assert_allclose(clamp_wrench(contact_array(contacts)), expected, RTOL, ATOL)
-
-
-def part_motion_reference(locator: ContactLocator, supports: list[Contact],
-                          kept: list[Contact]) -> 'float | None':
-    """Return the median move of the documented pairing, contact by contact."""
-    moves = []
-    for now in supports:
-        best = None
-        for then in kept:
-            dx = now.position[0] - then.position[0]
-            if (now.body == then.body
-                    and abs(now.position[1] - then.position[1]) < locator.match_distance
-                    and abs(now.position[2] - then.position[2]) < locator.match_distance
-                    and abs(dx) <= locator.memory_distance
-                    and (best is None or abs(dx) < abs(best))):
-                best = dx
-        if best is not None:
-            moves.append(best)
-    return statistics.median(moves) if moves else None
-
-
-@pytest.mark.parametrize('seed', range(4))
-def test_the_part_motion_pairs_supports_as_documented(seed: int) -> None:
-    rng = np.random.default_rng(seed)
-    locator = ContactLocator()
-    kept = random_contacts(rng, 12)
-    # Some present supports a slide of 0.4 mm from a remembered one, some anywhere.
-    supports = [Contact(c.body, c.position + [4e-4, 0.0, 0.0], c.normal, c.normal_force)
-                for c in kept[:6]] + random_contacts(rng, 4)
-    motion = locator._part_motion(contact_array(supports), contact_array(kept))
-    expected = part_motion_reference(locator, supports, kept)
-    assert motion is not None and expected is not None
-    assert motion == pytest.approx(expected, rel=1e-12)
-    assert locator._part_motion(contact_array(supports[6:7]), contact_array(kept[:1])) is None

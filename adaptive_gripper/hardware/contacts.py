@@ -23,21 +23,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 
-def surface_codes(*groups: NDArray[np.void]) -> NDArray[np.int64]:
-    """Return a small integer per contact of the groups in turn, equal on the same surface."""
+def surface_codes(contacts: NDArray[np.void]) -> NDArray[np.int64]:
+    """Return a small integer per contact, equal on the same surface."""
     index: dict[str, int] = {}
-    return np.array([index.setdefault(body, len(index))
-                     for group in groups for body in group['body'].tolist()], dtype=np.int64)
-
-
-#: A contact as raw bytes: arrays of it join as plain memory, without numpy's field-by-field
-#: copy of a structured dtype (several times faster at a sample's size).
-_RECORD = np.dtype((np.void, CONTACT_DTYPE.itemsize))
-
-
-def join_contacts(*groups: NDArray[np.void]) -> NDArray[np.void]:
-    """Return contact arrays one after the other in one array (``np.concatenate``, faster)."""
-    return np.concatenate([group.view(_RECORD) for group in groups]).view(CONTACT_DTYPE)
+    return np.array([index.setdefault(body, len(index)) for body in contacts['body'].tolist()],
+                    dtype=np.int64)
 
 
 def on_surfaces(contacts: NDArray[np.void], names: Iterable[str]) -> NDArray[np.bool_]:

@@ -7,23 +7,18 @@ the part: its gap to the stop is estimated from the contacts (:func:`contact_gap
 cylinder's axis, the one motion that leaves it where it is, from its radius (a cylinder on the
 stop has its axis at x = z = R, along +Y).
 
-A physics engine (and a tactile sensor) reports a face contact as a few points that come and
-go from one sample to the next (pybullet keeps at most four per pair of bodies, and a part
-rocking under the clamp shows only an edge for a while). The locator therefore keeps the
-supports of the last ``memory`` seconds and analyses them with the new ones, each earlier
-support moved along the guide (X) by as much as the part has moved since (the change of its gap
-to the stop): a support the part rests on stays a support while it is still there. A surface
-that no longer touches the part at all is forgotten at once, and the clamping contacts are
-always the present ones (their forces make the clamping wrench).
+Every sample is judged on its own contacts: what the part touches at that moment. A physics
+engine (and a tactile sensor) reports a face contact as a few points that come and go from one
+sample to the next, and a part rocking under the clamp shows only an edge for a while; the stage
+machine's hysteresis (:class:`~adaptive_gripper.locating.stages.StageConfig`) rides over such
+flicker, but a support the part no longer touches never counts: a part that has tipped off a
+support is not located, however recently it rested on it.
 """
 
 from dataclasses import dataclass
 import math
-import statistics
 from typing import Any, Iterable, Optional
 
-from adaptive_gripper.hardware.contacts import (cluster_contacts, join_contacts, on_surfaces,
-                                                surface_codes)
 from adaptive_gripper.hardware.interface import Contact, contact_array
 from adaptive_gripper.locating.observer import ContactObserver, Observation, ObserverConfig
 from adaptive_gripper.locating.stages import stage_name, StageConfig, StageMachine
@@ -222,26 +217,10 @@ class ContactLocator:
     source = 'contacts'
 
     def __init__(self, observer_config: 'ObserverConfig | None' = None,
-                 stage_config: 'StageConfig | None' = None, memory: float = 0.2,
-                 memory_distance: float = 0.003) -> None:
-        """
-        Create the observer and the stage machine (None: their defaults).
-
-        :param memory: how long contacts are kept, s (0: not at all)
-        :param memory_distance: contacts are forgotten when the part moves by more than this
-            between two samples (a knock, not a slide), m
-        """
-        if not (math.isfinite(memory) and memory >= 0):
-            raise ValueError(f'memory must be a non-negative time in s, got {memory}')
-        if not (math.isfinite(memory_distance) and memory_distance > 0):
-            raise ValueError(f'memory_distance must be positive, got {memory_distance}')
+                 stage_config: 'StageConfig | None' = None) -> None:
+        """Create the observer and the stage machine (None: their defaults)."""
         self.observer = ContactObserver(observer_config)
         self.machine = StageMachine(stage_config)
-        self.memory = memory
-        self.memory_distance = memory_distance
-        self.match_distance = 1e-3
-        self._recent = contact_array(())
-        self._recent_stamps: list[float] = []
         self._symmetry: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None' = None
         self._setback = 0.0
         self._base = 0.0
@@ -255,7 +234,6 @@ class ContactLocator:
             axis leaves it located); None: unknown
         """
         self.machine.start(stamp)
-        self._recent, self._recent_stamps = contact_array(()), []
         self._symmetry = part_symmetry(part)
         self._setback = guide_setback(part)
         self._base = guide_base(part)
@@ -264,55 +242,6 @@ class ContactLocator:
     def part_lost(self, state: Any) -> bool:
         """Whether a held part is gone: no contact with it any more."""
         return state.contacts is None or not len(state.contacts)
-
-    def _remembered(self, stamp: float, contacts: NDArray[np.void]) -> NDArray[np.void]:
-        """Return the contacts now plus the supports of the recent past, moved with the part."""
-        config = self.observer.config
-        is_support = on_surfaces(contacts, config.support_bodies)
-        supports = contacts[is_support]
-        kept, stamps = self._recent, self._recent_stamps
-        shift = self._part_motion(supports, kept) if len(kept) else None
-        # The supports of surfaces still touched, not older than the memory, newest first (a
-        # cluster takes the time of its newest member, its seed), moved along X with the part.
-        order: list[int] = []
-        if shift is not None:
-            since, touched = stamp - self.memory, set(supports['body'].tolist())
-            order = sorted((k for k, (t, body) in enumerate(zip(stamps, kept['body'].tolist()))
-                            if t >= since and body in touched), key=lambda k: -stamps[k])
-        old = kept[order]
-        old['position'][:, 0] += shift or 0.0
-        merged, seeds = cluster_contacts(join_contacts(supports, old),
-                                         config.cluster_distance, config.cluster_angle)
-        every = [float(stamp)] * len(supports) + [stamps[k] for k in order]
-        self._recent, self._recent_stamps = merged, [every[k] for k in seeds.tolist()]
-        return join_contacts(contacts[~is_support], merged)
-
-    def _part_motion(self, supports: NDArray[np.void],
-                     kept: NDArray[np.void]) -> 'float | None':
-        """
-        Return how far the part moved along the guide (X) since the last sample, m.
-
-        A contact point of a sliding part sits on one of its edges or vertices and moves with
-        it: each present support is paired with the remembered support of the same surface at
-        the same y and z (within ``match_distance``) and nearest in x (the first of equals), and
-        the median of their x displacements is the part's. None when no pair is found or the
-        part jumped farther than ``memory_distance`` (a knock, not a slide): the memory is then
-        forgotten.
-        """
-        if not len(supports):
-            return None
-        count = len(supports)
-        codes = surface_codes(supports, kept)
-        offset = supports['position'][:, None, :] - kept['position']
-        distance = np.abs(offset)
-        pairs = ((codes[:count, None] == codes[count:])
-                 & (distance[..., 1:] < self.match_distance).all(axis=2)
-                 & (distance[..., 0] <= self.memory_distance))
-        cost = np.where(pairs, distance[..., 0], math.inf)
-        nearest = cost.argmin(axis=1)
-        rows = np.arange(count)
-        moves = offset[rows, nearest, 0][pairs[rows, nearest]]
-        return float(statistics.median(moves.tolist())) if len(moves) else None
 
     def step(self, state: Any) -> LocatingSnapshot:
         """
@@ -338,7 +267,6 @@ class ContactLocator:
                           self._gap)
         if math.isfinite(gap):
             self._gap = gap
-        remembered = self._remembered(stamp, contacts)
-        observation = self.observer.observe(stamp, remembered, gap, symmetry=self._symmetry)
+        observation = self.observer.observe(stamp, contacts, gap, symmetry=self._symmetry)
         stage = self.machine.update(stamp, observation)
         return snapshot_of(stamp, stage, observation)
