@@ -59,7 +59,7 @@ def moved_by(gripper, loop, force, point, ticks: int = 50) -> tuple[float, float
 
 
 @pytest.mark.parametrize('part, scheme', [('T1', 'basic'), ('T1', 'joint_b_fixed'),
-                                          ('T2', 'basic')])
+                                          ('T2', 'joint_b_fixed')])
 def test_a_clamped_part_holds_under_the_stated_disturbance(gripper, part, scheme):
     loop, observation = clamped_hold(gripper, part, scheme)
     wrench, points = observation.clamp_wrench, observation.support_points

@@ -162,12 +162,16 @@ def test_out_of_reach_ends_soon_after_the_jaw_reaches_its_end(gripper):
     loop.spawn(make_part('C', radius=0.008), 0.11)
     future = loop.submit_grasp(GraspGoal(part=make_part('C', radius=0.008), scheme='basic',
                                          max_current=2.0, timeout=20.0))
-    gap = gripper.probe.gap()
-    run_until(loop, future, 10000)
+    touched = set()
+    for _ in range(10000):
+        if future.done():
+            break
+        loop.tick()
+        touched |= set(gripper.scene.contacts(gripper.part_body)['body'].tolist())
     outcome = future.result()
-    # The contact link never touched it (the simulation's truth: the part did not move), so
-    # the grasp names no contact within reach, not a stall in contact.
-    assert gripper.probe.gap() == pytest.approx(gap, abs=1e-4)
+    # The contact link never touched it (the simulation's truth: the engine's contacts of the
+    # part, every tick), so the grasp names no contact within reach, not a stall in contact.
+    assert touched == {'guide', 'wall'}, touched
     assert [stage for _, stage in outcome.history] == [APPROACH, FAILED]
     assert outcome.error_code == ERROR_OUTSIDE_ADAPTIVITY_AREA, outcome.message
     assert 'no contact within reach' in outcome.message

@@ -124,8 +124,10 @@ def test_a_part_jam_through_the_service_is_never_located_and_reset_frees_the_par
     assert result.error_code in (RESULT.ERROR_STALLED, RESULT.ERROR_TIMEOUT), result.message
     assert not any(located(state) for state in client.states)
     assert result.final_state.distance_to_stop > 0.005, result.final_state.distance_to_stop
-    # reset frees the part: the next grasp of it is located
+    # The contact link slid over the wedged part (the jaw is past it): after reset the jam is
+    # gone, and the part placed again is located.
     assert client.trigger('reset').success
+    assert client.spawn(preset_part('T1'), 0.03).success
     again = client.grasp(make_goal(preset_part('T1'), 'joint_b_fixed'), timeout=60.0)
     assert again.success, again.message
     assert client.trigger('release', 30.0).success

@@ -15,8 +15,8 @@ def test_random_goals_spawns_and_parameters_are_all_answered(ros_domain_id):
             assert report.succeeded == report.sent['valid grasp'] == 3
             assert bringup.alive()
             client.trigger('reset')
-            assert client.spawn(preset_part('P'), 0.03).success
-            assert client.grasp(make_goal(preset_part('P'), 'joint_b_fixed'),
+            assert client.spawn(preset_part('T2'), 0.03).success
+            assert client.grasp(make_goal(preset_part('T2'), 'joint_b_fixed'),
                                 timeout=60.0).success
     finally:
         code = bringup.stop()

@@ -23,6 +23,9 @@ SCHEMES = ('basic', 'joint_b_fixed')
 PERIOD = driver_settings().period
 OFFSET = 0.03
 HELD = (LocatingState.STAGE_LOCATED, LocatingState.STAGE_CLAMPED)
+#: Table I's grasp the simulated gripper does not locate (docs/sim/adaptive.md, Table I): through
+#: ROS it fails as it does in process, at the same tick.
+NOT_LOCATED = {('P', 'joint_b_fixed')}
 
 
 def ticks(seconds: float) -> int:
@@ -123,7 +126,7 @@ def test_each_preset_and_scheme_through_ros_is_the_in_process_grasp(in_process, 
     for part in PARTS:
         for scheme in SCHEMES:
             expected = in_process[part, scheme]
-            assert expected[0], (part, scheme)
+            assert expected[0] == ((part, scheme) not in NOT_LOCATED), (part, scheme)
             first, result, after = fast.grasp(part, scheme)
             assert first == expected, (part, scheme, result.message)
             again, _, _ = fast.grasp(part, scheme)

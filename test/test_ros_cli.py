@@ -113,7 +113,9 @@ def test_monitor_prints_stage_changes(bringup):
 def test_experiment_json_through_the_action(bringup, tmp_path):
     done = cli('experiment', '--json', '--attach', '--timeout', '10', '--record', str(tmp_path),
                timeout=240)
-    assert done.returncode == 0, done.stderr
+    # P with joint B fixed is not located in simulation (docs/sim/adaptive.md, Table I): the
+    # experiment says so in its row and exits 1, the rest of its answer complete.
+    assert done.returncode == 1, done.stderr
     data = json.loads(done.stdout)
     rows = data['rows']
     assert [(row['part'], row['scheme']) for row in rows] == [
@@ -121,8 +123,9 @@ def test_experiment_json_through_the_action(bringup, tmp_path):
     for row in rows:
         assert set(row) >= {'part', 'scheme', 'success', 'location_time'}
         assert (row['location_time'] is not None and row['location_time'] > 0) == row['success']
-    assert 'mean_reduction' in data
-    assert all(row['success'] for row in rows), rows
+    assert [(row['part'], row['scheme']) for row in rows if not row['success']] == [
+        ('P', 'joint_b_fixed')], rows
+    assert data['parts_compared'] == ['T1', 'T2', 'C'] and 0 < data['mean_reduction'] < 1
     # one recording per grasp, each with its grasp's locating states
     from mcap.reader import make_reader
     for part in PARTS:

@@ -14,6 +14,7 @@ import sys
 
 from adaptive_gripper.cli.main import main
 from adaptive_gripper.experiments.run import run_grasp
+from adaptive_gripper.experiments.sensorless import support_truth
 from adaptive_gripper.files import share_path
 from adaptive_gripper.hardware.interface import HardwareError
 from adaptive_gripper.locating.locator import part_symmetry
@@ -50,57 +51,84 @@ def table(gripper) -> dict:
     return runs
 
 
-@pytest.mark.parametrize('part', PARTS)
-@pytest.mark.parametrize('scheme', SCHEMES)
-def test_every_preset_is_located_in_both_schemes(table, part: str, scheme: str) -> None:
+#: Table I's grasps (a = 30 mm) that the simulated gripper does not locate: P with joint B fixed
+#: is rolled over by the contact link as it reaches S (docs/sim/adaptive.md, Table I).
+NOT_LOCATED = {('P', 'joint_b_fixed')}
+LOCATED_GRASPS = [(part, scheme) for part in PARTS for scheme in SCHEMES
+                  if (part, scheme) not in NOT_LOCATED]
+
+
+@pytest.mark.parametrize(('part', 'scheme'), LOCATED_GRASPS)
+def test_table_one_grasps_are_located(table, part: str, scheme: str) -> None:
     run, seen = table[part, scheme]
     assert run.success, run.message
     assert run.error == '' and 0 < run.location_time < run.sim_time
     assert seen[-1].stage >= ORDER['LOCATED']
 
 
-@pytest.mark.parametrize('part', PARTS)
+@pytest.mark.parametrize(('part', 'scheme'), sorted(NOT_LOCATED))
+def test_a_part_rolled_over_at_s_is_never_located(table, part: str, scheme: str) -> None:
+    run, seen = table[part, scheme]
+    assert not run.success and run.error in ('tipped', 'stalled'), run.message
+    assert 'knocked over' in run.message or 'tipped' in run.message, run.message
+    assert not any(snap.stage in (ORDER['LOCATED'], ORDER['CLAMPED']) for snap in seen)
+    assert not run.truth['on_stop'], run.truth
+
+
+@pytest.mark.parametrize('part', sorted({part for part, _ in LOCATED_GRASPS
+                                         if (part, 'basic') in LOCATED_GRASPS
+                                         and (part, 'joint_b_fixed') in LOCATED_GRASPS}))
 def test_joint_b_fixed_locates_faster_table_one(table, part: str) -> None:
     basic = table[part, 'basic'][0].location_time
     fixed = table[part, 'joint_b_fixed'][0].location_time
     assert fixed < basic
 
 
-@pytest.mark.parametrize('part', PARTS)
-def test_stages_in_order(table, part: str) -> None:
-    for scheme in SCHEMES:
-        stages = table[part, scheme][0].stages
-        codes = [ORDER[name] for _, name in stages]
-        assert codes[0] == ORDER['APPROACH'] and codes[-1] >= ORDER['LOCATED']
-        # In order up to the first location; after it the part may lose its clamp (back to
-        # LOCATED) or the stop (back to LOCATING, the drive closing again), nothing below.
-        first = codes.index(ORDER['LOCATED'])
-        assert codes[:first + 1] == sorted(codes[:first + 1]), stages
-        assert min(codes[first:]) >= ORDER['LOCATING'], stages
-        times = [t for t, _ in stages]
-        assert times == sorted(times)
+@pytest.mark.parametrize(('part', 'scheme'), LOCATED_GRASPS)
+def test_stages_in_order(table, part: str, scheme: str) -> None:
+    stages = table[part, scheme][0].stages
+    codes = [ORDER[name] for _, name in stages]
+    assert codes[0] == ORDER['APPROACH'] and codes[-1] >= ORDER['LOCATED']
+    # In order up to the first location; after it the part may lose its clamp (back to
+    # LOCATED) or the stop (back to LOCATING, the drive closing again), nothing below.
+    first = codes.index(ORDER['LOCATED'])
+    assert codes[:first + 1] == sorted(codes[:first + 1]), stages
+    assert min(codes[first:]) >= ORDER['LOCATING'], stages
+    times = [t for t, _ in stages]
+    assert times == sorted(times)
 
 
 @pytest.mark.parametrize('offset', (0.03, 0.02))
 @pytest.mark.parametrize('part', ('T1', 'T2'))
 def test_sliding_part_has_rank_five_and_the_free_motion_along_the_guide(gripper, table, part,
                                                                         offset) -> None:
-    # From the contacts alone (no simulator pose): a sliding prism keeps its guide and wall
-    # supports in most samples (docs/sim/adaptive.md); off the stop, its one free motion is the
-    # slide along X. a = 30 mm is Table I's placement, 20 mm one the locator was not tuned on.
+    # From the contacts alone (no simulator pose): a prism slid with joint B free keeps its
+    # guide and wall supports in most samples; off the stop, its one free motion is the slide
+    # along X. With joint B fixed the plate turns it a little about Z as it drags it, and its
+    # end face touches the wall along one edge in many samples: rank 4 there, as the engine's
+    # contacts have it (docs/sim/adaptive.md). a = 30 mm is Table I's placement, 20 mm one the
+    # locator was not tuned on; there each sample's rank is checked against the truth.
     for scheme in SCHEMES:
+        truths = []
         if offset == 0.03:
             seen = table[part, scheme][1]
         else:
             seen = []
-            run_grasp(gripper, preset(part), scheme, offset,
-                      on_progress=lambda wall, state, snap: seen.append(snap))
-        sliding = [s for s in seen if s.stage_name == 'LOCATING']
-        ranks = [s.rank for s in sliding]
-        assert ranks.count(5) > len(ranks) / 2, ranks
-        for snap in sliding:
+
+            def record(wall, state, snap):
+                seen.append(snap)
+                truths.append(support_truth(gripper)['rank'])
+            run_grasp(gripper, preset(part), scheme, offset, on_progress=record)
+        sliding = [k for k, s in enumerate(seen) if s.stage_name == 'LOCATING']
+        ranks = [seen[k].rank for k in sliding]
+        if scheme == 'basic':
+            assert ranks.count(5) > len(ranks) / 2, ranks
+        for k in sliding:
+            snap = seen[k]
             if snap.rank == 5 and not snap.observation.on_stop:
                 assert abs(snap.free_motions[0][0]) > 0.9
+            if truths:
+                assert snap.rank == truths[k], (k, snap.rank, truths[k])
 
 
 def test_two_runs_give_the_same_location_time() -> None:

@@ -30,7 +30,8 @@ def test_a_slower_drive_locates_later_and_names_what_it_does_not_locate(capsys):
     for scheme in table1.SCHEMES:
         default = [runs[part, scheme].location_time for part in table1.PARTS]
         assert all(later is None or later > time
-                   for later, time in zip(slow[scheme], default)), (scheme, slow)
+                   for later, time in zip(slow[scheme], default) if time is not None), \
+            (scheme, slow)
 
 
 @pytest.mark.parametrize('argv, words', [

@@ -73,7 +73,7 @@ def parse_arguments(argv: 'list[str] | None' = None) -> argparse.Namespace:
 
 
 def main(argv: 'list[str] | None' = None) -> int:
-    """Print the simulated Table I beside the paper's; exit 1 if a grasp failed."""
+    """Print the simulated Table I beside the paper's; exit 1 if a grasp was not located."""
     args = parse_arguments(argv)
     motor = design_motor(load_design(None, 'adaptive'))
     if args.gear_ratio is not None:
@@ -91,35 +91,43 @@ def main(argv: 'list[str] | None' = None) -> int:
                 if not run.success]
     times = {scheme: {part: runs[part, scheme].location_time for part in PARTS}
              for scheme in SCHEMES}
+    # The means and the reduction over the parts located under both schemes, as the paper's.
+    both = [part for part in PARTS
+            if all(times[scheme][part] is not None for scheme in SCHEMES)]
     print(f'{"location time, s":26}' + ''.join(f'{part:>8}' for part in PARTS)
           + f'{"mean":>8}')
-    failed = False
     for scheme in SCHEMES:
         row = times[scheme]
-        failed = failed or any(value is None for value in row.values())
         cells = ''.join(f'{value:8.3f}' if value is not None else f'{"failed":>8}'
                         for value in row.values())
-        mean = (f'{sum(row.values()) / len(row):8.3f}' if not failed else f'{"-":>8}')
+        mean = (f'{sum(row[part] for part in both) / len(both):8.3f}' if both
+                else f'{"-":>8}')
         print(f'{"simulation, " + scheme:26}{cells}{mean}')
     for scheme in SCHEMES:
         row = PAPER[scheme]
         print(f'{"paper, " + scheme:26}' + ''.join(f'{row[p]:8.2f}' for p in PARTS)
               + f'{sum(row.values()) / len(row):8.2f}')
-    if failed:
-        print(f'a grasp failed ({"; ".join(failures)}): no reduction')
-        return 1
     print(f'{"paper / simulation":26}' + ''.join(
-        f'{PAPER["basic"][p] / times["basic"][p]:8.1f}' for p in PARTS) + '   (basic)')
+        f'{PAPER["basic"][p] / times["basic"][p]:8.1f}' if times['basic'][p] else f'{"-":>8}'
+        for p in PARTS) + '   (basic)')
     print(f'{"":26}' + ''.join(
-        f'{PAPER["joint_b_fixed"][p] / times["joint_b_fixed"][p]:8.1f}' for p in PARTS)
-        + '   (joint B fixed)')
-    per_part = ', '.join(
-        f'{part} {100 * (1 - times["joint_b_fixed"][part] / times["basic"][part]):.0f} %'
-        for part in PARTS)
-    print(f'mean reduction with joint B fixed: simulation '
-          f'{100 * reduction(times["basic"], times["joint_b_fixed"]):.1f} %, paper '
-          f'{100 * reduction(PAPER["basic"], PAPER["joint_b_fixed"]):.1f} % '
-          f'(per part: {per_part})')
+        f'{PAPER["joint_b_fixed"][p] / times["joint_b_fixed"][p]:8.1f}'
+        if times['joint_b_fixed'][p] else f'{"-":>8}' for p in PARTS) + '   (joint B fixed)')
+    if both:
+        per_part = ', '.join(
+            f'{part} {100 * (1 - times["joint_b_fixed"][part] / times["basic"][part]):.0f} %'
+            for part in both)
+        located = {scheme: {part: times[scheme][part] for part in both} for scheme in SCHEMES}
+        print(f'mean reduction with joint B fixed: simulation '
+              f'{100 * reduction(located["basic"], located["joint_b_fixed"]):.1f} % over '
+              f'{", ".join(both)}, paper '
+              f'{100 * reduction(PAPER["basic"], PAPER["joint_b_fixed"]):.1f} % '
+              f'(per part: {per_part})')
+    else:
+        print('mean reduction with joint B fixed: no part located under both schemes')
+    if failures:
+        print(f'not located ({"; ".join(failures)}): exit 1')
+        return 1
     return 0
 
 
