@@ -61,10 +61,17 @@ def moved_by(gripper, loop, force, point, ticks: int = 50) -> tuple[float, float
 @pytest.mark.parametrize('part, scheme', [('T1', 'basic'), ('T1', 'joint_b_fixed'),
                                           ('T2', 'joint_b_fixed')])
 def test_a_clamped_part_holds_under_the_stated_disturbance(gripper, part, scheme):
+    # Each push on a part reported CLAMPED just before it: a push can leave the part located
+    # but no longer clamped (the stage then says so), so each one starts from a new grasp.
     loop, observation = clamped_hold(gripper, part, scheme)
-    wrench, points = observation.clamp_wrench, observation.support_points
-    centre = points.mean(axis=0)
-    for push in clamp_disturbances(wrench, points, ObserverConfig().clamp_margin):
+    pushes = clamp_disturbances(observation.clamp_wrench, observation.support_points,
+                                ObserverConfig().clamp_margin)
+    for index in range(len(pushes)):
+        if index:
+            loop, observation = clamped_hold(gripper, part, scheme)
+        push = clamp_disturbances(observation.clamp_wrench, observation.support_points,
+                                  ObserverConfig().clamp_margin)[index]
+        centre = observation.support_points.mean(axis=0)
         distance, angle = moved_by(gripper, loop, push[:3], centre)
         assert distance < STILL_DISTANCE and angle < STILL_ANGLE, (push[:3], distance, angle)
 

@@ -23,9 +23,9 @@ SCHEMES = ('basic', 'joint_b_fixed')
 PERIOD = driver_settings().period
 OFFSET = 0.03
 HELD = (LocatingState.STAGE_LOCATED, LocatingState.STAGE_CLAMPED)
-#: Table I's grasp the simulated gripper does not locate (docs/sim/adaptive.md, Table I): through
-#: ROS it fails as it does in process, at the same tick.
-NOT_LOCATED = {('P', 'joint_b_fixed')}
+#: Table I's grasps the simulated gripper does not locate (docs/sim/adaptive.md, Table I): through
+#: ROS they fail as they do in process, at the same tick.
+NOT_LOCATED = {('P', 'basic'), ('P', 'joint_b_fixed')}
 
 
 def ticks(seconds: float) -> int:

@@ -118,10 +118,15 @@ def grasp_until_stage(client, goal, stage, timeout=20.0):
     return handle
 
 
+#: Where each preset is placed: Table I's 30 mm, P at 10 mm (with joint B free the contact link
+#: rolls P over before S from 20 mm on: docs/sim/adaptive.md, Table I).
+PLACEMENT = {'T1': 0.03, 'T2': 0.03, 'C': 0.03, 'P': 0.01}
+
+
 @pytest.mark.parametrize('part', ['T1', 'T2', 'C', 'P'])
 def test_grasp_each_preset_stages_and_ranks(gripper, part):
     recorder = gripper.recorder
-    assert gripper.spawn(preset_part(part), 0.03).success
+    assert gripper.spawn(preset_part(part), PLACEMENT[part]).success
     # the spawn's idle state is out before the grasp starts
     assert gripper.spin_until(lambda: recorder.states and
                               recorder.states[-1].stage == STAGE.STAGE_IDLE, 10.0)

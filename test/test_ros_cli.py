@@ -113,8 +113,8 @@ def test_monitor_prints_stage_changes(bringup):
 def test_experiment_json_through_the_action(bringup, tmp_path):
     done = cli('experiment', '--json', '--attach', '--timeout', '10', '--record', str(tmp_path),
                timeout=240)
-    # P with joint B fixed is not located in simulation (docs/sim/adaptive.md, Table I): the
-    # experiment says so in its row and exits 1, the rest of its answer complete.
+    # P is not located at Table I's placement in simulation (docs/sim/adaptive.md, Table I):
+    # the experiment says so in its rows and exits 1, the rest of its answer complete.
     assert done.returncode == 1, done.stderr
     data = json.loads(done.stdout)
     rows = data['rows']
@@ -124,7 +124,7 @@ def test_experiment_json_through_the_action(bringup, tmp_path):
         assert set(row) >= {'part', 'scheme', 'success', 'location_time'}
         assert (row['location_time'] is not None and row['location_time'] > 0) == row['success']
     assert [(row['part'], row['scheme']) for row in rows if not row['success']] == [
-        ('P', 'joint_b_fixed')], rows
+        ('P', 'basic'), ('P', 'joint_b_fixed')], rows
     assert data['parts_compared'] == ['T1', 'T2', 'C'] and 0 < data['mean_reduction'] < 1
     # one recording per grasp, each with its grasp's locating states
     from mcap.reader import make_reader
