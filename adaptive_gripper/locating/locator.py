@@ -9,10 +9,13 @@ stop has its axis at x = z = R, along +Y).
 
 Every sample is judged on its own contacts: what the part touches at that moment. A physics
 engine (and a tactile sensor) reports a face contact as a few points that come and go from one
-sample to the next, and a part rocking under the clamp shows only an edge for a while; the stage
-machine's hysteresis (:class:`~adaptive_gripper.locating.stages.StageConfig`) rides over such
-flicker, but a support the part no longer touches never counts: a part that has tipped off a
-support is not located, however recently it rested on it.
+sample to the next, and a part rocking under the clamp shows only an edge for a while. A support
+the part no longer touches never counts: a part that has tipped off a support is not located,
+however recently it rested on it. The stage machine's hysteresis
+(:class:`~adaptive_gripper.locating.stages.StageConfig`) rides over the flicker: a stage is
+entered once its condition has held for ``confirm_time`` and left once it has been lost for
+``drop_time``; the rank and the supports of a snapshot are always its own sample's, and a grasp
+answers success only on samples located by their own contacts.
 """
 
 from dataclasses import dataclass
