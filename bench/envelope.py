@@ -6,7 +6,8 @@ turn psi) and ``config/sweeps/adaptive_design.yaml`` (the design study) on the s
 resuming the CSVs of ``docs/sim``, draws the envelope (``docs/sim/envelope.png``) and prints:
 
 - per part and scheme, how many of the turns are located at each gap, and the envelope's
-  limit: the largest gap up to which every placement of the grid is located;
+  limits: the largest gap up to which every placement of the grid is located, over every turn
+  and square to S (psi = 0) alone (with the gaps located square to S beyond it);
 - over both sweeps, the successes whose answered state is below the part's full rank, or
   whose part the simulator's truth has off the stop S when the grasp answered (both should be
   0), and the share of successes answered CLAMPED.
@@ -35,27 +36,45 @@ def full_rank(part: str) -> int:
     return 5 if preset(part).shape == 'cylinder' else 6
 
 
+def _limit(members: list[dict], offsets: list[float]) -> float:
+    """Return the largest gap up to which every member is located (nan: not the first)."""
+    limit = math.nan
+    for offset in offsets:
+        at = [row for row in members if row['offset'] == offset]
+        if not all(row['success'] for row in at):
+            break
+        limit = offset
+    return limit
+
+
 def envelope_table(rows: list[dict]) -> list[str]:
-    """Return the table's lines: located turns per gap, and the limit, per part and scheme."""
+    """
+    Return the table's lines: located turns per gap, and the limits, per part and scheme.
+
+    The limits: over every turn of the grid, and square to S (psi = 0) alone, with the gaps
+    located square to S beyond that limit.
+    """
     offsets = sorted({row['offset'] for row in rows})
     lines = ['located turns (of ' + str(len({row['yaw'] for row in rows})) + ') per gap a, mm:',
              f'{"part, scheme":20}' + ''.join(f'{a * 1e3:5.0f}' for a in offsets)
-             + '  limit, mm']
+             + '  limit, mm  limit at psi = 0, mm (and located beyond it)']
     for part in sorted({row['part'] for row in rows}):
         for scheme in ('basic', 'joint_b_fixed'):
             members = [row for row in rows if row['part'] == part and row['scheme'] == scheme]
             if not members:
                 continue
-            counts, limit = [], math.nan
-            for offset in offsets:
-                at = [row for row in members if row['offset'] == offset]
-                counts.append(sum(bool(row['success']) for row in at))
-            for offset, count in zip(offsets, counts):
-                if count < sum(row['offset'] == offset for row in members):
-                    break
-                limit = offset
+            counts = [sum(bool(row['success']) for row in members if row['offset'] == offset)
+                      for offset in offsets]
+            square = [row for row in members if row['yaw'] == 0.0]
+            limit, square_limit = _limit(members, offsets), _limit(square, offsets)
+            beyond = [f'{row["offset"] * 1e3:.0f}' for row in sorted(
+                square, key=lambda row: row['offset']) if row['success']
+                and not row['offset'] <= square_limit]
             lines.append(f'{part + ", " + scheme:20}' + ''.join(f'{c:5d}' for c in counts)
-                         + (f'  {limit * 1e3:9.0f}' if math.isfinite(limit) else '  none'))
+                         + (f'  {limit * 1e3:9.0f}' if math.isfinite(limit) else '       none')
+                         + (f'  {square_limit * 1e3:9.0f}' if math.isfinite(square_limit)
+                            else '       none')
+                         + (f' ({", ".join(beyond)})' if beyond else ''))
     return lines
 
 

@@ -92,7 +92,11 @@ def sim() -> dict:
 
 
 def timeline_numbers() -> dict:
-    """Return each Table I grasp's outcome as its timeline states it (in process)."""
+    """
+    Return each Table I grasp's outcome as its timeline states it (in process).
+
+    A grasp that fails has its error's name and no location time (None, not 0).
+    """
     from adaptive_gripper.parts import preset
     from adaptive_gripper.sim.backend import create_simulation
     from adaptive_gripper.experiments.run import run_grasp
@@ -103,7 +107,8 @@ def timeline_numbers() -> dict:
             for scheme in SCHEMES:
                 run = run_grasp(gripper, preset(part), scheme, 0.03)
                 numbers[f'{part}_{scheme}'] = {
-                    'success': run.success, 'location_time': rounded(run.location_time or 0.0),
+                    'success': run.success, 'error': run.error,
+                    'location_time': (rounded(run.location_time) if run.success else None),
                     'sim_time': rounded(run.sim_time)}
     finally:
         gripper.close()

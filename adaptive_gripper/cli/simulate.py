@@ -145,8 +145,10 @@ def run(args: argparse.Namespace) -> int:
         gripper.close()
     if args.plot is not None:
         from adaptive_gripper.plots.timeline import plot_timeline
+        said = (outcome.message if outcome.success
+                else f'failed ({outcome.error}): {outcome.message}')
         plot_timeline(progress.samples, args.plot, f'{design} gripper, {args.part} '
-                      f'({args.scheme}), a = {args.offset * 1e3:g} mm: {outcome.message}')
+                      f'({args.scheme}), a = {args.offset * 1e3:g} mm: {said}')
     result = outcome.as_dict()
     result.update(part=args.part, scheme=args.scheme, design=design, offset=args.offset)
     if args.json:

@@ -9,6 +9,7 @@ through ROS.
 from dataclasses import dataclass
 import math
 from pathlib import Path
+import textwrap
 from typing import Sequence
 
 from adaptive_gripper.locating.stages import ADAPTING, LOCATED, STAGE_NAMES
@@ -96,7 +97,8 @@ def plot_timeline(samples: Sequence[TimelineSample], path: 'str | Path', title: 
             top.annotate(f'{label} {moment:.3f} s', (moment, 0.2), fontsize=7,
                          xytext=(3, 0), textcoords='offset points')
     if title:
-        figure.suptitle(title, fontsize=10)
+        # Wrapped: a failure's message is longer than the figure is wide.
+        figure.suptitle(textwrap.fill(title, 110), fontsize=9)
     figure.tight_layout()
     path = Path(path)
     figure.savefig(path, dpi=110)
