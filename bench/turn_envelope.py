@@ -13,7 +13,11 @@ which every grasp is located square to S (the envelope in gap and turn). The hel
 placements of ``config/optimize/table1_held.yaml`` are drawn from it: between those gaps,
 square to S.
 ``--best-of DIR`` grasps the best design of an optimisation run instead (``--out`` another
-folder), for the same measurement of its envelope.
+folder), for the same measurement of its envelope. ``--held-out`` grasps the specification's
+held-out placements instead of the grid (the optimiser's own held-out comparison of that design,
+without its trials) and prints their mean and worst location time, located and stalled grasps,
+and the failures: ``--held-out --best-of DIR`` and ``--held-out`` alone re-measure a study's
+comparison on today's engine.
 """
 
 import argparse
@@ -58,15 +62,19 @@ def main() -> int:
     parser.add_argument('--best-of', default=None, metavar='DIR',
                         help="grasp the best design of an optimisation run's DIR/trials.csv "
                              '(its variables, as the optimiser set them) instead of the shipped')
+    parser.add_argument('--held-out', action='store_true',
+                        help="grasp the specification's held-out placements, not the grid")
     args = parser.parse_args()
     spec = load_spec(args.spec)
     values, label = ({}, 'shipped') if args.best_of is None else best_values(
         Path(args.best_of) / 'trials.csv', [v.name for v in spec['variables']])
     setup, problem = design_setup(values, spec['_base'], spec['fixed'])
     assert problem is None, problem
-    placements = [(o, y) for o in OFFSETS for y in YAWS]
+    placements = (spec['held_out'] if args.held_out
+                  else [(o, y) for o in OFFSETS for y in YAWS])
     work = grasp_tasks(spec, values, setup, placements, spec['family'], spec['schemes'], label)
-    record = Record(Path(args.out), f'turn-envelope-{label}-' + spec['identity'])
+    kind = 'held-out' if args.held_out else 'turn-envelope'
+    record = Record(Path(args.out), f'{kind}-{label}-' + spec['identity'])
     todo = [task for task in work if task['key'] not in record.rows]
     print(f'{label}: {len(work)} grasps, {len(todo)} to run', file=sys.stderr, flush=True)
     engine = LocalEngine(args.workers)
@@ -76,6 +84,14 @@ def main() -> int:
         engine.close()
         record.close()
     rows = [record.rows[task['key']] for task in work]
+    if args.held_out:
+        held = evaluate(rows)
+        print(f'{label} on the {len(placements)} held-out placements of {args.spec}: mean '
+              f'{held.mean_time:.3f} s, worst {held.worst_time:.3f} s over the located, '
+              f'{held.located}/{held.grasps} located, {held.stalled} stalled')
+        for failure in held.failures:
+            print(f'  {failure}')
+        return 0
     print(f'{label}: located of ' + str(len(spec['family']) * len(spec['schemes']))
           + ' (parts x schemes) per gap a (rows) and turn psi (columns, rad)')
     print('a mm  ' + ' '.join(f'{y:+7.3f}' for y in sorted(YAWS)))

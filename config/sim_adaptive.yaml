@@ -7,7 +7,9 @@ simulation:
   time_step: 0.001            # s, fixed physics step (1 kHz)
   solver_iterations: 200      # enough for the clamp: a part held with joint B fixed sinks at most
                               # 0.2 mm into the guide (60 let T2 sink 2-3 mm and turn off the wall)
-  solver_residual: 0.0001     # the solver stops iterating below this residual
+  solver_residual: 1.0e-9     # the solver stops iterating below this residual: at 1e-4 a
+                              # part at rest slid up to 1 mm (0.9 mm/s) once the rest of
+                              # the scene converged; at 1e-8 and below, under 0.01 mm
   gravity: 9.81               # m/s^2
   tilt: 0.35                  # rad: the gripper is turned about X so the part's weight presses its
                               # end face on the wall (back plate): the 3-2-1 scheme's loading
