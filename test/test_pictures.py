@@ -52,6 +52,15 @@ def test_fig10_and_the_timelines_show_todays_grasps():
         assert entry['numbers'] == today[Path(path).stem], (path, HINT)
 
 
+def test_a_failed_timeline_names_its_error_and_has_no_location_time():
+    for path, entry in entries('docs/ros/timelines').items():
+        numbers = entry['numbers']
+        if numbers['success']:
+            assert numbers['error'] == '' and numbers['location_time'] > 0.0, path
+        else:
+            assert numbers['error'] and numbers['location_time'] is None, path
+
+
 def test_the_sweep_pictures_show_their_csvs():
     pictures = bench()
     for name in ('design_study', 'envelope'):

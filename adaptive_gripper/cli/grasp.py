@@ -87,7 +87,7 @@ class TimelineRecorder:
                                   current=self.motors[key].current,
                                   position=self.motors[key].position,
                                   distance=self.states[key].distance_to_stop) for key in keys]
-        plot_timeline(samples, path, title)
+        plot_timeline(samples, path, title, failed=not result.success)
 
 
 def _key(message: Any) -> int:

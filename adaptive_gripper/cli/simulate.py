@@ -148,7 +148,8 @@ def run(args: argparse.Namespace) -> int:
         said = (outcome.message if outcome.success
                 else f'failed ({outcome.error}): {outcome.message}')
         plot_timeline(progress.samples, args.plot, f'{design} gripper, {args.part} '
-                      f'({args.scheme}), a = {args.offset * 1e3:g} mm: {said}')
+                      f'({args.scheme}), a = {args.offset * 1e3:g} mm: {said}',
+                      failed=not outcome.success)
     result = outcome.as_dict()
     result.update(part=args.part, scheme=args.scheme, design=design, offset=args.offset)
     if args.json:

@@ -40,17 +40,20 @@ class TimelineSample:
     distance: float
 
 
-def plot_timeline(samples: Sequence[TimelineSample], path: 'str | Path', title: str = '') -> Path:
+def plot_timeline(samples: Sequence[TimelineSample], path: 'str | Path', title: str = '',
+                  failed: bool = False) -> Path:
     """
     Draw the timeline of a grasp into a PNG file.
 
     Top: the stages as coloured bands and the rank; middle: the motor current; bottom: the
     motor position and the distance to the stop. Dashed lines mark the first contact (the
-    first sample at ADAPTING or beyond) and the moment the part is located.
+    first sample at ADAPTING or beyond) and the moment the part is located; in a grasp that
+    failed, the first LOCATED sample is marked as not held (the success rule wants it held).
 
     :param samples: the grasp's samples in time order (at least one)
     :param path: the PNG file to write
     :param title: the figure's title
+    :param failed: the grasp ended without success
     :return: the path written
     :raises ValueError: no samples
     """
@@ -88,7 +91,8 @@ def plot_timeline(samples: Sequence[TimelineSample], path: 'str | Path', title: 
                      for sample in samples], color='tab:green', lw=1)
     gap.set_ylabel('distance to the stop, mm', color='tab:green')
     bottom.set_xlabel('time since the start of the grasp, s')
-    for stage, label in ((ADAPTING, 'first contact'), (LOCATED, 'located')):
+    for stage, label in ((ADAPTING, 'first contact'),
+                         (LOCATED, 'located, not held:' if failed else 'located')):
         moment = next((sample.time for sample in samples if sample.stage >= stage
                        and sample.stage <= 5), None)
         if moment is not None:
