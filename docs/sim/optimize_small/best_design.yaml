@@ -1,9 +1,9 @@
-# The best design of config/optimize/small.yaml: trial 2 (seed 0), written by adaptive-gripper optimize.
-# On the tuning placements: mean_time 0.376, worst_time 0.756.
+# The best design of config/optimize/small.yaml: trial 9 (seed 0), written by adaptive-gripper optimize.
+# On the tuning placements: mean_time 0.399, worst_time 0.704.
 # The variables chosen (the rest is the base design, config/design/adaptive.yaml):
-#   linkage.crank_scale: 1.025034884505077
-#   sim.linkage.springs.joint_b.stiffness: 0.9188297505865598
-#   drive.voltage: 17.672964844509263
+#   linkage.crank_scale: 1.16126270037994
+#   sim.linkage.springs.joint_b.stiffness: 0.5961095216896989
+#   drive.voltage: 16.0247625865781
 # drive.voltage is the supply; the grasps closed at it too (the driver's close_voltage parameter).
 # Held while tuning: grasp.timeout = 3
 design: adaptive
@@ -24,11 +24,11 @@ friction:
 linkage:
   points:
     O:
-    - -0.021742427961553356
-    - 0.1557224000539493
+    - -0.031223883946443827
+    - 0.16509487378613988
     Q:
-    - -0.021742427961553356
-    - 0.1307224000539493
+    - -0.031223883946443827
+    - 0.14009487378613988
     B:
     - 0.0146
     - 0.0852
@@ -63,7 +63,7 @@ linkage:
   - 1.2
   springs:
     joint_b:
-      stiffness: 0.9188297505865598
+      stiffness: 0.5961095216896989
       damping: 0.005
       rest: 0.0
       range:
@@ -82,7 +82,7 @@ linkage:
   end_stop_stiffness: 0.0
   lock_force: 5.0
 drive:
-  supply_voltage: 17.672964844509263
+  supply_voltage: 16.0247625865781
   max_current: 10.0
   resistance: 1.0
   inductance: 0.0004
