@@ -7,7 +7,10 @@ paper's example and of ``rigid_jaw_large.yaml``), the labelled linkage and the F
 study, working envelope, the step at S by joint B's spring, rigid-jaw area) from their CSVs in
 docs/sim (resumed: a sweep runs only the points its CSV lacks, so a first run of the rigid-area
 grids takes a while), and the design optimisations' history and Pareto front from their
-records in docs/sim/optimize_small and docs/sim/optimize_table1 (resumed the same way). It writes
+records in docs/sim/optimize_small and docs/sim/optimize_table1 (resumed the same way). A
+resumed row is keyed by the engine file's name, not by its contents nor by the code: after a
+change of ``config/sim_*.yaml`` or of the simulation or the locator, move the CSVs and records
+away first, or the pictures redraw the old rows. It writes
 ``docs/pictures.json``: per picture, what makes it and the numbers drawn on it.
 ``test/test_pictures.py`` recomputes those numbers from the code (the grasps in process, the
 sweep numbers from the CSVs) and fails when a picture no longer matches: then run this again.
