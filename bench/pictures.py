@@ -7,7 +7,10 @@ paper's example and of ``rigid_jaw_large.yaml``), the labelled linkage and the F
 study, working envelope, the step at S by joint B's spring, rigid-jaw area) from their CSVs in
 docs/sim (resumed: a sweep runs only the points its CSV lacks, so a first run of the rigid-area
 grids takes a while), and the design optimisations' history and Pareto front from their
-records in docs/sim/optimize_small and docs/sim/optimize_table1 (resumed the same way). It writes
+records in docs/sim/optimize_small and docs/sim/optimize_table1 (resumed the same way). A
+resumed row is keyed by the engine file's name, not by its contents nor by the code: after a
+change of ``config/sim_*.yaml`` or of the simulation or the locator, move the CSVs and records
+away first, or the pictures redraw the old rows. It writes
 ``docs/pictures.json``: per picture, what makes it and the numbers drawn on it.
 ``test/test_pictures.py`` recomputes those numbers from the code (the grasps in process, the
 sweep numbers from the CSVs) and fails when a picture no longer matches: then run this again.
@@ -92,7 +95,11 @@ def sim() -> dict:
 
 
 def timeline_numbers() -> dict:
-    """Return each Table I grasp's outcome as its timeline states it (in process)."""
+    """
+    Return each Table I grasp's outcome as its timeline states it (in process).
+
+    A grasp that fails has its error's name and no location time (None, not 0).
+    """
     from adaptive_gripper.parts import preset
     from adaptive_gripper.sim.backend import create_simulation
     from adaptive_gripper.experiments.run import run_grasp
@@ -103,7 +110,8 @@ def timeline_numbers() -> dict:
             for scheme in SCHEMES:
                 run = run_grasp(gripper, preset(part), scheme, 0.03)
                 numbers[f'{part}_{scheme}'] = {
-                    'success': run.success, 'location_time': rounded(run.location_time or 0.0),
+                    'success': run.success, 'error': run.error,
+                    'location_time': (rounded(run.location_time) if run.success else None),
                     'sim_time': rounded(run.sim_time)}
     finally:
         gripper.close()
