@@ -8,9 +8,13 @@ study, working envelope, the step at S by joint B's spring, rigid-jaw area) from
 docs/sim (resumed: a sweep runs only the points its CSV lacks, so a first run of the rigid-area
 grids takes a while), and the design optimisations' history and Pareto front from their
 records in docs/sim/optimize_small and docs/sim/optimize_table1 (resumed the same way). A
-resumed row is keyed by the engine file's name, not by its contents nor by the code: after a
-change of ``config/sim_*.yaml`` or of the simulation or the locator, move the CSVs and records
-away first, or the pictures redraw the old rows. It writes
+row is keyed by the engine and design files' names and by what they hold
+(``sweep_spec.settings_digest``): after a change of ``config/sim_*.yaml`` or
+``config/design/*.yaml`` a sweep says how many of its rows were made with other settings and
+runs their points again; an optimisation record of other settings is not rerun (hours of
+trials): a line says so, and its pictures stay as they are until the folder is moved away. The
+code is not in the keys: after a change of the simulation or the locator, move the CSVs and
+records away first, or the pictures redraw the old rows. It writes
 ``docs/pictures.json``: per picture, what makes it and the numbers drawn on it.
 ``test/test_pictures.py`` recomputes those numbers from the code (the grasps in process, the
 sweep numbers from the CSVs) and fails when a picture no longer matches: then run this again.
@@ -237,8 +241,16 @@ OPTIMISATIONS = (('config/optimize/small.yaml', 'docs/sim/optimize_small'),
 def optimize(workers: int) -> dict:
     """Run (resume) the design optimisations of docs/sim/optimize.md and draw them."""
     import subprocess
+    from adaptive_gripper.experiments.optimize_spec import load_spec
     entries = {}
     for spec, out in OPTIMISATIONS:
+        marker = ROOT / out / 'study.json'
+        identity = load_spec(ROOT / spec)['identity']
+        if marker.exists() and json.loads(marker.read_text()).get('identity') != identity:
+            print(f'{out} was made with another specification or other engine/design settings: '
+                  f'not rerun (move it away to run {spec} again); its pictures are kept',
+                  file=sys.stderr, flush=True)
+            continue
         subprocess.run([sys.executable, '-m', 'adaptive_gripper.cli.main', 'optimize', spec,
                         '--out', out, '--workers', str(workers)], check=True, cwd=ROOT,
                        stdout=subprocess.DEVNULL)

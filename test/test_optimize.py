@@ -444,6 +444,33 @@ def test_a_folder_of_another_study_is_refused(tmp_path, capsys) -> None:
     assert not (tmp_path / 'run' / 'grasps.csv').exists()
 
 
+def test_a_record_made_with_another_engine_files_contents_is_refused(tmp_path, capsys) -> None:
+    data = yaml.safe_load((ROOT / 'config' / 'sim_adaptive.yaml').read_text())
+    engine = tmp_path / 'sim.yaml'
+    engine.write_text(yaml.safe_dump(data))
+    spec = optimize_spec.load_spec(_spec(config=str(engine)))
+    values = {'drive.voltage': 12.0, 'linkage.crank_scale': 1.0}
+    setup, _ = optimize_spec.design_setup(values, spec['_base'], spec['fixed'])
+    keys = [task['key'] for task in optimize.grasp_tasks(
+        spec, values, setup, spec['placements'], spec['family'], spec['schemes'], 'x')]
+    optimize.Record(tmp_path / 'run', spec['identity']).close()
+    # The same file read again: the same study.
+    assert optimize_spec.load_spec(_spec(config=str(engine)))['identity'] == spec['identity']
+    data['simulation']['solver_iterations'] += 1
+    engine.write_text(yaml.safe_dump(data))
+    changed = optimize_spec.load_spec(_spec(config=str(engine)))
+    assert changed['identity'] != spec['identity']
+    assert not set(keys) & {task['key'] for task in optimize.grasp_tasks(
+        changed, values, setup, changed['placements'], changed['family'], changed['schemes'],
+        'x')}
+    spec_file = tmp_path / 'spec.yaml'
+    spec_file.write_text(yaml.safe_dump(_spec(config=str(engine))))
+    assert main(['optimize', str(spec_file), '--out', str(tmp_path / 'run'), '--workers',
+                 '1']) == 2
+    assert 'engine/design settings: use another --out' in capsys.readouterr().err
+    assert (tmp_path / 'run' / 'grasps.csv').read_text().count('\n') == 1
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(not DASK.exists(), reason='distributed is not installed')
 def test_a_dask_cluster_gives_the_same_best_trial(reference, small_spec, tmp_path) -> None:

@@ -5,10 +5,12 @@ Every picture is listed with the numbers it shows, and those numbers are what th
 now (``bench/pictures.py`` regenerates both).
 """
 
+import csv
 import importlib.util
 import json
 from pathlib import Path
 
+from adaptive_gripper.experiments.sweep_spec import expand, load_spec
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -86,3 +88,34 @@ def test_the_optimisation_pictures_show_its_trials():
             entry = MANIFEST[f'{out}/{name}.png']
             assert entry['numbers'] == pictures.optimize_numbers(ROOT / out / 'trials.csv'), (
                 out, name, HINT)
+
+
+def test_a_record_of_other_settings_is_reported_not_rerun(tmp_path, monkeypatch, capsys):
+    pictures = bench()
+    folder = tmp_path / 'optimize_table1'
+    folder.mkdir()
+    (folder / 'study.json').write_text('{"identity": "0123456789abcdef"}\n')
+
+    def refuse(*args, **kwargs):
+        raise AssertionError(f'ran {args}')
+
+    monkeypatch.setattr(pictures, 'OPTIMISATIONS',
+                        (('config/optimize/table1_held.yaml', str(folder)),))
+    monkeypatch.setattr('subprocess.run', refuse)
+    assert pictures.optimize(1) == {}
+    err = capsys.readouterr().err
+    assert f'{folder} was made with another specification or other engine/design settings: ' \
+           'not rerun' in err
+    assert sorted(path.name for path in folder.iterdir()) == ['study.json']
+
+
+@pytest.mark.parametrize('spec_name, csv_name', [
+    ('adaptive_design', 'design_study'), ('adaptive_envelope', 'envelope'),
+    ('stop_signal', 'stop_signal'), ('rigid_area', 'rigid_area'),
+    ('rigid_area_psi_max', 'rigid_area_psi_max'), ('rigid_area_yaw15', 'rigid_area_yaw15')])
+def test_the_sweep_csvs_are_of_todays_settings(spec_name, csv_name):
+    # Every row's key is a point of today's engine and design files: a resume runs nothing.
+    keys = {point['key'] for point in expand(load_spec(
+        ROOT / 'config' / 'sweeps' / f'{spec_name}.yaml'))}
+    with open(ROOT / 'docs' / 'sim' / f'{csv_name}.csv', newline='') as stream:
+        assert {row['key'] for row in csv.DictReader(stream)} == keys, (csv_name, HINT)

@@ -19,12 +19,14 @@ import time
 
 from adaptive_gripper.cli.main import main
 from adaptive_gripper.control.grasp import GraspConfig
-from adaptive_gripper.experiments import sweep
+from adaptive_gripper.experiments import sweep, sweep_spec
 from adaptive_gripper.experiments.sweep import point_setup
 from adaptive_gripper.experiments.sweep_spec import expand, load_spec, SpecError
+from adaptive_gripper.hardware.design import load_config
 from adaptive_gripper.plots.sweep import optimum, plot_sweep, read_csv
 import numpy as np
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = ROOT / 'config' / 'sweeps' / 'rigid_area_small.yaml'
@@ -287,6 +289,71 @@ def test_crank_scale_moves_the_frame_pivots_only(scale) -> None:
     np.testing.assert_allclose(moved['E'] - moved['O'], moved['F'] - moved['Q'], atol=1e-12)
     for name in 'BEFGH':
         np.testing.assert_array_equal(moved[name], base[name])
+
+
+def _engine_copy(folder: Path, name: str = 'sim.yaml', **simulation) -> Path:
+    """Write the packaged rigid engine file with ``simulation`` values changed; return it."""
+    data = yaml.safe_load((ROOT / 'config' / 'sim_rigid.yaml').read_text())
+    data['simulation'].update(simulation)
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / name
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_keys_hold_the_settings_loaded_not_where_they_are_read() -> None:
+    spec = {'design': 'rigid', 'parts': [{'shape': 'cylinder', 'radius': 0.01, 'length': 0.038}],
+            'offsets': [0.02]}
+    packaged = expand(load_spec(spec))[0]
+    # The packaged engine file named, as a path: another name, the same settings.
+    named = expand(load_spec(dict(spec, config=str(ROOT / 'config' / 'sim_rigid.yaml'))))[0]
+    assert named['settings'] == packaged['settings'] and named['key'] != packaged['key']
+    for tweak in ({'settle_time': 0.2}, {'solver_iterations': 61}):
+        changed = sweep_spec.settings_digest(load_config(None, 'rigid') | {
+            'simulation': {**load_config(None, 'rigid')['simulation'], **tweak}})
+        assert changed != packaged['settings']
+
+
+def test_a_design_files_contents_are_in_the_key(tmp_path) -> None:
+    data = yaml.safe_load((ROOT / 'config' / 'design' / 'rigid.yaml').read_text())
+    design = tmp_path / 'rigid.yaml'
+    design.write_text(yaml.safe_dump(data))
+    spec = {'design': 'rigid', 'design_file': str(design), 'offsets': [0.02],
+            'parts': [{'shape': 'cylinder', 'radius': 0.01, 'length': 0.038}]}
+    before = expand(load_spec(spec))[0]
+    data['friction'] = {key: value * 1.5 for key, value in data['friction'].items()}
+    design.write_text(yaml.safe_dump(data))
+    after = expand(load_spec(spec))[0]
+    assert after['settings'] != before['settings'] and after['key'] != before['key']
+
+
+@pytest.mark.slow
+def test_rows_of_another_engine_files_contents_run_again(tmp_path, capsys) -> None:
+    engine = _engine_copy(tmp_path / 'engine')
+    spec = {'design': 'rigid', 'config': str(engine), 'parameters': {'grasp.timeout': [1.5]},
+            'parts': [{'shape': 'cylinder', 'radius': 0.012, 'length': 0.038}],
+            'offsets': [0.0, 0.04]}
+    out = tmp_path / 'sweep.csv'
+
+    def resume() -> list:
+        ran: list = []
+        sweep.run_sweep(load_spec(spec), out, workers=1, progress=lambda *args: ran.append(args))
+        return ran
+
+    assert len(resume()) == 2
+    first = out.read_bytes()
+    capsys.readouterr()
+    # The same settings: nothing to run, the file as it was, nothing said.
+    assert resume() == [] and out.read_bytes() == first
+    assert capsys.readouterr().err == ''
+    # One setting of the same file changed: both points run again, and the resume says why.
+    _engine_copy(tmp_path / 'engine', settle_time=0.2)
+    assert len(resume()) == 2
+    assert (f'2 rows of {out} were made with other engine/design settings: not reused'
+            in capsys.readouterr().err)
+    assert set(_keys(out)).isdisjoint(row['key'] for row in csv.DictReader(
+        first.decode().splitlines()))
+    assert len(_keys(out)) == 2 and resume() == []
 
 
 # --- engines ------------------------------------------------------------------------------------

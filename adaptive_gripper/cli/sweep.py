@@ -26,7 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              'installed package)')
     parser.add_argument('--out', required=True, metavar='FILE.csv',
                         help='one row per grasp; an existing file is resumed (its points are '
-                             'not run again)')
+                             'not run again, unless made with other engine/design settings)')
     parser.add_argument('--workers', type=int, default=0,
                         help='local processes (default: the CPU count; 1: in this process)')
     parser.add_argument('--scheduler', default=None, metavar='ADDRESS',

@@ -66,8 +66,8 @@ class Record:
             except ValueError:
                 known = None
             if known != identity:
-                raise OptimizeError(f'{folder} holds a run of another specification or seed: '
-                                    'use another --out')
+                raise OptimizeError(f'{folder} holds a run of another specification, seed or '
+                                    'engine/design settings: use another --out')
         else:
             marker.write_text(json.dumps({'identity': identity}) + '\n')
         self.path = folder / 'grasps.csv'
@@ -310,7 +310,8 @@ def grasp_tasks(spec: dict, values: dict, setup: dict, placements: list, parts: 
         for scheme in schemes:
             for offset, yaw in placements:
                 inputs = {'design': spec['design'], 'config': spec['config'],
-                          'design_file': spec['design_file'], 'part': part,
+                          'design_file': spec['design_file'], 'settings': spec['settings'],
+                          'part': part,
                           'scheme': scheme, 'offset': offset, 'yaw': yaw,
                           'parameters': parameters}
                 work.append(dict(inputs, key=point_key(inputs), index=len(work), label=label,

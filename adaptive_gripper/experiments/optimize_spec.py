@@ -382,12 +382,14 @@ def load_spec(source: 'str | Path | dict', origin: 'str | None' = None) -> dict:
         ``held_out`` ((offset m, yaw rad) pairs), ``robustness`` (pairs, maybe none:
         placements beyond the envelope, where the best and the shipped design are only
         compared), ``objectives`` (names), ``envelope`` (``offsets``, ``yaws``), ``table1``
-        (``parts``, ``offset``); ``_base`` is the base
-        configuration and ``identity`` the hash of what decides the trials
+        (``parts``, ``offset``), ``settings`` (the digest of the engine and design files'
+        values, :func:`~adaptive_gripper.experiments.sweep_spec.settings_digest`); ``_base`` is
+        the base configuration and ``identity`` the hash of what decides the trials (the
+        settings among them: a record made with other engine or design files is refused)
     :raises OptimizeError: naming the entry that is wrong; also when no design within the
         bounds has a linkage that assembles over the stroke
     """
-    from adaptive_gripper.experiments.sweep_spec import point_key
+    from adaptive_gripper.experiments.sweep_spec import point_key, settings_digest
     if isinstance(source, dict):
         spec, origin = json.loads(json.dumps(source)), origin or 'specification'
     else:
@@ -474,8 +476,10 @@ def load_spec(source: 'str | Path | dict', origin: 'str | None' = None) -> dict:
     if overlap:
         raise OptimizeError(f'held_out: {overlap[0]} is also a tuning placement: held-out '
                             'placements must be new to the optimiser')
+    spec['settings'] = settings_digest(base)
     spec['identity'] = point_key({
         'design': design, 'config': config_file, 'design_file': design_file,
+        'settings': spec['settings'],
         'seed': spec['seed'], 'batch': spec['batch'],
         'sampler': sampler, 'variables': [vars(v) for v in variables], 'fixed': fixed,
         'family': spec['family'], 'schemes': spec['schemes'], 'placements': spec['placements'],

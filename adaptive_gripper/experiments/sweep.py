@@ -13,13 +13,15 @@ import json
 import os
 from pathlib import Path
 import signal
+import sys
 import threading
 import time
 from typing import Any, Callable, Iterable, Optional
 
 from adaptive_gripper.control.grasp import GraspConfig
 from adaptive_gripper.experiments.sweep_spec import (columns, expand, part_args, path_in,
-                                                     point_key, SpecError, STOP_STEP_COLUMNS)
+                                                     point_key, RESULT_COLUMNS, SpecError,
+                                                     STOP_STEP_COLUMNS)
 from adaptive_gripper.hardware.motor import MotorParams
 from adaptive_gripper.parts import make_part
 from adaptive_gripper.signals import check_stop, die_with_parent, polling
@@ -253,6 +255,31 @@ def _values_text(parameters: dict) -> str:
 
 
 # --- CSV ----------------------------------------------------------------------------------------
+
+def _inputs_text(point: dict, names: list[str]) -> tuple:
+    """Return a point's input columns (all but the key) as its CSV row writes them."""
+    values = dict(point['parameters'], index=point['index'], design=point['design'],
+                  part=point['part_name'], scheme=point['scheme'], offset=point['offset'],
+                  yaw=point['yaw'])
+    return tuple(csv_cell(values[name]) for name in names)
+
+
+def other_settings(spec: dict, todo: list[dict], dropped: list[dict]) -> int:
+    """
+    Count the rows not reused that are of points still to run, made with other settings.
+
+    A row whose input columns (index, design, part, scheme, placement, parameters) are those
+    of a point to run, but whose key is not, was made with other engine or design settings
+    (or files of other names; see :func:`~adaptive_gripper.experiments.sweep_spec.expand`).
+
+    :param todo: the points to run
+    :param dropped: the CSV's rows (as read) whose key no point has
+    """
+    names = [name for name in columns(spec)[1:] if name not in RESULT_COLUMNS
+             and name not in STOP_STEP_COLUMNS]
+    wanted = {_inputs_text(point, names) for point in todo}
+    return sum(tuple(row.get(name) or '' for name in names) in wanted for row in dropped)
+
 
 def csv_cell(value: Any) -> str:
     """Return a value as a CSV cell: '' for None, true/false, floats by their repr."""
@@ -511,8 +538,9 @@ def run_sweep(spec: dict, out: 'str | Path | None', workers: int = 1,
     Run a specification's points that ``out`` does not hold yet; write ``out`` sorted.
 
     :param spec: from :func:`load_spec`
-    :param out: the CSV file (created, or resumed: rows with a known key are kept); None: run
-        every point and write nothing
+    :param out: the CSV file (created, or resumed: rows with a known key are kept, and a line
+        on stderr counts the rows of points made with other engine or design settings, which
+        run again); None: run every point and write nothing
     :param workers: local processes (ignored with ``scheduler``)
     :param scheduler: a Dask scheduler address, or None for the local pool
     :param progress: called after each new row with (points done, total, seconds since start,
@@ -531,13 +559,18 @@ def run_sweep(spec: dict, out: 'str | Path | None', workers: int = 1,
     known = {point['key'] for point in points}
     rows = {key: row for key, row in done.items() if key in known}
     todo = [point for point in points if point['key'] not in rows]
+    stale = other_settings(spec, todo, [row for key, row in done.items() if key not in known])
     # Everything that can be refused is refused before a file is touched or a point runs.
     work = tasks(spec, todo)
     check_tasks(work)
     if work and scheduler and gripper is None:
         probe_scheduler(scheduler)
+    if stale:
+        print(f'{stale} rows of {path} were made with other engine/design settings: not '
+              'reused (their points run again)', file=sys.stderr, flush=True)
     if path is not None and len(rows) != len(done):
-        # Rows of points the specification no longer has are dropped before appending.
+        # Rows of points the specification no longer has (or of other settings) are dropped
+        # before appending.
         write_sorted(path, header, rows.values())
     start = time.perf_counter()
     total = len(points)

@@ -10,6 +10,10 @@ schemes, offsets and yaws. :func:`load_spec` checks it
 self-contained description of one grasp with a stable key of its inputs. Running the points is
 :mod:`adaptive_gripper.experiments.sweep`.
 
+A point's key holds the files' names and also what they hold (:func:`settings_digest` of the
+configuration loaded): after an edit or an upgrade of an engine or design file, every point is
+new, and a resumed sweep runs it again. The code is not in the key.
+
 Parameter names (SI units, the config files' names):
 
 - ``sim.<path>``: a value of the simulation configuration (the engine file
@@ -56,6 +60,7 @@ from adaptive_gripper.documents import read_document
 from adaptive_gripper.hardware.design import load_config
 from adaptive_gripper.hardware.motor import MotorParams
 from adaptive_gripper.parts import make_part, PRESETS
+from adaptive_gripper.theory.jaw_design import load_params
 import numpy as np
 
 #: Columns of every sweep CSV before the parameters' columns.
@@ -176,6 +181,27 @@ def _parts(spec: dict) -> list[dict]:
     return parts
 
 
+#: Keys of a loaded configuration that name files (their contents are in the digest instead).
+_FILE_NAMES = ('design_file', 'params_file')
+
+
+def settings_digest(base: dict) -> str:
+    """
+    Return 16 hex digits of what a configuration holds, whatever its files are called.
+
+    :param base: a configuration as :func:`load_config` returns it: the engine file's and the
+        design file's values; a rigid design's parameter file is read for its values too
+    :return: the SHA-1 of the values (sorted keys, floats by their shortest repr), without the
+        files' names and paths (``_source``, ``design_file``, ...): the same settings give the
+        same digest on every machine, one changed value another
+    """
+    values = {key: value for key, value in base.items()
+              if not key.startswith('_') and key not in _FILE_NAMES}
+    if base.get('design') == 'rigid':
+        values['params'] = vars(load_params(base.get('params_file') or None))
+    return point_key(values)
+
+
 def load_spec(source: 'str | Path | dict', base: 'dict | None' = None) -> dict:
     """
     Read and validate a sweep specification.
@@ -187,6 +213,7 @@ def load_spec(source: 'str | Path | dict', base: 'dict | None' = None) -> dict:
         packaged one), ``seed``, ``samples``, ``parts`` (list of part mappings), ``schemes``,
         ``offsets`` and ``yaws`` (lists, m and rad), ``parameters`` (name -> list of values or
         ``{'low': , 'high': }``), ``plot``; ``_base`` holds the base simulation configuration
+        and ``_settings`` its :func:`settings_digest`
     :raises SpecError: naming the entry that is wrong
     """
     if isinstance(source, dict):
@@ -274,7 +301,8 @@ def load_spec(source: 'str | Path | dict', base: 'dict | None' = None) -> dict:
     spec.update(design=design, config=config_file, design_file=design_file, seed=seed,
                 samples=samples, parts=parts, schemes=schemes, offsets=offsets, yaws=yaws,
                 parameters=parameters, plot=plot, source=source,
-                measure=[str(name) for name in measure], _base=base)
+                measure=[str(name) for name in measure], _settings=settings_digest(base),
+                _base=base)
     points = expand(spec)
     if not points:
         raise SpecError('the specification has no points')
@@ -320,8 +348,9 @@ def point_key(inputs: dict) -> str:
     """
     Return the stable key of a point's inputs: 16 hex digits of their SHA-1.
 
-    :param inputs: JSON-ready values (design, configuration file, part, scheme, offset, yaw,
-        parameters); floats are hashed by their shortest repr, so a rerun finds the same key
+    :param inputs: JSON-ready values (design, configuration file and its settings, part,
+        scheme, offset, yaw, parameters); floats are hashed by their shortest repr, so a
+        rerun finds the same key
     """
     text = json.dumps(inputs, sort_keys=True, separators=(',', ':'))
     return hashlib.sha1(text.encode()).hexdigest()[:16]
@@ -342,9 +371,9 @@ def expand(spec: dict) -> list[dict]:
     values do not depend on which process expands the spec.
 
     :param spec: a specification from :func:`load_spec`
-    :return: one dict per point: ``index``, ``key``, ``design``, ``config``, ``part`` (its
-        mapping), ``part_name``, ``scheme``, ``offset`` (m), ``yaw`` (rad), ``parameters``
-        (name -> value, spec order)
+    :return: one dict per point: ``index``, ``key``, ``design``, ``config``, ``settings``
+        (:func:`settings_digest`), ``part`` (its mapping), ``part_name``, ``scheme``,
+        ``offset`` (m), ``yaw`` (rad), ``parameters`` (name -> value, spec order)
     """
     parameters = spec['parameters']
     grid = [(name, values) for name, values in parameters.items() if isinstance(values, list)]
@@ -367,12 +396,13 @@ def expand(spec: dict) -> list[dict]:
                                                                offsets, yaws):
                 offset = values.get('offset', offset)
                 yaw = values.get('yaw', yaw)
-                inputs = {'design': spec['design'], 'config': spec['config'], 'part': part,
-                          'scheme': scheme, 'offset': offset, 'yaw': yaw,
+                inputs = {'design': spec['design'], 'config': spec['config'],
+                          'settings': spec['_settings'], 'part': part, 'scheme': scheme,
+                          'offset': offset, 'yaw': yaw,
                           'parameters': {k: v for k, v in values.items()
                                          if k not in ('offset', 'yaw')}}
                 if spec.get('design_file'):
-                    # Only then: the keys of sweeps of the engine file's design stay as they were.
+                    # The name, only when given (what the file holds is in the settings).
                     inputs['design_file'] = spec['design_file']
                 if spec.get('source', 'contacts') != 'contacts':
                     # Only a source other than the default is an input of its own, so the
