@@ -26,7 +26,7 @@ from pathlib import Path
 import sys
 
 from adaptive_gripper.experiments.optimize import evaluate, grasp_tasks, LocalEngine, Record
-from adaptive_gripper.experiments.optimize_spec import design_setup, load_spec
+from adaptive_gripper.experiments.optimize_spec import design_setup, load_spec, OptimizeError
 
 ROOT = Path(__file__).resolve().parents[1]
 OFFSETS = (0.025, 0.0275, 0.03, 0.0325, 0.035, 0.0375, 0.04)
@@ -74,7 +74,11 @@ def main() -> int:
                   else [(o, y) for o in OFFSETS for y in YAWS])
     work = grasp_tasks(spec, values, setup, placements, spec['family'], spec['schemes'], label)
     kind = 'held-out' if args.held_out else 'turn-envelope'
-    record = Record(Path(args.out), f'{kind}-{label}-' + spec['identity'])
+    try:
+        record = Record(Path(args.out), f'{kind}-{label}-' + spec['identity'])
+    except OptimizeError as error:
+        print(f'turn_envelope.py: {error}', file=sys.stderr)
+        return 2
     todo = [task for task in work if task['key'] not in record.rows]
     print(f'{label}: {len(work)} grasps, {len(todo)} to run', file=sys.stderr, flush=True)
     engine = LocalEngine(args.workers)
