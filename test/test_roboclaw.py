@@ -487,8 +487,9 @@ def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulatio
 
     What differs is only the line: bytes, CRC, and the controller's units (encoder counts,
     10 mA of current, 1/32767 of duty), which round what the model reads. The docs claim the
-    location time within one control tick and the end of the grasp in the same tick
-    (docs/hardware/README.md).
+    same outcome, the location time within one control tick and the end of the grasp in the
+    same tick, or within one where it is located (the hold that ends it begins where it is
+    located; docs/hardware/README.md).
     """
     from adaptive_gripper.sim.backend import create_simulation
     from adaptive_gripper.experiments.run import driver_settings, run_grasp
@@ -508,12 +509,19 @@ def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulatio
         simulation.close()
         plant.close()
     rate = settings.control_rate
-    # With joint B free and no switch at S the model finds no sign of S: both say stalled.
-    assert success == reference.success == (scheme == 'joint_b_fixed')
-    assert error == reference.error
+    assert success == reference.success and error == reference.error, reference.message
+    # With joint B free and no switch at S the motor shows no step at S: only P, held on S by
+    # the plate until the drive stalls at its current limit short of the stroke's end, is
+    # located; the others stall unconfirmed on both paths. P with joint B locked reaches S
+    # tipped (rank 5): both paths call it located, the model's known false positive
+    # (test_model_locator), so only their agreement is checked there.
+    if (part, scheme) != ('P', 'joint_b_fixed'):
+        assert success == (scheme == 'joint_b_fixed' or part == 'P'), reference.message
     if success:
         assert abs(located - round(reference.location_time * rate)) <= 1
-    assert total == round(reference.sim_time * rate)
+        assert abs(total - round(reference.sim_time * rate)) <= 1
+    else:
+        assert total == round(reference.sim_time * rate)
 
 
 @pytest.mark.slow

@@ -281,7 +281,10 @@ class ModelLocator:
             gap = max(predicted, 0.0)
             level = self._level if self._level is not None else current
             self._currents.append((stamp, current))
-            stepped = current - level >= self._stop_current[scheme]
+            # Where the empty linkage itself draws more (its joints reach their ranges near the
+            # end of the stroke: 0.16 to 0.8 A with joint B locked) a step is no sign of the part.
+            stepped = (current - level >= self._stop_current[scheme]
+                       and not self._linkage_loads(scheme, stamp, angle))
             at_end = angle >= self.geometry.motor_range[1] - config.end_margin
             loaded = stepped or (limiting and not at_end)
             if current - level >= self._stop_current[scheme] / 2:
@@ -419,6 +422,11 @@ class ModelLocator:
         free = self._free.get(scheme)
         return free(angle) if free is not None else 0.0
 
+    def _linkage_loads(self, scheme: str, stamp: float, angle: float) -> bool:
+        """Whether the empty linkage draws ``knee`` times its median free-running current here."""
+        free = self.free_current(scheme, stamp - self._start, angle)
+        return free > self.config.knee * self._free_level.get(scheme, math.inf)
+
     def _watch_contact(self, stamp: float, angle: float, current: float, limiting: bool,
                        scheme: str) -> None:
         """
@@ -452,9 +460,8 @@ class ModelLocator:
             # The drive reads the current in steps: compare with the free-running current as it
             # would read it, so that one step above it is one step of load.
             free = round(free / step) * step
-        if self._read and free > config.knee * self._free_level.get(scheme, math.inf):
-            # The empty linkage loads the drive itself here (its joints reach their ranges):
-            # a load is no sign of the part.
+        if self._read and self._linkage_loads(scheme, stamp, angle):
+            # The empty linkage loads the drive itself here: a load is no sign of the part.
             return
         first = not self._read
         self._read = True
