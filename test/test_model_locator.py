@@ -328,26 +328,29 @@ def test_a_held_part_is_lost_when_the_jaws_close_to_their_end_stop():
     assert model.part_lost(closed)
 
 
-#: Table I (a = 30 mm) on the motor alone: what is located. With joint B free the motor shows
-#: no step at S; P is located there because the plate holds it on S until the drive stalls at
-#: its current limit short of the end of its stroke, a load event that agrees with its first
-#: contact. P with joint B locked reaches S tipped in its section's plane (off the guide's far
-#: edge, rank 5): the contact source does not locate it, and the model must not either.
-LOCATED_ON_THE_MOTOR = {('T1', 'joint_b_fixed'), ('T2', 'joint_b_fixed'), ('C', 'joint_b_fixed'),
-                        ('P', 'basic')}
+#: What the motor alone locates, by the simulator's truth (Table I's presets; a, m). With joint B
+#: free the motor shows no step at S: T1, T2 and C end stalled, unconfirmed; P at 10 mm is
+#: located because the plate holds it on S until the drive stalls at its current limit short
+#: of the end of its stroke, a load event that agrees with its first contact.
+LOCATED_ON_THE_MOTOR = {('T1', 'joint_b_fixed', 0.03), ('T2', 'joint_b_fixed', 0.03),
+                        ('C', 'joint_b_fixed', 0.03), ('P', 'basic', 0.01)}
+
+#: P at a = 30 mm rolls over in its section's plane as it reaches S, in both schemes (rank 4-5 by
+#: the truth; the contact source does not locate it). The motor sees the load at S, not the
+#: tilt: the model calls it located, a false positive.
+TIPPED_ON_S = pytest.mark.xfail(strict=True, reason='known false positive: the model calls P '
+                                'located at 30 mm while it lies on S tipped, short of full rank')
 
 
-@pytest.mark.parametrize('part, scheme', [
-    pytest.param(part, scheme, marks=[pytest.mark.xfail(
-        strict=True, reason='known false positive: the motor sees the load as P reaches S, not '
-        'the tilt; the model calls P located short of full rank')]
-        if (part, scheme) == ('P', 'joint_b_fixed') else [])
-    for part in ('T1', 'T2', 'C', 'P') for scheme in ('basic', 'joint_b_fixed')])
+@pytest.mark.parametrize('part, scheme, offset', [
+    (part, scheme, 0.03) for part in ('T1', 'T2', 'C') for scheme in ('basic', 'joint_b_fixed')]
+    + [('P', 'basic', 0.01), pytest.param('P', 'basic', 0.03, marks=TIPPED_ON_S),
+       pytest.param('P', 'joint_b_fixed', 0.03, marks=TIPPED_ON_S)])
 def test_no_model_success_while_the_contacts_beside_it_have_the_part_off_s(simulation, part,
-                                                                            scheme):
+                                                                            scheme, offset):
     # A success of the model is located for the contact source beside it and, by the
     # simulator's truth as it answers, on S at full rank; else the grasp says stalled.
-    run = run_grasp(simulation, preset(part), scheme, 0.03, source='model', compare=True)
+    run = run_grasp(simulation, preset(part), scheme, offset, source='model', compare=True)
     truth = support_truth(simulation)
     contacts = run.compare['stages']
     if run.success:
@@ -355,4 +358,4 @@ def test_no_model_success_while_the_contacts_beside_it_have_the_part_off_s(simul
         assert run.truth['on_stop'] and truth['full'], truth
     else:
         assert run.error == 'stalled' and 'no sign of the stop S' in run.message
-    assert run.success == ((part, scheme) in LOCATED_ON_THE_MOTOR), run.message
+    assert run.success == ((part, scheme, offset) in LOCATED_ON_THE_MOTOR), run.message

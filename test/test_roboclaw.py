@@ -510,13 +510,11 @@ def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulatio
         plant.close()
     rate = settings.control_rate
     assert success == reference.success and error == reference.error, reference.message
-    # With joint B free and no switch at S the motor shows no step at S: only P, held on S by
-    # the plate until the drive stalls at its current limit short of the stroke's end, is
-    # located; the others stall unconfirmed on both paths. P with joint B locked reaches S
-    # tipped (rank 5): both paths call it located, the model's known false positive
-    # (test_model_locator), so only their agreement is checked there.
-    if (part, scheme) != ('P', 'joint_b_fixed'):
-        assert success == (scheme == 'joint_b_fixed' or part == 'P'), reference.message
+    # With joint B free and no switch at S the motor shows no step at S: both paths say
+    # stalled. P at a = 30 mm rolls over as it reaches S: both paths call it located, the
+    # model's known false positive (test_model_locator), so only their agreement is checked.
+    if part != 'P':
+        assert success == (scheme == 'joint_b_fixed'), reference.message
     if success:
         assert abs(located - round(reference.location_time * rate)) <= 1
         assert abs(total - round(reference.sim_time * rate)) <= 1

@@ -208,12 +208,10 @@ def test_the_emulated_grasp_is_located_at_the_tick_of_the_simulation(ros_domain_
     located = simulated.success
     assert protocol[0] == located, simulated.message
     # With joint B free the motor shows no step at S: T1 ends stalled, unconfirmed, on both
-    # paths; P is located where the drive stalls at its current limit, the plate holding it on
-    # S short of the end of the stroke. P with joint B locked reaches S tipped (rank 5): both
-    # paths call it located, the model's known false positive (test_model_locator), so only
-    # their agreement is checked there.
-    if (part, scheme) != ('P', 'joint_b_fixed'):
-        assert located == (scheme == 'joint_b_fixed' or part == 'P'), simulated.message
+    # paths. P at a = 30 mm rolls over as it reaches S: both paths call it located, the
+    # model's known false positive (test_model_locator), so only their agreement is checked.
+    if part != 'P':
+        assert located == (scheme == 'joint_b_fixed'), simulated.message
     emulator, bringup, _ = start_rig(tmp_path, part, real_time_factor=0.0)
     try:
         with client_session('roboclaw_client') as client:
