@@ -16,7 +16,7 @@ sensorless:
   gap_tolerance: 0.004       # m: a load event is the part on S within this of the predicted gap
   residual_window:           # rad: ... and when the measured minus predicted stop angle is inside
     basic: [-0.21, 0.2]      # (joint B free: the switch; wide, the travel ratio varies with shape)
-    joint_b_fixed: [-0.06, 0.02]
+    joint_b_fixed: [-0.06, 0.01]
   end_margin: 0.05           # rad: a load this close to the motor's end stop is the end stop
   knee: 1.5                  # no contact is read where free running draws 1.5 x its median current
   seat_time: 0.04            # s: joint B locked, the switch at S closed this long with no load
