@@ -342,12 +342,15 @@ TIPPED_ON_S = pytest.mark.xfail(strict=True, reason='known false positive: the m
                                 'located at 30 mm while it lies on S tipped, short of full rank')
 
 
-@pytest.mark.parametrize('part, scheme, offset', [
+TABLE_I_ON_THE_MOTOR = [
     (part, scheme, 0.03) for part in ('T1', 'T2', 'C') for scheme in ('basic', 'joint_b_fixed')]
-    + [('P', 'basic', 0.01), pytest.param('P', 'basic', 0.03, marks=TIPPED_ON_S),
-       pytest.param('P', 'joint_b_fixed', 0.03, marks=TIPPED_ON_S)])
+TABLE_I_ON_THE_MOTOR += [('P', 'basic', 0.01), pytest.param('P', 'basic', 0.03, marks=TIPPED_ON_S),
+                         pytest.param('P', 'joint_b_fixed', 0.03, marks=TIPPED_ON_S)]
+
+
+@pytest.mark.parametrize('part, scheme, offset', TABLE_I_ON_THE_MOTOR)
 def test_no_model_success_while_the_contacts_beside_it_have_the_part_off_s(simulation, part,
-                                                                            scheme, offset):
+                                                                           scheme, offset):
     # A success of the model is located for the contact source beside it and, by the
     # simulator's truth as it answers, on S at full rank; else the grasp says stalled.
     run = run_grasp(simulation, preset(part), scheme, offset, source='model', compare=True)

@@ -536,6 +536,7 @@ def test_with_the_switch_at_s_on_s4_the_model_grasps_every_preset_in_both_scheme
     from adaptive_gripper.hardware.design import load_config as load_sim
     from adaptive_gripper.sim.backend import create_simulation
     from adaptive_gripper.experiments.run import driver_settings
+    from adaptive_gripper.experiments.sensorless import support_truth
     settings = driver_settings()
     sim = load_sim(None, 'adaptive')
     sim['readings'] = dict(sim.get('readings') or {}, stop_switch=True)
@@ -548,11 +549,17 @@ def test_with_the_switch_at_s_on_s4_the_model_grasps_every_preset_in_both_scheme
         backend.open()
         outcome = model_grasp(backend, part, scheme, settings)
         touching = plant.probe.stop_truth()[0]
+        truth = support_truth(plant)
     finally:
         plant.close()
     assert outcome.success, outcome.message
     assert outcome.final.evidence == 'stop_switch' and outcome.final.source == 'model'
     assert touching
+    # The switch says the part is on S, not that it lies flat on the guide and against the
+    # wall: P at a = 30 mm rolls over as it reaches S and is located short of full rank, the
+    # model's known false positive (test_model_locator); the others are at full rank.
+    if part != 'P':
+        assert truth['full'], truth
 
 
 @pytest.mark.slow
