@@ -380,7 +380,9 @@ def test_a_first_contact_is_dated_where_its_load_began_to_rise():
 def test_a_step_at_s_is_dated_where_its_rise_began_not_in_the_slow_ramp_before_it():
     model, drive = closing()
     target = stop_angle(model, 'joint_b_fixed')
-    drive.run(target - 0.01, 0.03)
+    # Started so that the step is read at the angle the first contact predicts (the ramp and
+    # the rise take 0.03 rad).
+    drive.run(target - 0.03, 0.03)
     # A slow ramp (1 mA a sample, as the contour conforms) and then the step.
     for k in range(6):
         step_once(drive, 0.03 + 0.001 * k)
