@@ -488,8 +488,7 @@ def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulatio
     What differs is only the line: bytes, CRC, and the controller's units (encoder counts,
     10 mA of current, 1/32767 of duty), which round what the model reads. The docs claim the
     same outcome, the location time within one control tick and the end of the grasp in the
-    same tick, or within one where it is located (the hold that ends it begins where it is
-    located; docs/hardware/README.md).
+    same tick (docs/hardware/README.md).
     """
     from adaptive_gripper.sim.backend import create_simulation
     from adaptive_gripper.experiments.run import driver_settings, run_grasp
@@ -517,9 +516,7 @@ def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulatio
         assert success == (scheme == 'joint_b_fixed'), reference.message
     if success:
         assert abs(located - round(reference.location_time * rate)) <= 1
-        assert abs(total - round(reference.sim_time * rate)) <= 1
-    else:
-        assert total == round(reference.sim_time * rate)
+    assert total == round(reference.sim_time * rate)
 
 
 @pytest.mark.slow
