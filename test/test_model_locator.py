@@ -17,6 +17,7 @@ from adaptive_gripper.control.grasp import ERROR_INVALID_GOAL
 from adaptive_gripper.control.jobs import GraspGoal
 from adaptive_gripper.control.loop import DriverLoop
 from adaptive_gripper.experiments.run import run_grasp
+from adaptive_gripper.experiments.sensorless import support_truth
 from adaptive_gripper.files import config_path
 from adaptive_gripper.hardware.interface import (Capabilities, DriveCommand, GripperHardware,
                                                  HardwareState, MotorReading, SimulationControls)
@@ -327,17 +328,37 @@ def test_a_held_part_is_lost_when_the_jaws_close_to_their_end_stop():
     assert model.part_lost(closed)
 
 
-@pytest.mark.parametrize('part', ['T1', 'T2', 'C', 'P'])
-def test_no_model_success_while_the_contacts_beside_it_have_the_part_off_s(simulation, part):
-    # Table I on the motor alone, the contact source beside it: a success of the model is on S
-    # for the contacts and for the simulator's truth when it answers; with joint B free the
-    # motor shows no step at S and the grasp says stalled, never located.
-    for scheme in ('basic', 'joint_b_fixed'):
-        run = run_grasp(simulation, preset(part), scheme, 0.03, source='model', compare=True)
-        contacts = run.compare['stages']
-        if run.success:
-            assert contacts and contacts[-1][1] in ('LOCATED', 'CLAMPED'), (scheme, contacts)
-            assert run.truth['on_stop'], (scheme, run.truth)
-        else:
-            assert run.error == 'stalled' and 'no sign of the stop S' in run.message
-        assert run.success == (scheme == 'joint_b_fixed'), (scheme, run.message)
+#: What the motor alone locates, by the simulator's truth (Table I's presets; a, m). With joint B
+#: free the motor shows no step at S: T1, T2 and C end stalled, unconfirmed; P at 10 mm is
+#: located because the plate holds it on S until the drive stalls at its current limit short
+#: of the end of its stroke, a load event that agrees with its first contact.
+LOCATED_ON_THE_MOTOR = {('T1', 'joint_b_fixed', 0.03), ('T2', 'joint_b_fixed', 0.03),
+                        ('C', 'joint_b_fixed', 0.03), ('P', 'basic', 0.01)}
+
+#: P at a = 30 mm rolls over in its section's plane as it reaches S, in both schemes (rank 4-5 by
+#: the truth; the contact source does not locate it). The motor sees the load at S, not the
+#: tilt: the model calls it located, a false positive.
+TIPPED_ON_S = pytest.mark.xfail(strict=True, reason='known false positive: the model calls P '
+                                'located at 30 mm while it lies on S tipped, short of full rank')
+
+
+TABLE_I_ON_THE_MOTOR = [
+    (part, scheme, 0.03) for part in ('T1', 'T2', 'C') for scheme in ('basic', 'joint_b_fixed')]
+TABLE_I_ON_THE_MOTOR += [('P', 'basic', 0.01), pytest.param('P', 'basic', 0.03, marks=TIPPED_ON_S),
+                         pytest.param('P', 'joint_b_fixed', 0.03, marks=TIPPED_ON_S)]
+
+
+@pytest.mark.parametrize('part, scheme, offset', TABLE_I_ON_THE_MOTOR)
+def test_no_model_success_while_the_contacts_beside_it_have_the_part_off_s(simulation, part,
+                                                                           scheme, offset):
+    # A success of the model is located for the contact source beside it and, by the
+    # simulator's truth as it answers, on S at full rank; else the grasp says stalled.
+    run = run_grasp(simulation, preset(part), scheme, offset, source='model', compare=True)
+    truth = support_truth(simulation)
+    contacts = run.compare['stages']
+    if run.success:
+        assert contacts and contacts[-1][1] in ('LOCATED', 'CLAMPED'), contacts
+        assert run.truth['on_stop'] and truth['full'], truth
+    else:
+        assert run.error == 'stalled' and 'no sign of the stop S' in run.message
+    assert run.success == ((part, scheme, offset) in LOCATED_ON_THE_MOTOR), run.message

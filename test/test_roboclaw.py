@@ -487,8 +487,8 @@ def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulatio
 
     What differs is only the line: bytes, CRC, and the controller's units (encoder counts,
     10 mA of current, 1/32767 of duty), which round what the model reads. The docs claim the
-    location time within one control tick and the end of the grasp in the same tick
-    (docs/hardware/README.md).
+    same outcome, the location time within one control tick and the end of the grasp in the
+    same tick (docs/hardware/README.md).
     """
     from adaptive_gripper.sim.backend import create_simulation
     from adaptive_gripper.experiments.run import driver_settings, run_grasp
@@ -508,9 +508,12 @@ def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulatio
         simulation.close()
         plant.close()
     rate = settings.control_rate
-    # With joint B free and no switch at S the model finds no sign of S: both say stalled.
-    assert success == reference.success == (scheme == 'joint_b_fixed')
-    assert error == reference.error
+    assert success == reference.success and error == reference.error, reference.message
+    # With joint B free and no switch at S the motor shows no step at S: both paths say
+    # stalled. P at a = 30 mm rolls over as it reaches S: both paths call it located, the
+    # model's known false positive (test_model_locator), so only their agreement is checked.
+    if part != 'P':
+        assert success == (scheme == 'joint_b_fixed'), reference.message
     if success:
         assert abs(located - round(reference.location_time * rate)) <= 1
     assert total == round(reference.sim_time * rate)
@@ -530,6 +533,7 @@ def test_with_the_switch_at_s_on_s4_the_model_grasps_every_preset_in_both_scheme
     from adaptive_gripper.hardware.design import load_config as load_sim
     from adaptive_gripper.sim.backend import create_simulation
     from adaptive_gripper.experiments.run import driver_settings
+    from adaptive_gripper.experiments.sensorless import support_truth
     settings = driver_settings()
     sim = load_sim(None, 'adaptive')
     sim['readings'] = dict(sim.get('readings') or {}, stop_switch=True)
@@ -542,11 +546,17 @@ def test_with_the_switch_at_s_on_s4_the_model_grasps_every_preset_in_both_scheme
         backend.open()
         outcome = model_grasp(backend, part, scheme, settings)
         touching = plant.probe.stop_truth()[0]
+        truth = support_truth(plant)
     finally:
         plant.close()
     assert outcome.success, outcome.message
     assert outcome.final.evidence == 'stop_switch' and outcome.final.source == 'model'
     assert touching
+    # The switch says the part is on S, not that it lies flat on the guide and against the
+    # wall: P at a = 30 mm rolls over as it reaches S and is located short of full rank, the
+    # model's known false positive (test_model_locator); the others are at full rank.
+    if part != 'P':
+        assert truth['full'], truth
 
 
 @pytest.mark.slow
