@@ -182,8 +182,8 @@ def support_truth(gripper: SimulatedGripper) -> dict:
     """
     Return the simulator's truth of the part's supports now (validation only: no source reads it).
 
-    The part's contacts in the engine (as the contact source reads them, without its memory of
-    the recent past) analysed as the contact source does (:class:`~adaptive_gripper.locating.
+    The part's contacts in the engine (as the contact source reads them) analysed as the
+    contact source does (:class:`~adaptive_gripper.locating.
     observer.ContactObserver`), with the part's true pose: its true gap to S and, for a
     cylinder, its true axis.
 
