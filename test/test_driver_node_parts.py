@@ -6,6 +6,7 @@ that a thread of the test ticks; the control thread of a real node (the fake bac
 private context) survives a failure of its publishing, latches it as a fault and ticks on.
 """
 
+import dataclasses
 import threading
 import time
 
@@ -43,8 +44,8 @@ class Topics:
     def header(self, state) -> Header:
         return Header(stamp=conversions.stamp(state.stamp), frame_id='gripper')
 
-    def published_header(self, snapshot, state) -> Header:
-        return self.header(state)
+    def published_header(self, snapshot) -> Header:
+        return self.header(snapshot)
 
     def locating(self, snapshot, header) -> LocatingState:
         return conversions.locating_to_msg(snapshot, header)
@@ -122,6 +123,31 @@ def test_a_failure_of_the_control_thread_is_latched_and_the_thread_ticks_on(ros_
         assert driver._thread.is_alive() and driver.loop.counts['ticks'] >= ticks + 5
         assert driver.loop.reset().result(5.0) == 'faults cleared, motor at 0 V'
         assert not driver.loop.fault
+    finally:
+        driver.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
+def test_a_result_carries_the_header_its_state_was_published_with_else_its_own_stamp(
+        ros_domain_id):
+    # A grasp's result is composed when the action thread gets to it; a fast simulation may
+    # have ticked on by more than the published headers the driver keeps (as after a failed
+    # grasp): the final state is then dated by its own sample, never by a later tick.
+    context = Context()
+    rclpy.init(context=context, domain_id=ros_domain_id)
+    driver = GripperDriver(context=context, parameter_overrides=[
+        Parameter('backend', value='fake'), Parameter('idle_rate', value=250.0)])
+    try:
+        deadline = time.monotonic() + 10.0
+        while driver.loop.counts['ticks'] < 5 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        published = driver.loop.locating
+        header = driver.topics.published_header(published)
+        assert conversions.seconds(header.stamp) == pytest.approx(published.stamp, abs=1e-9)
+        unpublished = dataclasses.replace(published, stamp=published.stamp - 12.5)
+        old = driver.topics.published_header(unpublished)
+        assert conversions.seconds(old.stamp) == pytest.approx(published.stamp - 12.5, abs=1e-9)
+        assert old.frame_id == header.frame_id
     finally:
         driver.destroy_node()
         rclpy.try_shutdown(context=context)

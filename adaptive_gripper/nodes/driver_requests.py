@@ -206,7 +206,7 @@ class DriverRequests:
         return self._result(outcome)
 
     def _result(self, outcome: GraspOutcome) -> Grasp.Result:
-        header = self.topics.published_header(outcome.final, self.loop.state)
+        header = self.topics.published_header(outcome.final)
         return Grasp.Result(success=outcome.success, error_code=outcome.error_code,
                             message=outcome.message, location_time=outcome.location_time,
                             total_time=outcome.total_time,

@@ -100,14 +100,18 @@ class DriverTopics:
         self.estimator.publish(output.locating, header)
         self._published.append((output.locating, header))
 
-    def published_header(self, snapshot: LocatingSnapshot, state: HardwareState) -> Header:
+    def published_header(self, snapshot: LocatingSnapshot) -> Header:
         """
         Return the header ``snapshot`` was published with (the loop may have ticked on since).
 
-        :param state: the state whose header stands in when it was not published (yet)
+        A snapshot no longer among the last published ones (a result composed after the loop
+        ran on for more than their number of ticks, as a fast simulation does after a failed
+        grasp) gets the header of its own sample: its stamp, the driver's frame, never a later
+        time.
         """
         return next((header for published, header in reversed(self._published)
-                     if published is snapshot), None) or self.header(state)
+                     if published is snapshot), None) or Header(
+            stamp=conversions.stamp(snapshot.stamp), frame_id=self.frame)
 
     def locating(self, snapshot: LocatingSnapshot, header: Header) -> LocatingState:
         """Return the LocatingState message of a snapshot."""
