@@ -33,7 +33,10 @@ ENV = dict(os.environ, PYTHONPATH=os.pathsep.join(
     [str(ROOT)] + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p]))
 DASK = Path(sys.executable).with_name('dask')
 
+#: The machinery tests' engine (test/data/sim_adaptive_fast.yaml: see its header).
+FAST_ENGINE = str(ROOT / 'test' / 'data' / 'sim_adaptive_fast.yaml')
 SMALL = {
+    'config': FAST_ENGINE,
     'description': 'test study', 'seed': 5, 'trials': 6, 'batch': 3, 'sampler': 'nsga2',
     'variables': {'drive.voltage': {'low': 9.0, 'high': 18.0},
                   'linkage.crank_scale': {'low': 0.9, 'high': 1.2}},
@@ -336,14 +339,15 @@ def test_best_design_loads_and_grasps_in_simulate(reference, tmp_path) -> None:
     grasps = {(r['offset'], r['label']): r for r in _rows(reference / 'grasps.csv')}
     expected = grasps[('0.02', f'trial {number}:tuning')]
     done = _cli('simulate', '--part', 'T1', '--scheme', 'joint_b_fixed', '--offset', '0.02',
-                '--timeout', '2.0', '--design-file', str(path), '--json')
+                '--timeout', '2.0', '--config', FAST_ENGINE, '--design-file', str(path),
+                '--json')
     assert done.returncode == 0, done.stderr
     result = json.loads(done.stdout)
     assert result['success'] and result['truth']['on_stop']
     # The same grasp as the trial's: the file is the design the optimiser measured.
     assert result['location_time'] == pytest.approx(float(expected['location_time']), abs=1e-9)
     shipped = _cli('simulate', '--part', 'T1', '--scheme', 'joint_b_fixed', '--offset', '0.02',
-                   '--timeout', '2.0', '--json')
+                   '--timeout', '2.0', '--config', FAST_ENGINE, '--json')
     assert json.loads(shipped.stdout)['location_time'] != result['location_time']
     # A sweep loads it too, as its design_file.
     spec = tmp_path / 'sweep.yaml'
