@@ -22,7 +22,7 @@ from adaptive_gripper.files import config_path
 from adaptive_gripper.hardware.interface import (Capabilities, DriveCommand, GripperHardware,
                                                  HardwareState, MotorReading, SimulationControls)
 from adaptive_gripper.locating.linkage import check_part, LinkageGeometry, part_outline
-from adaptive_gripper.locating.model import ModelLocator
+from adaptive_gripper.locating.model import ModelLocator, pivot_height, PIVOT_HEIGHT
 from adaptive_gripper.locating.model_tuning import ModelConfig
 from adaptive_gripper.locating.sources import (CompareLocator, factory, resolve_source,
                                                stage_agreement)
@@ -329,23 +329,16 @@ def test_a_held_part_is_lost_when_the_jaws_close_to_their_end_stop():
 
 
 #: What the motor alone locates, by the simulator's truth (Table I's presets; a, m). With joint B
-#: free the motor shows no step at S: T1, T2 and C end stalled, unconfirmed; P at 10 mm is
-#: located because the plate holds it on S until the drive stalls at its current limit short
-#: of the end of its stroke, a load event that agrees with its first contact.
+#: free the motor shows no step at S: T1, T2 and C end stalled, unconfirmed. P meets S 29 mm
+#: above its resting face and can turn about that contact (at 30 mm it does, in both schemes;
+#: at 10 mm with joint B free it does not), which the motor cannot see: the model never calls
+#: it located, its grasp ends stalled with its full rank unconfirmed.
 LOCATED_ON_THE_MOTOR = {('T1', 'joint_b_fixed', 0.03), ('T2', 'joint_b_fixed', 0.03),
-                        ('C', 'joint_b_fixed', 0.03), ('P', 'basic', 0.01)}
-
-#: P at a = 30 mm rolls over in its section's plane as it reaches S, in both schemes (rank 4-5 by
-#: the truth; the contact source does not locate it). The motor sees the load at S, not the
-#: tilt: the model calls it located, a false positive.
-TIPPED_ON_S = pytest.mark.xfail(strict=True, reason='known false positive: the model calls P '
-                                'located at 30 mm while it lies on S tipped, short of full rank')
-
-
-TABLE_I_ON_THE_MOTOR = [
-    (part, scheme, 0.03) for part in ('T1', 'T2', 'C') for scheme in ('basic', 'joint_b_fixed')]
-TABLE_I_ON_THE_MOTOR += [('P', 'basic', 0.01), pytest.param('P', 'basic', 0.03, marks=TIPPED_ON_S),
-                         pytest.param('P', 'joint_b_fixed', 0.03, marks=TIPPED_ON_S)]
+                        ('C', 'joint_b_fixed', 0.03)}
+UNCONFIRMED_ON_S = {('P', 'basic', 0.01), ('P', 'basic', 0.03), ('P', 'joint_b_fixed', 0.03)}
+TABLE_I_ON_THE_MOTOR = sorted(
+    {(part, scheme, 0.03) for part in ('T1', 'T2', 'C') for scheme in ('basic', 'joint_b_fixed')}
+    | UNCONFIRMED_ON_S)
 
 
 @pytest.mark.parametrize('part, scheme, offset', TABLE_I_ON_THE_MOTOR)
@@ -359,6 +352,35 @@ def test_no_model_success_while_the_contacts_beside_it_have_the_part_off_s(simul
     if run.success:
         assert contacts and contacts[-1][1] in ('LOCATED', 'CLAMPED'), contacts
         assert run.truth['on_stop'] and truth['full'], truth
+    elif (part, scheme, offset) in UNCONFIRMED_ON_S:
+        assert run.error == 'stalled' and 'full rank unconfirmed' in run.message, run.message
+        final = run.final_state
+        assert final['distance_to_stop'] == 0.0 and final['rank'] == 5, final
     else:
         assert run.error == 'stalled' and 'no sign of the stop S' in run.message
     assert run.success == ((part, scheme, offset) in LOCATED_ON_THE_MOTOR), run.message
+
+
+@pytest.mark.parametrize('name, pivots', [('T1', False), ('T2', False), ('C', False),
+                                          ('P', True)])
+def test_a_part_meeting_s_above_its_resting_face_is_placed_on_s_short_of_full_rank(name,
+                                                                                    pivots):
+    # The motor cannot see a part turn about a contact with S above its resting face: on S
+    # the model places only the guide's end under S for it (rank 5), never LOCATED; a part
+    # meeting S at the guide (the triangles' bottom corner) or a round one is placed seated.
+    model = ModelLocator()
+    model.start(0.0, preset(name))
+    assert (model.pivot_height > PIVOT_HEIGHT) == pivots, model.pivot_height
+    observation = model._observation(0.0, True, 0.3)
+    assert observation.on_stop
+    assert observation.located == (not pivots), observation.rank
+    if pivots:
+        assert observation.rank == 5 and abs(observation.free_motions[0][4]) > 0.9
+
+
+def test_pivot_height_is_where_the_outline_meets_s_over_its_resting_face():
+    square = np.array([[0.0, 0.0], [0.03, 0.0], [0.03, 0.03], [0.0, 0.03]])
+    assert pivot_height(square, False) == 0.0
+    kite = np.array([[0.0, 0.02], [0.01, 0.0], [0.03, 0.0], [0.03, 0.04]])
+    assert pivot_height(kite, False) == pytest.approx(0.02)
+    assert pivot_height(kite, True) == 0.0

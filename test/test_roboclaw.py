@@ -460,16 +460,16 @@ def test_a_grasp_over_the_pty_in_lockstep_is_the_grasp_over_memory_tick_for_tick
     from adaptive_gripper.sim.backend import create_simulation
     settings = DriverSettings(control_rate=150.0)
     plant = create_simulation()
-    server = create_emulator('P', 0.03, lockstep=settings.period)
+    server = create_emulator('T1', 0.03, lockstep=settings.period)
     try:
-        plant.spawn_part(preset('P'), 0.03)
+        plant.spawn_part(preset('T1'), 0.03)
         device = RoboClawDevice(plant, lockstep=settings.period)
         config = RoboClawConfig(port='memory://roboclaw')
         memory = RoboClawGripper(make_link(config, lambda: DeviceTransport(device)), config)
         memory.open()
-        in_memory = run_lockstep_grasp(memory, lambda: device.time, 'P', 'joint_b_fixed',
+        in_memory = run_lockstep_grasp(memory, lambda: device.time, 'T1', 'joint_b_fixed',
                                        settings)
-        over_pty = run_lockstep_grasp(pty_backend(server), lambda: server.device.time, 'P',
+        over_pty = run_lockstep_grasp(pty_backend(server), lambda: server.device.time, 'T1',
                                       'joint_b_fixed', settings)
     finally:
         server.stop()
@@ -510,10 +510,9 @@ def test_the_model_estimator_over_the_protocol_in_lockstep_matches_the_simulatio
     rate = settings.control_rate
     assert success == reference.success and error == reference.error, reference.message
     # With joint B free and no switch at S the motor shows no step at S: both paths say
-    # stalled. P at a = 30 mm rolls over as it reaches S: both paths call it located, the
-    # model's known false positive (test_model_locator), so only their agreement is checked.
-    if part != 'P':
-        assert success == (scheme == 'joint_b_fixed'), reference.message
+    # stalled. P meets S above its resting face and can turn about it, which the motor cannot
+    # see: never located on the motor (full rank unconfirmed).
+    assert success == (scheme == 'joint_b_fixed' and part != 'P'), reference.message
     if success:
         assert abs(located - round(reference.location_time * rate)) <= 1
     assert total == round(reference.sim_time * rate)
@@ -549,13 +548,16 @@ def test_with_the_switch_at_s_on_s4_the_model_grasps_every_preset_in_both_scheme
         truth = support_truth(plant)
     finally:
         plant.close()
-    assert outcome.success, outcome.message
-    assert outcome.final.evidence == 'stop_switch' and outcome.final.source == 'model'
-    assert touching
+    assert outcome.final.source == 'model'
     # The switch says the part is on S, not that it lies flat on the guide and against the
-    # wall: P at a = 30 mm rolls over as it reaches S and is located short of full rank, the
-    # model's known false positive (test_model_locator); the others are at full rank.
-    if part != 'P':
+    # wall: P, which meets S above its resting face and can turn about it (at 30 mm it does,
+    # and rolls off S as the drive closes on), is never located on it (unconfirmed); the
+    # others are, at full rank.
+    if part == 'P':
+        assert not outcome.success and 'unconfirmed' in outcome.message, outcome.message
+    else:
+        assert outcome.success, outcome.message
+        assert outcome.final.evidence == 'stop_switch' and touching
         assert truth['full'], truth
 
 

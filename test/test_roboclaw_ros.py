@@ -208,10 +208,9 @@ def test_the_emulated_grasp_is_located_at_the_tick_of_the_simulation(ros_domain_
     located = simulated.success
     assert protocol[0] == located, simulated.message
     # With joint B free the motor shows no step at S: T1 ends stalled, unconfirmed, on both
-    # paths. P at a = 30 mm rolls over as it reaches S: both paths call it located, the
-    # model's known false positive (test_model_locator), so only their agreement is checked.
-    if part != 'P':
-        assert located == (scheme == 'joint_b_fixed'), simulated.message
+    # paths. P meets S above its resting face and can turn about it, which the motor cannot
+    # see: never located on the motor (full rank unconfirmed).
+    assert located == (scheme == 'joint_b_fixed' and part != 'P'), simulated.message
     emulator, bringup, _ = start_rig(tmp_path, part, real_time_factor=0.0)
     try:
         with client_session('roboclaw_client') as client:
@@ -226,7 +225,8 @@ def test_the_emulated_grasp_is_located_at_the_tick_of_the_simulation(ros_domain_
     assert (result.success, *ticks) == protocol[:3], result.message
     if not located:
         assert result.error_code == RESULT.ERROR_STALLED, result.message
-        assert 'no sign of the stop S' in result.message
+        assert ('full rank unconfirmed' if part == 'P' else 'no sign of the stop S') \
+            in result.message, result.message
         return
     assert abs(ticks[0] - round(simulated.location_time * RATE)) <= 1
     assert ticks[1] == round(simulated.sim_time * RATE)

@@ -426,6 +426,16 @@ class GraspController:
                            "stalled with a part on the stop S that is not the goal's: the "
                            'switch at S closed where the part the goal names, touched where it '
                            'was, could not be on S; check that the goal names the part held')
+            elif (getattr(locating, 'source', 'contacts') == 'model'
+                  and getattr(locating, 'distance_to_stop', math.nan) == 0.0):
+                # The model has the part on S but not at full rank: it meets S above its
+                # resting face and may have turned about it, which the motor cannot see.
+                self._fail(stamp, ERROR_STALLED, 'stalled',
+                           f'stalled on the stop S ({getattr(locating, "evidence", "")}) with '
+                           'its full rank unconfirmed: the part meets S above its resting face '
+                           'and can turn about that contact with its face off the guide, which '
+                           'the motor and a switch at S cannot see (unconfirmed); check the '
+                           'part, or grasp it where a contact sensor sees its supports')
             elif getattr(locating, 'source', 'contacts') == 'model':
                 # The motor alone cannot tell a part on S from one stopped short of it, or one
                 # pushed off S again, by a stall at the end of its stroke.

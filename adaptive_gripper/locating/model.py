@@ -31,7 +31,14 @@ How (docs/sim/sensorless.md gives the why and the limits):
 
 From the estimated gap the model places the supports of the paper's scheme: the guide under
 the part's lowest face, the wall at its end face, the contact link at its top and the stop S
-once felt; the theory library gives the rank, the free motions and the reactions
+once felt. **What the motor cannot confirm it does not place**: a part that meets S above its
+resting face (its nearest point to S higher than ``PIVOT_HEIGHT`` over the guide, its outline
+receding from S below it: the pentagon P) can turn about that contact, its face lifting off
+the guide, at the same load step as a part seated flat (measured: P with joint B locked tilted
+10 deg at a residual of -0.039 rad, inside the triangles' -0.055 to -0.001); neither the
+current nor a switch at S sees the tilt. On S such a part keeps only the guide's end under S:
+rank 5, the turn in the section's plane free, never LOCATED (the grasp ends ``stalled``, "full
+rank unconfirmed"); the theory library gives the rank, the free motions and the reactions
 (:class:`~adaptive_gripper.locating.observer.ContactObserver` on those placed supports), and
 the same :class:`~adaptive_gripper.locating.stages.StageMachine` as the contact source gives
 the stage.
@@ -57,6 +64,23 @@ from numpy.typing import NDArray
 
 #: Samples kept to find where a load or a current step began to rise (32 ms at 250 Hz).
 RISE_SAMPLES = 8
+
+#: A part whose nearest point to S lies higher than this above its resting face can turn about
+#: its contact with S (m); see the module's docstring.
+PIVOT_HEIGHT = 0.001
+
+
+def pivot_height(outline: NDArray[np.float64], round_part: bool) -> float:
+    """
+    Return how high above its resting face a part meets S, m (0 for a round part).
+
+    The lowest of the outline's points nearest S (a face flush with S touches it down to the
+    guide: 0).
+    """
+    if round_part:
+        return 0.0
+    nearest = outline[outline[:, 0] <= outline[:, 0].min() + 1e-6]
+    return float(nearest[:, 1].min() - outline[:, 1].min())
 
 
 def _rise_start(samples: Sequence[tuple[float, float]], least: float) -> Optional[float]:
@@ -96,19 +120,21 @@ class _Table:
 
 
 def placed_supports(outline: NDArray[np.float64], length: float, gap: float, on_stop: bool,
-                    clamp: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None'
-                    ) -> NDArray[np.void]:
+                    clamp: 'tuple[NDArray[np.float64], NDArray[np.float64]] | None',
+                    face_confirmed: bool = True) -> NDArray[np.void]:
     """
     Return the supports the model places for a part at gap ``gap``, as contacts (gripper frame).
 
-    The guide under the lowest face (its ends, at both end faces of the part), the wall under
-    the end face (two points across it), the stop S at the part's nearest point when
-    ``on_stop``, and the contact link's push ``clamp`` (point [x, z], unit direction [x, z]); one
-    array of :data:`~adaptive_gripper.hardware.interface.CONTACT_DTYPE`.
+    The guide under the lowest face (its ends, at both end faces of the part; only the end
+    nearer S unless ``face_confirmed``), the wall under the end face (two points across it),
+    the stop S at the part's nearest point when ``on_stop``, and the contact link's push
+    ``clamp`` (point [x, z], unit direction [x, z]); one array of
+    :data:`~adaptive_gripper.hardware.interface.CONTACT_DTYPE`.
     """
     height = float(outline[:, 1].max())
     contacts = []
-    for u in sorted(set(resting_face(outline))):
+    ends = sorted(set(resting_face(outline)))
+    for u in (ends if face_confirmed else ends[:1]):
         for y in (0.0, length):
             contacts.append(Contact('guide', np.array([gap + u, y, 0.0]),
                                     np.array([0.0, 0.0, 1.0]), 1.0))
@@ -168,6 +194,9 @@ class ModelLocator:
         self.part = part
         self._outline = part_outline(part) if part is not None else None
         self._symmetry = part_symmetry(part)
+        #: How high above its resting face the goal's part meets S, m (see PIVOT_HEIGHT).
+        self.pivot_height = (pivot_height(self._outline, self._symmetry is not None)
+                             if self._outline is not None else 0.0)
         self._start = 0.0
         self._load_since: Optional[float] = None
         # Since when the load read for contact has stayed above half its threshold (None: not).
@@ -548,7 +577,11 @@ class ModelLocator:
             # placed at a gap of 10 mm (on the stop: 0) once for each set of supports.
             placed_gap = 0.0 if on_stop else 0.01
             clamp = self._clamp(angle, placed_gap) if touching else None
-            contacts = placed_supports(self._outline, length, placed_gap, on_stop, clamp)
+            # On S, a part that can turn about its contact there keeps only what the motor
+            # confirms: the guide's end under S, not its face's far end.
+            confirmed = not (on_stop and self.pivot_height > PIVOT_HEIGHT)
+            contacts = placed_supports(self._outline, length, placed_gap, on_stop, clamp,
+                                       face_confirmed=confirmed)
             # The motor cannot tell the clamping force: the model never says clamped.
             cached = replace(self.observer.observe(0.0, contacts, 0.0, symmetry=self._symmetry),
                              clamped=False)
