@@ -22,7 +22,7 @@ from adaptive_gripper.files import config_path
 from adaptive_gripper.hardware.interface import (Capabilities, DriveCommand, GripperHardware,
                                                  HardwareState, MotorReading, SimulationControls)
 from adaptive_gripper.locating.linkage import check_part, LinkageGeometry, part_outline
-from adaptive_gripper.locating.model import ModelLocator, pivot_height, PIVOT_HEIGHT
+from adaptive_gripper.locating.model import ModelLocator, PIVOT_HEIGHT, pivot_height
 from adaptive_gripper.locating.model_tuning import ModelConfig
 from adaptive_gripper.locating.sources import (CompareLocator, factory, resolve_source,
                                                stage_agreement)
@@ -363,8 +363,8 @@ def test_no_model_success_while_the_contacts_beside_it_have_the_part_off_s(simul
 
 @pytest.mark.parametrize('name, pivots', [('T1', False), ('T2', False), ('C', False),
                                           ('P', True)])
-def test_a_part_meeting_s_above_its_resting_face_is_placed_on_s_short_of_full_rank(name,
-                                                                                    pivots):
+def test_a_part_meeting_s_above_its_resting_face_is_placed_on_s_short_of_full_rank(
+        name, pivots):
     # The motor cannot see a part turn about a contact with S above its resting face: on S
     # the model places only the guide's end under S for it (rank 5), never LOCATED; a part
     # meeting S at the guide (the triangles' bottom corner) or a round one is placed seated.
